@@ -10,6 +10,7 @@ add_library(hullmap_commands
   chromatic_aberration.cpp
   sensitivity.cpp
   bench_projection.cpp
+  bench_render.cpp
   rig_commands.cpp
   dive_commands.cpp
   simulate_command.cpp

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "bench_render.h"
 #include "camera/batch_projection.h"
 #include "camera/gauss_newton_projection.h"
 #include "commands.h"
@@ -173,6 +174,7 @@ void addBenchCommands(CLI::App& app) {
   projection->callback([options] {
     std::cout << toJson(benchmarkProjection(options->points, options->repetitions)) << std::endl;
   });
+  addBenchRenderCommand(*bench);
 }
 
 }  // namespace hullmap::cli

@@ -3,6 +3,8 @@
 #include <memory>
 
 #include "commands.h"
+#include "core/error.h"
+#include "simulator/jerlov_water.h"
 #include "simulator/simulate.h"
 
 namespace hullmap::cli {
@@ -12,14 +14,19 @@ void addSimulateCommand(CLI::App& app) {
     SimulationOptions simulation;
     int frames = 0;
     double standoff_m = 0;
+    std::string encoding = "rgb";
+    double exposure_ms = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(
       "simulate",
       "simulate a dive along a ship's hull with the default rig: refractive per-channel images, "
-      "ground-truth poses and depth maps, as a dive folder. Presets: tiny (3 frames), demo "
-      "(a 1.5 m x 1.2 m patch, about 130 frames).\n\n"
-      "Example:\n  hullmap simulate --preset demo --out demo-dive");
+      "ground truth (poses, depth maps, the hull mesh with its Level of Fouling), as a dive folder. "
+      "Presets: tiny (3 frames, for tests), demo (a 1.5 m x 1.2 m patch round a sea chest, about 130 "
+      "frames), survey (20 m of side and bilge, thousands of frames), calibration (checkerboard "
+      "images in air and under water with the true board poses).\n\n"
+      "Example:\n  hullmap simulate --preset demo --out demo-dive\n"
+      "  hullmap simulate --preset tiny --encoding bayer_rggb --bit-depth 16 --exposure-ms 4 --out raw-dive");
   command->add_option("--preset", o->simulation.preset, "which dive")
       ->check(CLI::IsMember(simulationPresets()))
       ->capture_default_str();
@@ -28,12 +35,27 @@ void addSimulateCommand(CLI::App& app) {
   command->add_option("--seed", o->simulation.seed, "the fouling and wobble seed")->capture_default_str();
   command->add_option("--standoff-m", o->standoff_m, "camera to hull distance, m (preset: 0.6)")
       ->check(CLI::Range(0.1, 3.0));
+  command->add_option("--encoding", o->encoding, "rgb, mono, bayer_rggb, bayer_bggr, bayer_grbg or bayer_gbrg")
+      ->capture_default_str();
+  command->add_option("--bit-depth", o->simulation.bit_depth, "8 or 16 bits per sample")
+      ->check(CLI::IsMember({8, 16}))
+      ->capture_default_str();
+  command->add_option("--water", o->simulation.water_type, "Jerlov water type: I IA IB II III 1C 3C 5C 7C 9C")
+      ->check(CLI::IsMember(jerlovWaterTypes()))
+      ->capture_default_str();
+  command->add_option("--exposure-ms", o->exposure_ms, "motion blur: the shutter stays open this long (0: none)")
+      ->check(CLI::Range(0.0, 100.0));
   command->callback([o] {
+    const std::optional<ImageEncoding> encoding = imageEncodingFromName(o->encoding);
+    if (!encoding) throw InputError("--encoding: unknown encoding '" + o->encoding + "'");
+    o->simulation.encoding = *encoding;
+    o->simulation.exposure_s = o->exposure_ms / 1000;
     if (o->frames > 0) o->simulation.frames = o->frames;
     if (o->standoff_m > 0) o->simulation.standoff_m = o->standoff_m;
     const SimulationReport report = simulateDive(o->simulation);
-    std::printf("%s: %d stereo frames, %.2f s per stereo pair\n", o->simulation.output_folder.c_str(),
-                report.frames, report.seconds_per_stereo_pair);
+    std::printf("%s: %d stereo frames, %.2f s per stereo pair (%.2f s rendering the two images)\n",
+                o->simulation.output_folder.c_str(), report.frames, report.seconds_per_stereo_pair,
+                report.seconds_rendering_per_stereo_pair);
   });
 }
 

@@ -61,10 +61,20 @@ target_link_libraries(hullmap_dataset PUBLIC hullmap_rig PRIVATE opencv_imgcodec
 # The dive simulator: hull, survey and image formation, for ground truth.
 add_library(hullmap_simulator
   simulator/hull_form.cpp
+  simulator/hull_structure.cpp
+  simulator/fouling.cpp
+  simulator/hull_appearance.cpp
+  simulator/surface_atlas.cpp
+  simulator/hull_scene.cpp
   simulator/survey.cpp
   simulator/depth_render.cpp
-  simulator/hull_appearance.cpp
   simulator/renderer.cpp
+  simulator/image_encoding.cpp
+  simulator/hull_mesh.cpp
+  simulator/calibration_board.cpp
+  simulator/calibration_set.cpp
+  simulator/jerlov_water.cpp
+  simulator/hull_dive_plan.cpp
   simulator/simulate.cpp)
 target_link_libraries(hullmap_simulator
   PUBLIC hullmap_dataset hullmap_stereo opencv_core

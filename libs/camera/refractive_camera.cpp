@@ -83,13 +83,17 @@ std::optional<Ray> RefractiveCamera::backproject(const Eigen::Vector2d& pixel,
   if (!pixel.allFinite() || !lens_.imageSize().contains(pixel.x(), pixel.y())) return std::nullopt;
   const std::optional<Eigen::Vector3d> in_air = lens_.backprojectToDirection(pixel);
   if (!in_air) return std::nullopt;
+  return rayThroughPort(*in_air, channel);
+}
+
+std::optional<Ray> RefractiveCamera::rayThroughPort(const Eigen::Vector3d& in_air, Channel channel) const {
   const Eigen::Vector3d& n = port_.normal;
-  const double cos_air = n.dot(*in_air);
+  const double cos_air = n.dot(in_air);
   if (!(cos_air > 0)) return std::nullopt;  // the ray never reaches the port
 
   const RefractiveIndices& index = media_[channel];
-  const Eigen::Vector3d inner_hit = *in_air * (port_.distance_m / cos_air);
-  const std::optional<Eigen::Vector3d> in_port = refract(*in_air, n, index.air / index.port);
+  const Eigen::Vector3d inner_hit = in_air * (port_.distance_m / cos_air);
+  const std::optional<Eigen::Vector3d> in_port = refract(in_air, n, index.air / index.port);
   if (!in_port) return std::nullopt;
   const Eigen::Vector3d outer_hit = inner_hit + *in_port * (port_.thickness_m / n.dot(*in_port));
   const std::optional<Eigen::Vector3d> in_water = refract(*in_port, n, index.port / index.water);

@@ -37,6 +37,11 @@ class RefractiveCamera : public CameraModel {
   std::optional<Eigen::Vector2d> projectToImagePlane(const Eigen::Vector3d& point,
                                                      Channel channel) const;
   std::optional<Ray> backproject(const Eigen::Vector2d& pixel, Channel channel) const override;
+  // The ray in water that a given unit direction in air (camera frame, as
+  // Lens::backprojectToDirection gives it) becomes through the port: the
+  // second half of backproject, for callers that trace one pixel's air ray
+  // at several wavelengths and undistort it only once.
+  std::optional<Ray> rayThroughPort(const Eigen::Vector3d& in_air, Channel channel) const;
 
   // Parameter blocks, as projectGeneric takes them.
   // port: normal x y z, distance, thickness; indices: air, port, water;

@@ -3,118 +3,96 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
+#include "simulator/procedural_noise.h"
 
 namespace hullmap {
 namespace {
 
-// A 64-bit mix (the finaliser of SplitMix64) as a hash of lattice points.
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-double latticeValue(std::int64_t i, std::int64_t j, std::uint64_t key) {
-  const std::uint64_t h = mix(key ^ mix(static_cast<std::uint64_t>(i) * 0x100000001b3ULL ^ mix(static_cast<std::uint64_t>(j))));
-  return (h >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
-}
-
-double smooth(double t) { return t * t * (3 - 2 * t); }
-
-// Plate seams: butt welds every 2.4 m along the ship, seams every 1.8 m down
-// the section, each a 6 mm dark bead.
-double seamDarkening(double x, double s) {
-  auto nearLine = [](double u, double spacing) {
-    const double offset = std::abs(u - spacing * std::round(u / spacing));
-    return offset < 0.003;
-  };
-  return nearLine(x, 2.4) || nearLine(s, 1.8) ? 0.45 : 1.0;
-}
-
-constexpr double kRegionM = 1.0;  // Level of Fouling regions: 1 m squares
+constexpr int kRegionSamples = 40;  // per side of a region, for its cover
 
 }  // namespace
 
-double HullAppearance::noise(double x, double s, double scale_m, std::uint64_t layer) const {
-  // Value noise, smoothly interpolated between lattice points `scale_m` apart.
-  const double u = x / scale_m, v = s / scale_m;
-  const std::int64_t i = static_cast<std::int64_t>(std::floor(u)), j = static_cast<std::int64_t>(std::floor(v));
-  const double fu = smooth(u - i), fv = smooth(v - j);
-  const std::uint64_t key = mix(seed_ * 31 + layer);
-  const double a = latticeValue(i, j, key), b = latticeValue(i + 1, j, key);
-  const double c = latticeValue(i, j + 1, key), d = latticeValue(i + 1, j + 1, key);
-  return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
-}
-
-double HullAppearance::slime(double x, double s) const {
-  const double n = 0.6 * noise(x, s, 0.35, 1) + 0.4 * noise(x, s, 0.08, 2);
-  return std::clamp((n - 0.35) * 2.5, 0.0, 1.0);
-}
-
-bool HullAppearance::barnacle(double x, double s) const {
-  // Barnacles are discs of 2 to 5 mm radius, at most one centred in each
-  // 12 mm cell, settling more densely where the fouling is dense.
-  constexpr double kCellM = 0.012;
-  const double density = noise(x, s, 1.7, 3);
-  const std::int64_t ci = static_cast<std::int64_t>(std::floor(x / kCellM));
-  const std::int64_t cj = static_cast<std::int64_t>(std::floor(s / kCellM));
-  const std::uint64_t key = mix(seed_ * 31 + 6);
-  for (std::int64_t i = ci - 1; i <= ci + 1; ++i) {
-    for (std::int64_t j = cj - 1; j <= cj + 1; ++j) {
-      if (latticeValue(i, j, key) > 0.6 * density * density) continue;  // no barnacle here
-      const double cx = (i + latticeValue(i, j, key + 1)) * kCellM;
-      const double cs = (j + latticeValue(i, j, key + 2)) * kCellM;
-      const double radius = 0.002 + 0.003 * latticeValue(i, j, key + 3);
-      if ((x - cx) * (x - cx) + (s - cs) * (s - cs) < radius * radius) return true;
-    }
-  }
-  return false;
-}
-
-bool HullAppearance::algae(double x, double s) const {
-  const double density = noise(x, s, 1.7, 3);
-  return noise(x, s, 0.12, 4) + 0.25 * noise(x, s, 0.02, 5) > 1.25 - 0.9 * density * density;
-}
-
-bool HullAppearance::macrofouling(double x, double s) const { return algae(x, s) || barnacle(x, s); }
-
-Eigen::Vector3d HullAppearance::albedo(double x, double s) const {
+SurfaceDetail HullAppearance::detailAt(double x, double s) const {
+  auto noise = [&](double scale_m, std::uint64_t layer) { return valueNoise(x, s, scale_m, mix64(seed_ * 31 + layer)); };
   // Red antifouling paint, worn to grey primer where a slow noise peaks,
-  // with fine mottling of the paint at 1 mm.
-  const double wear = noise(x, s, 0.5, 7) + 0.3 * noise(x, s, 0.05, 8);
-  const double mottle = 0.9 + 0.2 * noise(x, s, 0.001, 9);
+  // mottled at 1.5 and 6 mm as sprayed and weathered paint is (texture the
+  // stereo matcher needs); the recess of the sea chest is dark with grime.
+  const double wear = noise(0.5, 7) + 0.3 * noise(0.05, 8);
+  const double mottle = 0.75 + 0.4 * (0.6 * noise(0.0015, 9) + 0.4 * noise(0.006, 10));
   Eigen::Vector3d colour = wear > 1.05 ? Eigen::Vector3d(0.38, 0.38, 0.36) : Eigen::Vector3d(0.42, 0.10, 0.07);
-  colour *= mottle * seamDarkening(x, s);
+  colour *= mottle;
+  if (structure_.weldDistance(x, s) < structure_.weld_half_width_m) colour *= 0.7;
+  if (structure_.inSeaChestRecess(x, s)) colour *= 0.35;
   // A brownish-green slime film over it.
-  const double film = 0.7 * slime(x, s);
+  const double film = 0.7 * fouling_.slime(x, s);
   colour = (1 - film) * colour + film * Eigen::Vector3d(0.20, 0.22, 0.10);
-  if (barnacle(x, s)) {
-    colour = Eigen::Vector3d(0.75, 0.72, 0.65) * (0.85 + 0.3 * noise(x, s, 0.0008, 10));
-  } else if (algae(x, s)) {
-    colour = Eigen::Vector3d(0.10, 0.30, 0.08) * (0.8 + 0.4 * noise(x, s, 0.004, 11));
+  double height = structure_.steelHeight(x, s);
+  if (const std::optional<Organism> organism = fouling_.macrofouling(x, s)) {
+    colour = organism->colour;
+    height += organism->height_m;
   }
-  return colour.cwiseMin(1.0);
+  return SurfaceDetail{colour.cwiseMin(1.0).cast<float>(), static_cast<float>(height)};
 }
 
-int HullAppearance::levelOfFouling(double x, double s) const {
-  const double x0 = kRegionM * std::floor(x / kRegionM), s0 = kRegionM * std::floor(s / kRegionM);
-  constexpr int kSamples = 40;
-  int covered = 0;
-  double film = 0;
-  for (int i = 0; i < kSamples; ++i) {
-    for (int j = 0; j < kSamples; ++j) {
-      const double xi = x0 + (i + 0.5) * kRegionM / kSamples, sj = s0 + (j + 0.5) * kRegionM / kSamples;
-      covered += macrofouling(xi, sj);
-      film += slime(xi, sj);
+// Barnacles reach 0.55 x 6 mm, tube worms 1.6 x 1.3 mm, algae 1.5 mm, on
+// top of a weld bead at most.
+double HullAppearance::highestRelief() const { return structure_.weld_height_m + 0.0034; }
+double HullAppearance::lowestRelief() const { return structure_.sea_chest ? -structure_.sea_chest->recess_m : 0.0; }
+
+int HullAppearance::regionAt(double x, double s) const {
+  if (structure_.inSeaChest(x, s)) return kSeaChestRegion;
+  return 1 + 100 * static_cast<int>(std::floor(x)) + static_cast<int>(std::floor(s));
+}
+
+std::string HullAppearance::regionName(int region) const {
+  if (region == kSeaChestRegion) return "sea chest";
+  std::ostringstream name;
+  const Bounds b = regionBounds(region);
+  name << "x " << b.x0 << "-" << b.x1 << " m, s " << b.s0 << "-" << b.s1 << " m";
+  return name.str();
+}
+
+HullAppearance::Bounds HullAppearance::regionBounds(int region) const {
+  if (region == kSeaChestRegion && structure_.sea_chest) {
+    const SeaChest& chest = *structure_.sea_chest;
+    return {chest.x_start_m, chest.x_end_m, chest.s_start_m, chest.s_end_m};
+  }
+  const double x0 = (region - 1) / 100, s0 = (region - 1) % 100;
+  return {x0, x0 + 1, s0, s0 + 1};
+}
+
+double HullAppearance::macrofoulingCover(int region) const {
+  const Bounds b = regionBounds(region);
+  int inside = 0, covered = 0;
+  for (int i = 0; i < kRegionSamples; ++i) {
+    for (int j = 0; j < kRegionSamples; ++j) {
+      const double x = b.x0 + (i + 0.5) * (b.x1 - b.x0) / kRegionSamples;
+      const double s = b.s0 + (j + 0.5) * (b.s1 - b.s0) / kRegionSamples;
+      if (regionAt(x, s) != region) continue;  // the sea chest cut out of a square
+      ++inside;
+      covered += fouling_.macrofouling(x, s).has_value();
     }
   }
-  const double cover = 100.0 * covered / (kSamples * kSamples);
+  return inside == 0 ? 0.0 : 100.0 * covered / inside;
+}
+
+int HullAppearance::levelOfFouling(int region) const {
+  const double cover = macrofoulingCover(region);
   if (cover > 40) return 5;
   if (cover > 15) return 4;
   if (cover > 5) return 3;
   if (cover >= 1) return 2;
-  return film / (kSamples * kSamples) > 0.05 ? 1 : 0;
+  const Bounds b = regionBounds(region);
+  double film = 0;
+  for (int i = 0; i < kRegionSamples; ++i) {
+    for (int j = 0; j < kRegionSamples; ++j) {
+      film += fouling_.slime(b.x0 + (i + 0.5) * (b.x1 - b.x0) / kRegionSamples,
+                             b.s0 + (j + 0.5) * (b.s1 - b.s0) / kRegionSamples);
+    }
+  }
+  return film / (kRegionSamples * kRegionSamples) > 0.05 ? 1 : 0;
 }
 
 }  // namespace hullmap

@@ -3,37 +3,62 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
+
+#include "simulator/fouling.h"
+#include "simulator/hull_structure.h"
 
 namespace hullmap {
 
-// What the hull looks like at surface coordinates (x, s) (hull_form.h):
-// antifouling paint worn through to primer in places, plate seams, and
-// biofouling (slime film, algae patches, barnacles) laid out by seeded
-// value noise at sub-millimetre detail. Deterministic for a seed.
-//
-// Only the colour is modelled so far: the fouling has no 3D relief yet.
+// The hull's surface at one point: what it looks like and how far it
+// stands off the moulded hull surface (weld beads and fouling up, the sea
+// chest's recess down), metres along the outward normal.
+struct SurfaceDetail {
+  Eigen::Vector3f albedo;  // diffuse reflectance per channel (red, green, blue), 0 to 1
+  float height_m = 0;
+};
+
+// The region of the hull that a Level of Fouling is judged over: the sea
+// chest is one region, the open hull is cut into 1 m x 1 m squares.
+constexpr int kSeaChestRegion = 0;
+
+// What the hull looks like at surface coordinates (x, s) (hull_form.h): the
+// steelwork (hull_structure.h) in antifouling paint, worn through to primer
+// in places, under a slime film and macrofouling (fouling.h), with its
+// relief. Deterministic for a seed.
 class HullAppearance {
  public:
-  explicit HullAppearance(std::uint64_t seed) : seed_(seed) {}
+  HullAppearance(std::uint64_t seed, HullStructure structure)
+      : seed_(seed), structure_(structure), fouling_(seed, structure) {}
 
-  // Diffuse reflectance per channel (red, green, blue), 0 to 1.
-  Eigen::Vector3d albedo(double x, double s) const;
+  SurfaceDetail detailAt(double x, double s) const;
+  // The greatest height detailAt can give, and the lowest.
+  double highestRelief() const;
+  double lowestRelief() const;
 
-  // Ground-truth Level of Fouling (Floerl et al. 2005: 0 none, 1 slime only,
-  // 2 1-5 % macrofouling cover, 3 6-15 %, 4 16-40 %, 5 41-100 %) of the
-  // 1 m x 1 m region containing (x, s), from its macrofouling cover.
-  int levelOfFouling(double x, double s) const;
+  const HullStructure& structure() const { return structure_; }
+  const Fouling& fouling() const { return fouling_; }
 
-  // The fouling coverage at a point: slime in [0, 1], macrofouling
-  // (algae or barnacle) present or not.
-  double slime(double x, double s) const;
-  bool algae(double x, double s) const;
-  bool barnacle(double x, double s) const;
-  bool macrofouling(double x, double s) const;
+  // The region holding (x, s): kSeaChestRegion, or 1 + 100 floor(x) + floor(s)
+  // for the open hull's square at (floor(x), floor(s)) metres.
+  int regionAt(double x, double s) const;
+  std::string regionName(int region) const;
+  // The percentage of a region's area under macrofouling, sampled on a
+  // 40 x 40 grid, and the ground-truth Level of Fouling it gives (Floerl et
+  // al. 2005: 0 none, 1 slime only, 2 1-5 % macrofouling cover, 3 6-15 %,
+  // 4 16-40 %, 5 41-100 %).
+  double macrofoulingCover(int region) const;
+  int levelOfFouling(int region) const;
 
  private:
-  double noise(double x, double s, double scale_m, std::uint64_t layer) const;
+  struct Bounds {
+    double x0, x1, s0, s1;
+  };
+  Bounds regionBounds(int region) const;
+
   std::uint64_t seed_;
+  HullStructure structure_;
+  Fouling fouling_;
 };
 
 }  // namespace hullmap

@@ -45,6 +45,34 @@ Eigen::Vector3d HullForm::normalAt(double s) const {
   return -Eigen::Vector3d::UnitZ();
 }
 
+Eigen::Vector3d HullForm::sectionTangentAt(double s) const {
+  if (s <= sideLength()) return -Eigen::Vector3d::UnitZ();
+  if (s <= sideLength() + bilgeLength()) {
+    const double angle = (s - sideLength()) / bilge_radius_m;
+    return {0, -std::sin(angle), -std::cos(angle)};
+  }
+  return -Eigen::Vector3d::UnitY();
+}
+
+HullForm HullForm::offsetBy(double height_m) const {
+  return HullForm{length_m, half_beam_m + height_m, draft_m + height_m, bilge_radius_m + height_m};
+}
+
+SurfaceLocation locateOnHull(const HullForm& hull, const Eigen::Vector3d& point) {
+  // The section splits into the side (above the bilge centre), the bottom
+  // (inboard of it) and the bilge quadrant between; each part's nearest
+  // surface point is straightforward.
+  const Eigen::Vector2d centre = bilgeCentre(hull);
+  const double y = point.y(), z = point.z();
+  if (z >= centre.y()) return {point.x(), -z, y - hull.half_beam_m};
+  if (y <= centre.x()) {
+    return {point.x(), hull.sideLength() + hull.bilgeLength() + (centre.x() - y), -hull.draft_m - z};
+  }
+  const double dy = y - centre.x(), dz = z - centre.y();
+  return {point.x(), hull.sideLength() + hull.bilge_radius_m * std::atan2(-dz, dy),
+          std::hypot(dy, dz) - hull.bilge_radius_m};
+}
+
 std::optional<HullHit> intersectHull(const HullForm& hull, const Eigen::Vector3d& origin,
                                      const Eigen::Vector3d& direction) {
   const double beam = hull.half_beam_m, draft = hull.draft_m, radius = hull.bilge_radius_m;

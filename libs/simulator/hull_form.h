@@ -35,7 +35,20 @@ struct HullForm {
   // The surface point at (x, s) and its unit normal, pointing out into the water.
   Eigen::Vector3d pointAt(double x, double s) const;
   Eigen::Vector3d normalAt(double s) const;
+  // The unit tangent of the section at s, pointing towards increasing s.
+  Eigen::Vector3d sectionTangentAt(double s) const;
+
+  // The surface `height_m` out along the normal (inwards if negative): the
+  // same kind of section, with the same bilge centre.
+  HullForm offsetBy(double height_m) const;
 };
+
+// A point near the hull in surface coordinates: (x, s) of the nearest point
+// of the moulded surface, and the height above it along its normal.
+struct SurfaceLocation {
+  double x = 0, s = 0, height = 0;
+};
+SurfaceLocation locateOnHull(const HullForm& hull, const Eigen::Vector3d& point);
 
 struct HullHit {
   double distance = 0;        // along the ray's unit direction

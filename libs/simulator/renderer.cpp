@@ -1,73 +1,111 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "simulator/renderer.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "simulator/procedural_noise.h"
 
 namespace hullmap {
 namespace {
 
-// A standard normal variate from a pixel's own hash (Box-Muller), so that
-// noise does not depend on the order in which threads visit pixels.
+// A standard normal variate from a hash (Box-Muller), so that noise does
+// not depend on the order in which threads visit pixels.
 double gaussianFromHash(std::uint64_t key) {
-  auto mix = [](std::uint64_t z) {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  const std::uint64_t a = mix(key), b = mix(a);
+  const std::uint64_t a = mix64(key), b = mix64(a);
   const double u1 = ((a >> 11) + 1.0) * (1.0 / 9007199254740993.0);
   const double u2 = (b >> 11) * (1.0 / 9007199254740992.0);
   return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
 }
 
+// The camera's pose at fraction `time` (0 to 1) of the exposure: position
+// linear, orientation spherically interpolated (the motion over a few
+// milliseconds is that short).
+RigidTransform poseDuringExposure(const Exposure& exposure, double time) {
+  RigidTransform pose;
+  pose.rotation = exposure.open.rotation.slerp(time, exposure.close.rotation);
+  pose.translation = (1 - time) * exposure.open.translation + time * exposure.close.translation;
+  return pose;
+}
+
+// One sample of a pixel: its position on the image, its direction in air
+// behind the port (undistorted once, shared by the three channels), and
+// the camera pose at its moment of the exposure.
+struct PixelSample {
+  std::optional<Eigen::Vector3d> in_air;
+  RigidTransform world_from_camera;
+};
+
 }  // namespace
 
-cv::Mat3b renderImage(const HullForm& hull, const HullAppearance& appearance, const WaterOptics& water,
-                      const RefractiveCamera& camera, const RigidTransform& world_from_camera,
-                      const RenderSettings& settings, std::uint64_t frame_seed) {
+cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const RefractiveCamera& camera,
+                      const Exposure& exposure, const RenderSettings& settings, std::uint64_t frame_seed) {
   const ImageSize& size = camera.imageSize();
-  cv::Mat3b image(size.height, size.width);
-  const Eigen::Vector3d light = world_from_camera.translation;  // lights beside the lens
+  cv::Mat3f image(size.height, size.width);
   const int n = std::max(1, settings.samples_per_axis);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) {
-      const std::optional<Eigen::Vector3d> in_air = camera.lens().backprojectToDirection(Eigen::Vector2d(u, v));
-      const double cos_air = in_air ? in_air->z() : 0.0;
-      const double vignetting = cos_air * cos_air * cos_air * cos_air;
-      cv::Vec3b& pixel = image(v, u);
-      for (Channel channel : kAllChannels) {
-        const int c = static_cast<int>(channel);
-        double sum = 0;
-        for (int i = 0; i < n; ++i) {
-          for (int j = 0; j < n; ++j) {
-            // Stratified samples inside the pixel, centred on (u, v).
-            const Eigen::Vector2d sample(u - 0.5 + (i + 0.5) / n, v - 0.5 + (j + 0.5) / n);
-            const std::optional<Ray> ray = camera.backproject(sample, channel);
-            if (!ray) continue;  // the port's rim or total internal reflection: dark
-            const Eigen::Vector3d origin = world_from_camera * ray->origin;
-            const Eigen::Vector3d direction = world_from_camera.rotation * ray->direction;
-            const std::optional<HullHit> hit = intersectHull(hull, origin, direction);
-            const double path = hit ? hit->distance : INFINITY;
-            double value = water.veiling_light[channel] * (1 - std::exp(-water.backscatter_per_m[channel] * path));
-            if (hit) {
-              const Eigen::Vector3d to_light = light - hit->point;
-              const double light_distance = to_light.norm();
-              const double incidence = std::max(0.0, hit->normal.dot(to_light) / light_distance);
-              value += appearance.albedo(hit->x, hit->s)[c] * settings.light_power * incidence /
-                       (light_distance * light_distance) *
-                       std::exp(-water.direct_attenuation_per_m[channel] * (path + light_distance));
-            }
-            sum += value;
-          }
+  const int samples = n * n;
+  const bool moving = !exposure.open.translation.isApprox(exposure.close.translation, 0) ||
+                      !exposure.open.rotation.isApprox(exposure.close.rotation, 0);
+  const std::uint64_t seed = mix64(frame_seed * 0x2545f4914f6cdd1dULL);
+#pragma omp parallel
+  {
+    std::vector<PixelSample> pixel_samples(samples);
+#pragma omp for schedule(dynamic, 4)
+    for (int v = 0; v < size.height; ++v) {
+      for (int u = 0; u < size.width; ++u) {
+        const std::uint64_t pixel_key = seed ^ (static_cast<std::uint64_t>(v) << 32 | static_cast<std::uint64_t>(u));
+        // Stratified positions inside the pixel, centred on (u, v); the
+        // moments of the exposure are the same strata, shuffled per pixel
+        // so that position and time do not correlate.
+        const int time_shift = static_cast<int>(mix64(pixel_key) % samples);
+        for (int k = 0; k < samples; ++k) {
+          const Eigen::Vector2d position(u - 0.5 + (k % n + 0.5) / n, v - 0.5 + (k / n + 0.5) / n);
+          PixelSample& sample = pixel_samples[k];
+          sample.in_air = size.contains(position.x(), position.y())
+                              ? camera.lens().backprojectToDirection(position)
+                              : std::nullopt;
+          sample.world_from_camera =
+              moving ? poseDuringExposure(exposure, ((k * 7 + time_shift) % samples + 0.5) / samples) : exposure.open;
         }
-        const std::uint64_t pixel_index = (static_cast<std::uint64_t>(v) << 32 | static_cast<std::uint64_t>(u)) * 3 + c;
-        const std::uint64_t key = (frame_seed * 0x2545f4914f6cdd1dULL) ^ pixel_index;
-        const double linear = vignetting * sum / (n * n) + settings.noise_sigma * gaussianFromHash(key);
-        const double display = std::pow(std::clamp(linear, 0.0, 1.0), 1 / 2.2);
-        pixel[2 - c] = static_cast<unsigned char>(std::lround(255 * display));  // OpenCV stores BGR
+        cv::Vec3f& pixel = image(v, u);
+        for (Channel channel : kAllChannels) {
+          const int c = static_cast<int>(channel);
+          double sum = 0;
+          for (const PixelSample& sample : pixel_samples) {
+            if (!sample.in_air) continue;
+            const std::optional<Ray> ray = camera.rayThroughPort(*sample.in_air, channel);
+            if (!ray) continue;  // the port's rim or total internal reflection: dark
+            const RigidTransform& pose = sample.world_from_camera;
+            const Eigen::Vector3d origin = pose * ray->origin;
+            const Eigen::Vector3d direction = pose.rotation * ray->direction;
+            const std::optional<SurfaceSample> hit = scene.intersect(origin, direction);
+            // Backscatter builds up along the line of sight; a ray that meets
+            // nothing sees the whole veiling light, or none in clear air.
+            const double backscatter = water.backscatter_per_m[channel];
+            const double veiled = hit ? 1 - std::exp(-backscatter * hit->distance) : (backscatter > 0 ? 1.0 : 0.0);
+            double value = water.veiling_light[channel] * veiled;
+            if (hit) {
+              // Lights beside the lens, their beam centred on the optical axis.
+              const Eigen::Vector3d to_light = pose.translation - hit->point;
+              const double light_distance = to_light.norm();
+              const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
+              const double off_axis = std::max(0.0, -axis.dot(to_light) / light_distance);
+              const double incidence = std::max(0.0, hit->normal.dot(to_light) / light_distance);
+              double beam = 1;
+              for (int k = 0; k < settings.beam_exponent; ++k) beam *= off_axis;
+              value += hit->albedo[c] * settings.light_power * beam * incidence /
+                       (light_distance * light_distance) *
+                       std::exp(-water.direct_attenuation_per_m[channel] * (hit->distance + light_distance));
+            }
+            // The lens' natural vignetting, cos^4 of the angle off its axis.
+            const double cos_air = sample.in_air->z();
+            sum += value * cos_air * cos_air * cos_air * cos_air;
+          }
+          const double noise = settings.noise_sigma * gaussianFromHash(pixel_key * 3 + c);
+          pixel[c] = static_cast<float>(sum / samples + noise);
+        }
       }
     }
   }

@@ -3,8 +3,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -12,90 +12,87 @@
 #include "core/staging_folder.h"
 #include "dataset/dive.h"
 #include "rig/default_rig.h"
+#include "simulator/calibration_set.h"
 #include "simulator/depth_render.h"
+#include "simulator/hull_mesh.h"
+#include "simulator/hull_scene.h"
+#include "simulator/image_encoding.h"
 #include "simulator/renderer.h"
-#include "simulator/survey.h"
+#include "simulator/hull_dive_plan.h"
 
 namespace hullmap {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Preset {
-  HullForm hull;
-  SurveyPlan survey;
-  double overlap;
-  RenderSettings render;
-};
-
-// Coastal water, illustrative: red light fades fastest, green least, and
-// the veiling light is blue-green. Chosen to look like a harbour, not
-// taken from a measured table.
-WaterOptics harbourWater() {
-  WaterOptics water;
-  water.direct_attenuation_per_m[Channel::kRed] = 0.45;
-  water.direct_attenuation_per_m[Channel::kGreen] = 0.12;
-  water.direct_attenuation_per_m[Channel::kBlue] = 0.18;
-  water.backscatter_per_m = water.direct_attenuation_per_m;
-  water.veiling_light[Channel::kRed] = 0.02;
-  water.veiling_light[Channel::kGreen] = 0.12;
-  water.veiling_light[Channel::kBlue] = 0.10;
-  return water;
+// Widens a patch of hull to take in what a camera at a pose sees: where the
+// rays round its image's border meet the moulded hull, with a margin for
+// the relief's parallax.
+void growToFootprint(SurfacePatch& patch, const HullForm& hull, const RefractiveCamera& camera,
+                     const RigidTransform& world_from_camera) {
+  const ImageSize& size = camera.imageSize();
+  std::vector<Eigen::Vector2d> border;
+  constexpr int kSteps = 32;
+  for (int k = 0; k <= kSteps; ++k) {
+    const double u = -0.5 + k * (size.width / static_cast<double>(kSteps));
+    const double v = -0.5 + k * (size.height / static_cast<double>(kSteps));
+    border.insert(border.end(), {{u, -0.5}, {u, size.height - 0.5}, {-0.5, v}, {size.width - 0.5, v}});
+  }
+  for (const Eigen::Vector2d& pixel : border) {
+    const std::optional<Ray> ray = camera.backproject(pixel, Channel::kGreen);
+    if (!ray) continue;
+    const std::optional<HullHit> hit =
+        intersectHull(hull, world_from_camera * ray->origin, world_from_camera.rotation * ray->direction);
+    if (!hit) continue;
+    constexpr double kMarginM = 0.02;
+    patch.x0 = std::min(patch.x0, hit->x - kMarginM);
+    patch.x1 = std::max(patch.x1, hit->x + kMarginM);
+    patch.s0 = std::min(patch.s0, hit->s - kMarginM);
+    patch.s1 = std::max(patch.s1, hit->s + kMarginM);
+  }
+  patch.x0 = std::max(patch.x0, 0.0);
+  patch.x1 = std::min(patch.x1, hull.length_m);
+  patch.s0 = std::max(patch.s0, 0.0);
+  patch.s1 = std::min(patch.s1, hull.sectionLength());
 }
 
-Preset presetNamed(const std::string& name) {
-  Preset preset{HullForm{30, 6, 5, 1.5}, SurveyPlan{}, 0.6, RenderSettings{}};
-  preset.survey.s_start_m = 2.0;  // down the side, towards the bilge
-  if (name == "tiny") {
-    preset.survey.x_start_m = 10;
-    preset.survey.x_end_m = 10.12;  // three frames
-    preset.survey.s_end_m = 2.0;
-    preset.render.samples_per_axis = 1;
-  } else if (name == "demo") {
-    preset.survey.x_start_m = 10;
-    preset.survey.x_end_m = 11.5;
-    preset.survey.s_end_m = 3.2;
-  } else {
-    throw InputError("unknown preset '" + name + "' (tiny, demo)");
+// The Level of Fouling regions that overlap a patch, as JSON.
+nlohmann::json foulingRegions(const HullAppearance& appearance, const SurfacePatch& patch) {
+  std::set<int> regions;
+  constexpr double kStepM = 0.05;
+  for (double x = patch.x0; x <= patch.x1 + kStepM; x += kStepM) {
+    for (double s = patch.s0; s <= patch.s1 + kStepM; s += kStepM) {
+      regions.insert(appearance.regionAt(std::min(x, patch.x1), std::min(s, patch.s1)));
+    }
   }
-  return preset;
-}
-
-void writeImageFile(const fs::path& path, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(path.extension().string(), image, bytes)) {
-    throw RuntimeFailure(path.string() + ": cannot encode");
+  nlohmann::json list = nlohmann::json::array();
+  for (int region : regions) {
+    list.push_back({{"region", region},
+                    {"name", appearance.regionName(region)},
+                    {"level_of_fouling", appearance.levelOfFouling(region)},
+                    {"macrofouling_cover_percent", appearance.macrofoulingCover(region)}});
   }
-  writeFileAtomically(path.string(), std::string(bytes.begin(), bytes.end()));
+  return {{"format", "hullmap-fouling-regions/1"},
+          {"scale", "Level of Fouling, Floerl et al. 2005: 0 none, 1 slime, 2 1-5 %, 3 6-15 %, 4 16-40 %, 5 41-100 % macrofouling cover"},
+          {"regions", list}};
 }
 
 }  // namespace
 
-std::vector<std::string> simulationPresets() { return {"tiny", "demo"}; }
+std::vector<std::string> simulationPresets() {
+  std::vector<std::string> presets = hullDivePresets();
+  presets.push_back("calibration");
+  return presets;
+}
 
 SimulationReport simulateDive(const SimulationOptions& options) {
-  Preset preset = presetNamed(options.preset);
-  if (options.frames && *options.frames < 1) throw InputError("--frames must be at least 1");
-  if (options.standoff_m) {
-    if (!(*options.standoff_m >= 0.1 && *options.standoff_m <= 3)) throw InputError("--standoff-m must lie in 0.1 to 3 m");
-    preset.survey.standoff_m = *options.standoff_m;
-  }
-
+  if (options.preset == "calibration") return simulateCalibrationSet(options);
   const StereoRig rig = defaultRig();
   const RigOptics rig_optics = defaultRigOptics();
-  // Transects overlap by the preset's fraction of the vertical footprint.
-  const Eigen::Vector2d centre(rig.left.lens().intrinsics().cx, rig.left.lens().intrinsics().cy);
-  const auto top = rig.left.backproject({centre.x(), -0.5}, Channel::kGreen);
-  const auto bottom = rig.left.backproject({centre.x(), rig.left.imageSize().height - 0.5}, Channel::kGreen);
-  if (!top || !bottom) throw RuntimeFailure("the default rig sees no water at its top or bottom edge");
-  const double vertical_fov = std::acos(top->direction.dot(bottom->direction));
-  preset.survey.transect_spacing_m = transectSpacing(vertical_fov, preset.survey.standoff_m, preset.overlap);
-  preset.survey.seed = options.seed;
-  std::vector<StampedPose> poses = lawnMowerSurvey(preset.hull, preset.survey);
-  if (options.frames && static_cast<size_t>(*options.frames) < poses.size()) poses.resize(*options.frames);
-
-  const HullAppearance appearance(options.seed);
-  const WaterOptics water = harbourWater();
+  const HullDivePlan plan = planHullDive(options, rig, rig_optics);
+  const std::vector<StampedPose>& poses = plan.poses;
+  const HullAppearance appearance(options.seed, plan.structure);
+  HullScene scene(plan.hull, appearance);
   StagingFolder staging_folder(options.output_folder);  // all or nothing
   const fs::path& staging = staging_folder.path();
   SimulationReport report;
@@ -107,33 +104,56 @@ SimulationReport simulateDive(const SimulationOptions& options) {
     Progress progress("simulate " + options.preset, static_cast<long>(poses.size()));
     const auto start = std::chrono::steady_clock::now();
     const RigidTransform left_from_right = rig.right_from_left.inverse();
+    const std::string extension = ".png";  // 8 or 16 bits, one or three channels
+    dive.encoding = options.encoding;
+    dive.bit_depth = options.bit_depth;
+    double rendering_seconds = 0;
+    SurfacePatch seen{INFINITY, -INFINITY, INFINITY, -INFINITY};
     for (size_t i = 0; i < poses.size(); ++i) {
-      const RigidTransform& world_from_left = poses[i].world_from_camera;
-      const RigidTransform world_from_right = world_from_left * left_from_right;
+      scene.atlas().beginFrame();
+      const Exposure left{poses[i].world_from_camera, plan.poses_at_shutter_close[i].world_from_camera};
+      const Exposure right{left.open * left_from_right, left.close * left_from_right};
       const std::string stem = frameFileStem(i);
-      writeImageFile(staging / "left" / (stem + ".png"),
-               renderImage(preset.hull, appearance, water, rig.left, world_from_left, preset.render, 2 * i + 1));
-      writeImageFile(staging / "right" / (stem + ".png"),
-               renderImage(preset.hull, appearance, water, rig.right, world_from_right, preset.render, 2 * i + 2));
+      const auto render_start = std::chrono::steady_clock::now();
+      const cv::Mat3f left_image = renderImage(scene, plan.water, rig.left, left, plan.render, 2 * i + 1);
+      const cv::Mat3f right_image = renderImage(scene, plan.water, rig.right, right, plan.render, 2 * i + 2);
+      rendering_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
+      writeImageFile(staging / "left" / (stem + extension), encodeImage(left_image, options.encoding, options.bit_depth));
+      writeImageFile(staging / "right" / (stem + extension), encodeImage(right_image, options.encoding, options.bit_depth));
       writeImageFile(staging / "ground_truth" / "depth" / ("left_" + stem + ".tiff"),
-               renderDepth(preset.hull, rig.left, world_from_left));
+                     renderDepth(scene, rig.left, left.open));
       writeImageFile(staging / "ground_truth" / "depth" / ("right_" + stem + ".tiff"),
-               renderDepth(preset.hull, rig.right, world_from_right));
-      dive.frames.push_back({poses[i].timestamp_s, "left/" + stem + ".png", "right/" + stem + ".png"});
+                     renderDepth(scene, rig.right, right.open));
+      dive.frames.push_back({poses[i].timestamp_s, "left/" + stem + extension, "right/" + stem + extension});
+      growToFootprint(seen, plan.hull, rig.left, left.open);
+      growToFootprint(seen, plan.hull, rig.right, right.open);
       progress.advance();
     }
+    report.seconds_rendering_per_stereo_pair = rendering_seconds / poses.size();
     progress.finish();
     report.frames = static_cast<int>(poses.size());
     report.seconds_per_stereo_pair =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / poses.size();
     writeFileAtomically((staging / "ground_truth" / "poses.tum").string(), trajectoryToTum(poses));
-    const nlohmann::json hull{{"format", "hullmap-simulated-hull/1"},
-                              {"length_m", preset.hull.length_m},
-                              {"half_beam_m", preset.hull.half_beam_m},
-                              {"draft_m", preset.hull.draft_m},
-                              {"bilge_radius_m", preset.hull.bilge_radius_m},
-                              {"appearance_seed", options.seed}};
+    nlohmann::json hull{{"format", "hullmap-simulated-hull/1"},
+                              {"length_m", plan.hull.length_m},
+                              {"half_beam_m", plan.hull.half_beam_m},
+                              {"draft_m", plan.hull.draft_m},
+                              {"bilge_radius_m", plan.hull.bilge_radius_m},
+                              {"appearance_seed", options.seed},
+                              {"butt_welds", {{"x_offset_m", plan.structure.butt_offset_m},
+                                              {"spacing_m", plan.structure.butt_spacing_m}}},
+                              {"seam_welds", {{"spacing_m", plan.structure.seam_spacing_m}}},
+                              {"mesh", "hull_mesh.ply"},
+                              {"regions", "regions.json"}};
+    if (const std::optional<SeaChest>& chest = plan.structure.sea_chest) {
+      hull["sea_chest"] = {{"x_m", {chest->x_start_m, chest->x_end_m}},
+                           {"s_m", {chest->s_start_m, chest->s_end_m}},
+                           {"recess_m", chest->recess_m}};
+    }
     writeFileAtomically((staging / "ground_truth" / "hull.json").string(), hull.dump(2) + "\n");
+    writeHullMeshPly(plan.hull, appearance, scene.atlas(), seen, plan.mesh_stride_cells, (staging / "ground_truth" / "hull_mesh.ply").string());
+    writeFileAtomically((staging / "ground_truth" / "regions.json").string(), foulingRegions(appearance, seen).dump(2) + "\n");
     writeFileAtomically((staging / kDiveFileName).string(), diveToJson(dive));
   } catch (const fs::filesystem_error& failure) {
     throw InputError(options.output_folder + ": cannot write the dive: " + failure.what());

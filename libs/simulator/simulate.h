@@ -6,19 +6,26 @@
 #include <string>
 #include <vector>
 
+#include "dataset/dive.h"
+
 namespace hullmap {
 
 struct SimulationOptions {
-  std::string preset = "demo";   // tiny or demo
+  std::string preset = "demo";   // simulationPresets()
   std::string output_folder;     // must not exist yet
   std::optional<int> frames;     // at most this many frames
   std::uint64_t seed = 1;
   std::optional<double> standoff_m;
+  ImageEncoding encoding = ImageEncoding::kRgb;
+  int bit_depth = 8;
+  double exposure_s = 0;         // > 0: motion blur over this exposure
+  std::string water_type = "3C"; // Jerlov's (jerlov_water.h): coastal 3C is harbour-like
 };
 
 struct SimulationReport {
   int frames = 0;
-  double seconds_per_stereo_pair = 0;
+  double seconds_per_stereo_pair = 0;  // both images, both depth maps, encoding and writing
+  double seconds_rendering_per_stereo_pair = 0;  // the two images alone
 };
 
 std::vector<std::string> simulationPresets();

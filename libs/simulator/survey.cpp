@@ -52,7 +52,7 @@ double transectSpacing(double field_of_view_rad, double standoff_m, double overl
   return 2 * standoff_m * std::tan(0.5 * field_of_view_rad) * (1 - overlap);
 }
 
-std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan& plan) {
+std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan& plan, double time_offset_s) {
   if (const std::string problem = hull.problem(); !problem.empty()) throw InputError("hull: " + problem);
   if (const std::string problem = plan.problem(); !problem.empty()) throw InputError("survey: " + problem);
   if (plan.x_start_m < 0 || plan.x_end_m > hull.length_m || plan.s_end_m > hull.sectionLength()) {
@@ -78,13 +78,14 @@ std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan&
     Eigen::Matrix3d level;
     level << right, down, forward;
     for (int frame = 0; frame < frames_per_transect; ++frame) {
-      const double along = frame * step;
+      const double along = frame * step + plan.speed_m_s * time_offset_s;
       const double x = transect % 2 == 0 ? plan.x_start_m + along : plan.x_end_m - along;
       // Wobble about the camera's own axes: pitch about x, yaw about y, roll about z.
+      const double moment = time + time_offset_s;
       const Eigen::Matrix3d wobble =
-          (Eigen::AngleAxisd(pitch.at(time), Eigen::Vector3d::UnitX()) *
-           Eigen::AngleAxisd(yaw.at(time), Eigen::Vector3d::UnitY()) *
-           Eigen::AngleAxisd(roll.at(time), Eigen::Vector3d::UnitZ()))
+          (Eigen::AngleAxisd(pitch.at(moment), Eigen::Vector3d::UnitX()) *
+           Eigen::AngleAxisd(yaw.at(moment), Eigen::Vector3d::UnitY()) *
+           Eigen::AngleAxisd(roll.at(moment), Eigen::Vector3d::UnitZ()))
               .toRotationMatrix();
       RigidTransform world_from_camera;
       world_from_camera.rotation = Eigen::Quaterniond(level * wobble).normalized();

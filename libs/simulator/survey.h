@@ -32,7 +32,10 @@ double transectSpacing(double field_of_view_rad, double standoff_m, double overl
 
 // The left camera's world_from_camera pose at every frame; the camera looks
 // along the inward surface normal, image right pointing back along the ship
-// and image down down the section. Throws InputError for an impossible plan.
-std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan& plan);
+// and image down down the section. With a time offset, where the camera is
+// that long after each frame's timestamp (the shutter closing, for motion
+// blur); the timestamps stay the frames'. Throws InputError for an
+// impossible plan.
+std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan& plan, double time_offset_s = 0);
 
 }  // namespace hullmap

@@ -27,7 +27,7 @@ run() {
 }
 
 # Help on every command, with an example.
-for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" \
+for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate"; do
   # shellcheck disable=SC2086
@@ -191,6 +191,13 @@ run 0 dive check "$work/sim"
 check "ground-truth poses" test -s "$work/sim/ground_truth/poses.tum"
 run 2 simulate --preset tiny --frames 1 --out "$work/sim"
 run 2 simulate --preset enormous --out "$work/sim2"
+check "ground-truth mesh" test -s "$work/sim/ground_truth/hull_mesh.ply"
+run 2 simulate --preset tiny --water 4C --out "$work/sim3"
+check "an unknown water type is named" grep -q "4C" "$work/err"
+run 2 simulate --preset tiny --encoding bayer_xyzw --out "$work/sim3"
+check "an unknown encoding is named" grep -q "bayer_xyzw" "$work/err"
+run 2 simulate --preset tiny --bit-depth 12 --out "$work/sim3"
+check "nothing is left of refused simulations" test ! -e "$work/sim3"
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -74,5 +74,30 @@ TEST(HullForm, MissesWhatIsNotThere) {
   EXPECT_FALSE(too_round.problem().empty());
 }
 
+TEST(HullForm, LocatesPointsNearEachPartBackOnTheSurface) {
+  std::mt19937_64 random(9);
+  std::uniform_real_distribution<double> x(0.5, 29.5), s(0.01, kHull.sectionLength() - 0.01), height(-0.05, 0.05);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double x0 = x(random), s0 = s(random), h0 = height(random);
+    const SurfaceLocation location = locateOnHull(kHull, kHull.pointAt(x0, s0) + h0 * kHull.normalAt(s0));
+    ASSERT_NEAR(location.x, x0, 1e-12);
+    ASSERT_NEAR(location.s, s0, 1e-9) << "height " << h0;
+    ASSERT_NEAR(location.height, h0, 1e-12);
+    // The tangent is the derivative of the surface point along s.
+    const Eigen::Vector3d slope = (kHull.pointAt(x0, s0 + 1e-6) - kHull.pointAt(x0, s0 - 1e-6)) / 2e-6;
+    if (std::abs(s0 - kHull.sideLength()) > 1e-5 && std::abs(s0 - kHull.sideLength() - kHull.bilgeLength()) > 1e-5) {
+      ASSERT_NEAR((slope - kHull.sectionTangentAt(s0)).norm(), 0, 1e-6);
+    }
+  }
+}
+
+TEST(HullForm, AnOffsetHullLiesAtTheOffsetAlongTheNormal) {
+  const HullForm outer = kHull.offsetBy(0.01);
+  for (double s : {1.0, kHull.sideLength() + 1.0, kHull.sectionLength() - 1.0}) {
+    const Eigen::Vector3d point = kHull.pointAt(7, s) + 0.01 * kHull.normalAt(s);
+    EXPECT_NEAR(locateOnHull(outer, point).height, 0, 1e-12) << s;
+  }
+}
+
 }  // namespace
 }  // namespace hullmap

@@ -13,6 +13,7 @@
 #include "dataset/trajectory.h"
 #include "rig/default_rig.h"
 #include "simulator/depth_render.h"
+#include "simulator/hull_scene.h"
 
 namespace hullmap {
 namespace {
@@ -30,10 +31,13 @@ class Simulation : public ::testing::Test {
 
   SimulationReport simulate(const std::string& name, std::uint64_t seed) {
     SimulationOptions options;
+    options.seed = seed;
+    return simulate(name, options);
+  }
+  SimulationReport simulate(const std::string& name, SimulationOptions options) {
     options.preset = "tiny";
     options.output_folder = (root_ / name).string();
     options.frames = 1;
-    options.seed = seed;
     return simulateDive(options);
   }
   fs::path root_;
@@ -50,13 +54,18 @@ TEST_F(Simulation, WritesASoundDiveWithItsGroundTruth) {
   // The depth map on disk is the exact render for the recorded pose.
   const cv::Mat stored = cv::imread((dive / "ground_truth" / "depth" / "left_000000.tiff").string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(stored.type(), CV_32FC1);
-  const cv::Mat1f expected = renderDepth(HullForm{30, 6, 5, 1.5}, defaultRig().left, poses[0].world_from_camera);
+  const HullAppearance appearance(1, HullStructure{});
+  const HullScene scene(HullForm{30, 6, 5, 1.5}, appearance);
+  const cv::Mat1f expected = renderDepth(scene, defaultRig().left, poses[0].world_from_camera);
   // TUM keeps the pose to 1e-9 m and 1e-12 in the quaternion: depths agree to well below 0.1 mm.
   EXPECT_LT(cv::norm(stored, expected, cv::NORM_INF), 1e-6);
   EXPECT_GT(cv::countNonZero(expected), expected.total() * 9 / 10);  // the hull fills the view
   const cv::Mat image = cv::imread((dive / "left" / "000000.png").string(), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(image.cols, 1024);
   EXPECT_EQ(image.channels(), 3);
+  for (const char* file : {"hull_mesh.ply", "regions.json", "hull.json"}) {
+    EXPECT_TRUE(fs::exists(dive / "ground_truth" / file)) << file;
+  }
 }
 
 TEST_F(Simulation, TheSameSeedGivesTheSameBytes) {
@@ -67,6 +76,40 @@ TEST_F(Simulation, TheSameSeedGivesTheSameBytes) {
     EXPECT_EQ(readFile((root_ / "a" / file).string()), readFile((root_ / "b" / file).string())) << file;
   }
   EXPECT_NE(readFile((root_ / "a" / "left/000000.png").string()), readFile((root_ / "c" / "left/000000.png").string()));
+}
+
+TEST_F(Simulation, WritesBayerAndSixteenBitImagesThatDiveCheckAccepts) {
+  SimulationOptions options;
+  options.encoding = ImageEncoding::kBayerGrbg;
+  options.bit_depth = 16;
+  simulate("raw", options);
+  for (const DiveProblem& problem : checkDive((root_ / "raw").string())) ADD_FAILURE() << problem.file << ": " << problem.reason;
+  const cv::Mat raw = cv::imread((root_ / "raw" / "left" / "000000.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(raw.type(), CV_16UC1);
+  EXPECT_EQ(readDive((root_ / "raw").string()).encoding, ImageEncoding::kBayerGrbg);
+  // Under harbour water and antifouling red, the red photosites (the
+  // second of each GR row) see far less than the green ones.
+  double green = 0, red = 0;
+  for (int v = 300; v < 468; v += 2) {
+    for (int u = 400; u < 624; u += 2) {
+      green += raw.at<std::uint16_t>(v, u);
+      red += raw.at<std::uint16_t>(v, u + 1);
+    }
+  }
+  EXPECT_NE(green, red);
+}
+
+TEST_F(Simulation, AnOpenShutterChangesTheImagesButNotTheGroundTruth) {
+  SimulationOptions blurred;
+  blurred.exposure_s = 0.02;
+  simulate("sharp", SimulationOptions{});
+  simulate("blurred", blurred);
+  EXPECT_NE(readFile((root_ / "sharp" / "left" / "000000.png").string()),
+            readFile((root_ / "blurred" / "left" / "000000.png").string()));
+  // The ground truth is that of the frame's timestamp, blurred or not.
+  for (const char* file : {"ground_truth/poses.tum", "ground_truth/depth/left_000000.tiff"}) {
+    EXPECT_EQ(readFile((root_ / "sharp" / file).string()), readFile((root_ / "blurred" / file).string())) << file;
+  }
 }
 
 TEST_F(Simulation, RefusesToOverwrite) {

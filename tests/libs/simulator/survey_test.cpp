@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "rig/default_rig.h"
-#include "simulator/depth_render.h"
 
 namespace hullmap {
 namespace {
@@ -75,31 +73,6 @@ TEST(Survey, RefusesImpossiblePlans) {
   still.speed_m_s = 0;
   EXPECT_THROW(lawnMowerSurvey(kHull, still), InputError);
   EXPECT_NEAR(transectSpacing(M_PI / 2, 0.5, 0.5), 0.5, 1e-12);
-}
-
-// The ground-truth depth agrees with the hull and the pose: each pixel's
-// ray, taken to its depth, ends on the hull surface.
-TEST(DepthRender, AgreesWithTheHullAndThePose) {
-  const StereoRig rig = defaultRig();
-  const std::vector<StampedPose> poses = lawnMowerSurvey(kHull, plan(3, 2.0));
-  for (size_t index : {size_t{0}, size_t{40}, poses.size() - 1}) {
-    const RigidTransform& world_from_camera = poses[index].world_from_camera;
-    const cv::Mat1f depth = renderDepth(kHull, rig.left, world_from_camera);
-    double worst = 0;
-    int seen = 0;
-    for (int v = 0; v < depth.rows; v += 7) {
-      for (int u = 0; u < depth.cols; u += 7) {
-        if (depth(v, u) == 0) continue;
-        const Ray ray = *rig.left.backproject(Eigen::Vector2d(u, v), Channel::kGreen);
-        const Eigen::Vector3d point = *ray.pointAtZ(depth(v, u));
-        worst = std::max(worst, distanceToHull(world_from_camera * point));
-        ++seen;
-      }
-    }
-    EXPECT_GT(seen, 10000);
-    // float32 depth at about 0.6 m: rounding of 3e-8 m; the requirement is 0.1 mm.
-    EXPECT_LT(worst, 1e-6) << "frame " << index;
-  }
 }
 
 }  // namespace

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "simulator/fouling.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "simulator/procedural_noise.h"
+
+namespace hullmap {
+namespace {
+
+// Visits the cells of a square grid of pitch `cell_m` around (x, s): the
+// cell holding the point and its eight neighbours.
+template <typename Visit>
+void forNeighbourCells(double x, double s, double cell_m, Visit visit) {
+  const auto ci = static_cast<std::int64_t>(std::floor(x / cell_m));
+  const auto cj = static_cast<std::int64_t>(std::floor(s / cell_m));
+  for (std::int64_t i = ci - 1; i <= ci + 1; ++i) {
+    for (std::int64_t j = cj - 1; j <= cj + 1; ++j) visit(i, j);
+  }
+}
+
+std::optional<Organism> taller(const std::optional<Organism>& a, const std::optional<Organism>& b) {
+  if (!a) return b;
+  if (!b) return a;
+  return a->height_m >= b->height_m ? a : b;
+}
+
+}  // namespace
+
+std::uint64_t Fouling::key(std::uint64_t layer) const { return mix64(seed_ * 31 + layer); }
+
+double Fouling::density(double x, double s) const {
+  const double open_hull = valueNoise(x, s, 1.7, key(3));
+  return structure_.inSeaChest(x, s) ? std::min(1.0, open_hull + 0.6) : open_hull;
+}
+
+double Fouling::slime(double x, double s) const {
+  const double n = 0.6 * valueNoise(x, s, 0.35, key(1)) + 0.4 * valueNoise(x, s, 0.08, key(2));
+  return std::clamp((n - 0.35) * 2.5, 0.0, 1.0);
+}
+
+std::optional<Organism> Fouling::barnacle(double x, double s) const {
+  constexpr double kCellM = 0.014;
+  const double settle = 0.55 * std::pow(density(x, s), 2);
+  const std::uint64_t k = key(6);
+  std::optional<Organism> found;
+  forNeighbourCells(x, s, kCellM, [&](std::int64_t i, std::int64_t j) {
+    if (latticeValue(i, j, k) > settle) return;  // no barnacle settled in this cell
+    const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
+    const double radius = 0.0025 + 0.0035 * latticeValue(i, j, k + 3);
+    const double r = std::hypot(x - cx, s - cs) / radius;
+    if (r >= 1) return;
+    // A volcano: the wall plates rise from the rim (r = 1) to the orifice
+    // (r = 0.3), whose opercular plates sit lower and darker.
+    const double height = 0.55 * radius;
+    Organism shell;
+    if (r < 0.3) {
+      shell.height_m = 0.55 * height;
+      shell.colour = Eigen::Vector3d(0.28, 0.25, 0.22);
+    } else {
+      const double wall = (r - 0.3) / 0.7;
+      shell.height_m = height * std::sqrt(1 - wall * wall);
+      const double ridges = 0.5 + 0.5 * std::cos(12 * std::atan2(s - cs, x - cx));
+      shell.colour = Eigen::Vector3d(0.78, 0.74, 0.66) * (0.8 + 0.25 * ridges);
+    }
+    found = taller(found, shell);
+  });
+  return found;
+}
+
+std::optional<Organism> Fouling::tubeWorm(double x, double s) const {
+  constexpr double kCellM = 0.04;
+  const double settle = 0.45 * std::pow(density(x, s), 2);
+  const std::uint64_t k = key(12);
+  std::optional<Organism> found;
+  forNeighbourCells(x, s, kCellM, [&](std::int64_t i, std::int64_t j) {
+    if (latticeValue(i, j, k) > settle) return;
+    const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
+    const double arc_radius = 0.006 + 0.009 * latticeValue(i, j, k + 3);
+    const double start = 2 * M_PI * latticeValue(i, j, k + 4);
+    const double sweep = 1 + 2.5 * latticeValue(i, j, k + 5);
+    const double tube_radius = 0.0008 + 0.0005 * latticeValue(i, j, k + 6);
+    // The distance to the arc: radial where the point's angle lies within
+    // the sweep, otherwise to the nearer end of the tube.
+    const double angle = std::atan2(s - cs, x - cx);
+    const double within = std::remainder(angle - start - 0.5 * sweep, 2 * M_PI);
+    double distance;
+    if (std::abs(within) <= 0.5 * sweep) {
+      distance = std::abs(std::hypot(x - cx, s - cs) - arc_radius);
+    } else {
+      const double end = within > 0 ? start + sweep : start;
+      distance = std::hypot(x - cx - arc_radius * std::cos(end), s - cs - arc_radius * std::sin(end));
+    }
+    if (distance >= tube_radius) return;
+    const double across = distance / tube_radius;
+    found = taller(found, Organism{tube_radius * 1.6 * std::sqrt(1 - across * across),
+                                   Eigen::Vector3d(0.86, 0.84, 0.79) * (0.85 + 0.15 * across)});
+  });
+  return found;
+}
+
+std::optional<Organism> Fouling::algae(double x, double s) const {
+  const double d = density(x, s);
+  const double patch = valueNoise(x, s, 0.12, key(4)) + 0.25 * valueNoise(x, s, 0.02, key(5));
+  const double threshold = 1.25 - 0.9 * d * d;
+  if (patch <= threshold) return std::nullopt;
+  const double tuft = valueNoise(x, s, 0.0015, key(11));
+  // The turf thickens from the patch's edge inwards, up to about 1.5 mm.
+  const double height = std::min(1.0, (patch - threshold) * 8) * (0.0006 + 0.0009 * tuft);
+  return Organism{height, Eigen::Vector3d(0.10, 0.30, 0.08) * (0.8 + 0.4 * valueNoise(x, s, 0.004, key(13)))};
+}
+
+std::optional<Organism> Fouling::macrofouling(double x, double s) const {
+  return taller(taller(barnacle(x, s), tubeWorm(x, s)), algae(x, s));
+}
+
+}  // namespace hullmap

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+
+#include "simulator/hull_structure.h"
+
+namespace hullmap {
+
+// A fouling organism where it covers a point of the hull: its height above
+// the steel (raised geometry the stereo matcher must recover) and colour.
+struct Organism {
+  double height_m = 0;
+  Eigen::Vector3d colour;
+};
+
+// Procedural biofouling in surface coordinates (x, s), laid out by seeded
+// noise so that it clusters the way settlement does: a slime film
+// everywhere it is dense enough, and three kinds of macrofouling, all as
+// raised relief at sub-millimetre detail:
+// - barnacles, volcano-shaped shells 5 to 12 mm across with a dark
+//   orifice, at most one per 14 mm cell;
+// - tube worms (serpulids), calcareous tubes about 2 mm thick laid in
+//   arcs of 6 to 15 mm radius;
+// - algae, patchy turf about a millimetre high.
+// Niche areas (the sea chest) foul more densely. Deterministic for a seed.
+class Fouling {
+ public:
+  Fouling(std::uint64_t seed, const HullStructure& structure) : seed_(seed), structure_(structure) {}
+
+  // How strongly the spot invites settlement, 0 to 1.
+  double density(double x, double s) const;
+  // Slime film cover, 0 to 1 (no relief).
+  double slime(double x, double s) const;
+  std::optional<Organism> barnacle(double x, double s) const;
+  std::optional<Organism> tubeWorm(double x, double s) const;
+  std::optional<Organism> algae(double x, double s) const;
+  // The tallest organism covering the point, if any.
+  std::optional<Organism> macrofouling(double x, double s) const;
+
+ private:
+  std::uint64_t key(std::uint64_t layer) const;
+  std::uint64_t seed_;
+  HullStructure structure_;
+};
+
+}  // namespace hullmap

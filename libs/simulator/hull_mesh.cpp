@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "simulator/hull_mesh.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <vector>
+
+#include "core/error.h"
+
+namespace hullmap {
+namespace {
+
+constexpr int kBlock = 8;  // mesh cells per side of a block that may merge
+
+// The grid points and blocks of a patch, and which grid points the mesh uses.
+class MeshGrid {
+ public:
+  MeshGrid(SurfaceAtlas& atlas, const SurfacePatch& patch, int stride) : stride_(stride) {
+    const double spacing = SurfaceAtlas::kSpacingM * stride;
+    // Whole blocks, snapped outwards, inside the atlas.
+    i0_ = kBlock * static_cast<std::int64_t>(std::floor(patch.x0 / spacing / kBlock));
+    j0_ = kBlock * static_cast<std::int64_t>(std::floor(patch.s0 / spacing / kBlock));
+    blocks_i_ = static_cast<int>(std::ceil(patch.x1 / spacing / kBlock)) - static_cast<int>(i0_ / kBlock);
+    blocks_j_ = static_cast<int>(std::ceil(patch.s1 / spacing / kBlock)) - static_cast<int>(j0_ / kBlock);
+    points_i_ = blocks_i_ * kBlock + 1;
+    points_j_ = blocks_j_ * kBlock + 1;
+    heights_.resize(static_cast<size_t>(points_i_) * points_j_);
+    // Band by band of the atlas' tile rows, releasing the tiles behind, so
+    // that a long survey's mesh needs no more of the atlas than a frame does.
+    const int rows_per_band = std::max(1, SurfaceAtlas::kTileCells / stride);
+    for (int band = 0; band < points_j_; band += rows_per_band) {
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int b = band; b < std::min(points_j_, band + rows_per_band); ++b) {
+        for (int a = 0; a < points_i_; ++a) heights_[index(a, b)] = atlas.gridHeight(atlasI(a), atlasJ(b));
+      }
+      atlas.beginFrame();
+    }
+    flat_.resize(static_cast<size_t>(blocks_i_) * blocks_j_);
+    for (int bj = 0; bj < blocks_j_; ++bj) {
+      for (int bi = 0; bi < blocks_i_; ++bi) flat_[bj * blocks_i_ + bi] = blockIsFlat(bi, bj);
+    }
+  }
+
+  int pointsI() const { return points_i_; }
+  int pointsJ() const { return points_j_; }
+  int blocksI() const { return blocks_i_; }
+  int blocksJ() const { return blocks_j_; }
+  size_t index(int a, int b) const { return static_cast<size_t>(b) * points_i_ + a; }
+  float height(int a, int b) const { return heights_[index(a, b)]; }
+  std::int64_t atlasI(int a) const { return (i0_ + a) * stride_; }
+  std::int64_t atlasJ(int b) const { return (j0_ + b) * stride_; }
+  double x(int a) const { return atlasI(a) * SurfaceAtlas::kSpacingM; }
+  double s(int b) const { return atlasJ(b) * SurfaceAtlas::kSpacingM; }
+  // Blocks outside the patch count as flat: nothing there shares an edge.
+  bool flat(int bi, int bj) const {
+    if (bi < 0 || bj < 0 || bi >= blocks_i_ || bj >= blocks_j_) return true;
+    return flat_[bj * blocks_i_ + bi];
+  }
+  // A flat block needs its edge points where a finer neighbour uses them.
+  bool needsFan(int bi, int bj) const {
+    return !flat(bi - 1, bj) || !flat(bi + 1, bj) || !flat(bi, bj - 1) || !flat(bi, bj + 1);
+  }
+  // Whether grid point (a, b) is a vertex of the mesh.
+  bool used(int a, int b) const {
+    const bool on_i = a % kBlock == 0, on_j = b % kBlock == 0;
+    if (on_i && on_j) return true;  // every block's corners
+    // The blocks that contain the point: one, or two across a block edge.
+    const int bi = a / kBlock, bj = b / kBlock;
+    const bool centre = a % kBlock == kBlock / 2 && b % kBlock == kBlock / 2;
+    if (bi < blocks_i_ && bj < blocks_j_ && !on_i && !on_j) {
+      return !flat(bi, bj) || (centre && needsFan(bi, bj));
+    }
+    if (on_i) return !flat(bi - 1, bj) || !flat(bi, bj);
+    return !flat(bi, bj - 1) || !flat(bi, bj);
+  }
+
+ private:
+  bool blockIsFlat(int bi, int bj) const {
+    const float first = height(bi * kBlock, bj * kBlock);
+    for (int b = bj * kBlock; b <= (bj + 1) * kBlock; ++b) {
+      for (int a = bi * kBlock; a <= (bi + 1) * kBlock; ++a) {
+        if (height(a, b) != first) return false;
+      }
+    }
+    return true;
+  }
+
+  int stride_;  // atlas cells per mesh cell
+  std::int64_t i0_ = 0, j0_ = 0;  // the first mesh point, in mesh cells
+  int blocks_i_ = 0, blocks_j_ = 0, points_i_ = 0, points_j_ = 0;
+  std::vector<float> heights_;
+  std::vector<bool> flat_;
+};
+
+struct Face {
+  std::array<std::int32_t, 3> vertices;
+  HullPart part;
+  std::int32_t region;
+  std::uint8_t level_of_fouling;
+};
+
+template <typename Value>
+void writeBinary(std::ofstream& out, const Value& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(Value));
+}
+
+}  // namespace
+
+HullPart hullPartAt(const HullForm& hull, const HullAppearance& appearance, double x, double s) {
+  if (appearance.structure().inSeaChest(x, s)) return HullPart::kSeaChest;
+  if (s <= hull.sideLength()) return HullPart::kSide;
+  if (s <= hull.sideLength() + hull.bilgeLength()) return HullPart::kBilge;
+  return HullPart::kBottom;
+}
+
+MeshSummary writeHullMeshPly(const HullForm& hull, const HullAppearance& appearance, SurfaceAtlas& atlas,
+                             const SurfacePatch& patch, int stride_cells, const std::string& path) {
+  if (stride_cells < 1) throw InputError("the mesh's stride must be at least one atlas cell");
+  const MeshGrid grid(atlas, patch, stride_cells);
+  // Vertex numbers in row order over the used grid points.
+  std::vector<std::int32_t> vertex_of(static_cast<size_t>(grid.pointsI()) * grid.pointsJ(), -1);
+  std::vector<Eigen::Vector3f> vertices;
+  for (int b = 0; b < grid.pointsJ(); ++b) {
+    for (int a = 0; a < grid.pointsI(); ++a) {
+      if (!grid.used(a, b)) continue;
+      vertex_of[grid.index(a, b)] = static_cast<std::int32_t>(vertices.size());
+      const double s = grid.s(b);
+      const Eigen::Vector3d point = hull.pointAt(grid.x(a), s) + grid.height(a, b) * hull.normalAt(s);
+      vertices.push_back(point.cast<float>());
+    }
+  }
+
+  std::map<int, std::uint8_t> level_of_region;  // computed once per region
+  std::vector<Face> faces;
+  auto addFace = [&](int a0, int b0, int a1, int b1, int a2, int b2) {
+    const double x = (grid.x(a0) + grid.x(a1) + grid.x(a2)) / 3, s = (grid.s(b0) + grid.s(b1) + grid.s(b2)) / 3;
+    const int region = appearance.regionAt(x, s);
+    auto level = level_of_region.find(region);
+    if (level == level_of_region.end()) {
+      level = level_of_region.emplace(region, static_cast<std::uint8_t>(appearance.levelOfFouling(region))).first;
+    }
+    // Callers go round in the order (a, b), (a+1, b), (a+1, b+1): counter-
+    // clockwise seen from the water, so the winding gives the outward normal.
+    faces.push_back({{vertex_of[grid.index(a0, b0)], vertex_of[grid.index(a1, b1)], vertex_of[grid.index(a2, b2)]},
+                     hullPartAt(hull, appearance, x, s), region, level->second});
+  };
+  for (int bj = 0; bj < grid.blocksJ(); ++bj) {
+    for (int bi = 0; bi < grid.blocksI(); ++bi) {
+      const int a0 = bi * kBlock, b0 = bj * kBlock, a1 = a0 + kBlock, b1 = b0 + kBlock;
+      if (!grid.flat(bi, bj)) {
+        // The atlas' own triangles: each cell split from (a, b) to (a+1, b+1).
+        for (int b = b0; b < b1; ++b) {
+          for (int a = a0; a < a1; ++a) {
+            addFace(a, b, a + 1, b, a + 1, b + 1);
+            addFace(a, b, a + 1, b + 1, a, b + 1);
+          }
+        }
+      } else if (!grid.needsFan(bi, bj)) {
+        addFace(a0, b0, a1, b0, a1, b1);
+        addFace(a0, b0, a1, b1, a0, b1);
+      } else {
+        // A fan from the centre over the used points round the edge, in order.
+        std::vector<std::array<int, 2>> ring;
+        for (int a = a0; a < a1; ++a) ring.push_back({a, b0});
+        for (int b = b0; b < b1; ++b) ring.push_back({a1, b});
+        for (int a = a1; a > a0; --a) ring.push_back({a, b1});
+        for (int b = b1; b > b0; --b) ring.push_back({a0, b});
+        ring.erase(std::remove_if(ring.begin(), ring.end(), [&](const auto& p) { return !grid.used(p[0], p[1]); }),
+                   ring.end());
+        const int ca = a0 + kBlock / 2, cb = b0 + kBlock / 2;
+        for (size_t k = 0; k < ring.size(); ++k) {
+          const auto& p = ring[k];
+          const auto& q = ring[(k + 1) % ring.size()];
+          addFace(ca, cb, p[0], p[1], q[0], q[1]);
+        }
+      }
+    }
+  }
+
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw RuntimeFailure(path + ": cannot write the hull mesh");
+  out << "ply\nformat binary_little_endian 1.0\n"
+      << "comment hullmap simulated hull: the ground-truth surface, world frame, metres\n"
+      << "comment sampled every " << stride_cells * SurfaceAtlas::kSpacingM * 1000
+      << " mm (the surface atlas' own grid: 0.5 mm)\n"
+      << "comment hull_part: 0 side, 1 bilge, 2 bottom, 3 sea chest; region: see regions.json\n"
+      << "element vertex " << vertices.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "element face " << faces.size() << "\nproperty list uchar int vertex_indices\n"
+      << "property uchar hull_part\nproperty int region\nproperty uchar level_of_fouling\nend_header\n";
+  for (const Eigen::Vector3f& v : vertices) {
+    for (int k = 0; k < 3; ++k) writeBinary(out, v[k]);
+  }
+  for (const Face& face : faces) {
+    writeBinary(out, static_cast<std::uint8_t>(3));
+    for (std::int32_t vertex : face.vertices) writeBinary(out, vertex);
+    writeBinary(out, static_cast<std::uint8_t>(face.part));
+    writeBinary(out, face.region);
+    writeBinary(out, face.level_of_fouling);
+  }
+  if (!out.flush()) throw RuntimeFailure(path + ": cannot write the hull mesh");
+  return {static_cast<long>(vertices.size()), static_cast<long>(faces.size())};
+}
+
+}  // namespace hullmap

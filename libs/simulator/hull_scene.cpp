@@ -1,0 +1,169 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "simulator/hull_scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hullmap {
+namespace {
+
+// Where along a ray, and where on the hull.
+struct RayPoint {
+  double t;
+  SurfaceLocation location;
+  double above_relief;  // the ray's height above the relief there: negative once it has passed into it
+};
+
+// The rates at which a ray's surface coordinates change along it, at a
+// point: d(x, s, height)/dt, with their reciprocals (the march divides by
+// them at every step; infinite for a zero rate).
+struct SurfaceRates {
+  double x, s, height;
+  double inverse_x, inverse_s, inverse_height, inverse_x_minus_s;
+};
+SurfaceRates ratesAlong(const HullForm& hull, const SurfaceLocation& location, const Eigen::Vector3d& direction) {
+  const Eigen::Vector3d normal = hull.normalAt(location.s), tangent = hull.sectionTangentAt(location.s);
+  double s_rate = tangent.dot(direction);
+  // On the bilge, arc length at the ray's height is longer than on the
+  // moulded surface by (R + h) / R.
+  if (location.s > hull.sideLength() && location.s < hull.sideLength() + hull.bilgeLength()) {
+    s_rate *= hull.bilge_radius_m / (hull.bilge_radius_m + location.height);
+  }
+  const double height_rate = normal.dot(direction);
+  return {direction.x(), s_rate, height_rate, 1 / direction.x(), 1 / s_rate, 1 / height_rate, 1 / (direction.x() - s_rate)};
+}
+
+// Where the rates hold along a whole stretch of the ray: on the flat side
+// and bottom; on the bilge they change from point to point.
+enum class SectionPart { kSide, kBilge, kBottom };
+SectionPart sectionPart(const HullForm& hull, double s) {
+  if (s <= hull.sideLength()) return SectionPart::kSide;
+  return s < hull.sideLength() + hull.bilgeLength() ? SectionPart::kBilge : SectionPart::kBottom;
+}
+
+// The parameter at which a point moving from `from` at `rate` leaves [low, high].
+double timeToLeave(double from, double rate, double inverse_rate, double low, double high) {
+  if (rate > 0) return (high - from) * inverse_rate;
+  if (rate < 0) return (low - from) * inverse_rate;
+  return INFINITY;
+}
+
+// The parameter at which a coordinate w (in grid cells) moving at `rate`
+// metres of surface per unit of the parameter next reaches an integer.
+double timeToNextInteger(double w, double rate, double inverse_rate) {
+  if (rate > 0) return (std::floor(w) + 1 - w) * SurfaceAtlas::kSpacingM * inverse_rate;
+  if (rate < 0) return (std::ceil(w) - 1 - w) * SurfaceAtlas::kSpacingM * inverse_rate;
+  return INFINITY;
+}
+
+// The parameter at which the ray next crosses an edge of the atlas'
+// triangles: a grid line u = i or v = j, or a cell's diagonal u - v = k, in
+// grid units (u, v) = (x, s) / spacing. Between two crossings the relief
+// under the ray is one plane, so the ray's height above it is linear there.
+double timeToNextEdge(const SurfaceLocation& location, const SurfaceRates& rates) {
+  constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
+  const double u = location.x * kCellsPerMetre, v = location.s * kCellsPerMetre;
+  return std::min({timeToNextInteger(u, rates.x, rates.inverse_x), timeToNextInteger(v, rates.s, rates.inverse_s),
+                   timeToNextInteger(u - v, rates.x - rates.s, rates.inverse_x_minus_s)});
+}
+
+constexpr double kMaxPathInReliefM = 0.5;  // grazing rays give up after this much relief
+
+}  // namespace
+
+HullScene::HullScene(const HullForm& hull, const HullAppearance& appearance)
+    : hull_(hull),
+      appearance_(appearance),
+      atlas_(appearance, hull.length_m, hull.sectionLength()),
+      relief_top_(hull.offsetBy(appearance.highestRelief() + 1e-4)) {}
+
+std::optional<SurfaceSample> HullScene::intersect(const Eigen::Vector3d& origin,
+                                                  const Eigen::Vector3d& direction) const {
+  const std::optional<HullHit> entry = intersectHull(relief_top_, origin, direction);
+  if (!entry) return std::nullopt;
+  auto at = [&](double t) -> std::optional<RayPoint> {
+    const SurfaceLocation location = locateOnHull(hull_, origin + t * direction);
+    if (!atlas_.covers(location.x, location.s)) return std::nullopt;  // off the ends or out of the water
+    return RayPoint{t, location, location.height - atlas_.height(location.x, location.s)};
+  };
+  const double give_up = entry->distance + kMaxPathInReliefM;
+  const double highest = appearance_.highestRelief() + 1e-4;
+  // March from one edge of the relief's triangles to the next, so that no
+  // crossing is missed however steep the relief, except above a block
+  // whose highest relief the ray clears: that block is skipped until the
+  // ray leaves it or sinks to its top, without reading the relief.
+  double t = entry->distance;
+  RayPoint above{t, {}, NAN};  // the last point known to lie above the relief (its height there if read)
+  std::optional<RayPoint> inside;
+  SurfaceRates rates{};
+  std::optional<SectionPart> rates_part;  // where `rates` were taken
+  while (!inside) {
+    const SurfaceLocation here = locateOnHull(hull_, origin + t * direction);
+    if (!atlas_.covers(here.x, here.s)) return std::nullopt;  // off the ends or out of the water
+    const SectionPart part = sectionPart(hull_, here.s);
+    if (part != rates_part || part == SectionPart::kBilge) {
+      rates = ratesAlong(hull_, here, direction);
+      rates_part = part;
+    }
+    double step = timeToNextEdge(here, rates) * (1 + 1e-9) + 1e-12;
+    const SurfaceAtlas::Block block = atlas_.blockBelow(here.x, here.s, here.height);
+    if (here.height > block.highest_m) {
+      if (rates.height >= 0 && here.height > highest) return std::nullopt;  // rising out of the relief
+      const double leave = std::min(timeToLeave(here.x, rates.x, rates.inverse_x, block.x0, block.x1),
+                                    timeToLeave(here.s, rates.s, rates.inverse_s, block.s0, block.s1)) + 1e-9;
+      const double sink = rates.height < 0 ? (block.highest_m - here.height) * rates.inverse_height : INFINITY;
+      step = std::max(step, std::min(leave, sink));
+      above = RayPoint{t, here, NAN};
+    } else {
+      const RayPoint point{t, here, here.height - atlas_.height(here.x, here.s)};
+      if (point.above_relief <= 0) {
+        inside = point;
+        break;
+      }
+      above = point;
+    }
+    t += step;
+    if (t > give_up) return std::nullopt;
+  }
+  if (std::isnan(above.above_relief)) above.above_relief = above.location.height - atlas_.height(above.location.x, above.location.s);
+  // The crossing lies between `above` and `inside`: regula falsi with the
+  // Illinois modification, exact in one step where the relief is one plane
+  // between them.
+  RayPoint below = *inside;
+  double weight_above = 1, weight_below = 1;
+  RayPoint hit = below;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    const double fa = weight_above * above.above_relief, fb = weight_below * below.above_relief;
+    const double t = above.t + (below.t - above.t) * fa / (fa - fb);
+    const std::optional<RayPoint> probe = at(t);
+    if (!probe) break;
+    hit = *probe;
+    // 1e-8 m: far below what any ground truth is judged at.
+    if (std::abs(probe->above_relief) < 1e-8 || below.t - above.t < 1e-8) break;
+    if (probe->above_relief > 0) {
+      above = *probe;
+      weight_above = 1;
+      weight_below *= 0.5;
+    } else {
+      below = *probe;
+      weight_below = 1;
+      weight_above *= 0.5;
+    }
+  }
+  const SurfaceLocation& location = hit.location;
+  const SurfaceAtlas::Sample surface = atlas_.sample(location.x, location.s, true);
+  const SurfaceAtlas::HeightSample& relief = surface.relief;
+  // The normal of a height field h(x, s) over a surface with unit tangents
+  // e_x, e_s and normal n: n - h_x e_x - h_s e_s, normalised.
+  const Eigen::Vector3d normal = (hull_.normalAt(location.s) - relief.slope_x * Eigen::Vector3d::UnitX() -
+                                  relief.slope_s * hull_.sectionTangentAt(location.s))
+                                     .normalized();
+  SurfaceSample sample;
+  sample.distance = hit.t;
+  sample.point = origin + hit.t * direction;
+  sample.normal = normal.dot(direction) <= 0 ? normal : -normal;
+  sample.albedo = surface.albedo;
+  return sample;
+}
+
+}  // namespace hullmap

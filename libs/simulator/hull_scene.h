@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "simulator/hull_appearance.h"
+#include "simulator/hull_form.h"
+#include "simulator/scene.h"
+#include "simulator/surface_atlas.h"
+
+namespace hullmap {
+
+// The hull as the camera sees it: the moulded hull form displaced along its
+// normal by the relief of the surface atlas (weld beads, fouling, the sea
+// chest), with the atlas' colours. Rays are traced exactly against the
+// atlas' triangulated relief.
+class HullScene : public Scene {
+ public:
+  HullScene(const HullForm& hull, const HullAppearance& appearance);
+
+  std::optional<SurfaceSample> intersect(const Eigen::Vector3d& origin,
+                                         const Eigen::Vector3d& direction) const override;
+
+  const HullForm& hull() const { return hull_; }
+  const HullAppearance& appearance() const { return appearance_; }
+  SurfaceAtlas& atlas() { return atlas_; }
+  const SurfaceAtlas& atlas() const { return atlas_; }
+
+ private:
+  HullForm hull_;
+  const HullAppearance& appearance_;
+  SurfaceAtlas atlas_;
+  HullForm relief_top_;  // the surface just above the highest relief, where the search starts
+};
+
+}  // namespace hullmap

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+namespace hullmap {
+
+// What a ray sees where it first meets a surface of the simulated world.
+struct SurfaceSample {
+  double distance = 0;      // along the ray's unit direction
+  Eigen::Vector3d point;    // world frame
+  Eigen::Vector3d normal;   // unit shading normal, towards the ray's side
+  Eigen::Vector3f albedo;   // diffuse reflectance per channel (red, green, blue), 0 to 1
+};
+
+// The world the renderer traces rays into: the hull with its relief, or a
+// calibration board. Implementations are immutable while rendering or
+// thread-safe, since rows are traced in parallel.
+class Scene {
+ public:
+  virtual ~Scene() = default;
+  // The first surface a ray meets, or nullopt; `direction` is a unit vector.
+  virtual std::optional<SurfaceSample> intersect(const Eigen::Vector3d& origin,
+                                                 const Eigen::Vector3d& direction) const = 0;
+};
+
+}  // namespace hullmap

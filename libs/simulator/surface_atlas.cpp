@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "simulator/surface_atlas.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace hullmap {
+namespace {
+
+constexpr int kTilePoints = SurfaceAtlas::kTileCells + 1;  // grid points per tile side, shared edges included
+constexpr int kCoarsePerTile = SurfaceAtlas::kTileCells / SurfaceAtlas::kCoarseBlockCells;
+constexpr int kFinePerTile = SurfaceAtlas::kTileCells / SurfaceAtlas::kFineBlockCells;
+
+// Where a coordinate falls on the grid: the cell, and the fraction across it.
+struct GridPosition {
+  std::int64_t cell;
+  double fraction;
+};
+GridPosition gridPosition(double coordinate) {
+  constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
+  const double u = coordinate * kCellsPerMetre;
+  const double cell = std::floor(u);
+  return {static_cast<std::int64_t>(cell), u - cell};
+}
+
+std::int64_t floorDivide(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+}  // namespace
+
+struct SurfaceAtlas::Tile {
+  std::vector<float> height;                          // kTilePoints^2, row j, column i
+  std::vector<std::array<std::uint16_t, 3>> albedo;   // the same points, 1/65535 steps
+  float highest;
+  std::vector<float> coarse_highest, fine_highest;  // kCoarsePerTile^2 and kFinePerTile^2, row by row
+  mutable std::atomic<int> last_used{0};
+
+  float heightAt(int a, int b) const { return height[static_cast<size_t>(b) * kTilePoints + a]; }
+};
+
+SurfaceAtlas::SurfaceAtlas(const HullAppearance& appearance, double length_m, double section_length_m)
+    : appearance_(appearance),
+      length_m_(length_m),
+      section_length_m_(section_length_m),
+      tiles_x_(static_cast<std::int64_t>(std::ceil(length_m / (kTileCells * kSpacingM)))),
+      tiles_s_(static_cast<std::int64_t>(std::ceil(section_length_m / (kTileCells * kSpacingM)))),
+      tiles_(new std::atomic<Tile*>[static_cast<size_t>(tiles_x_ * tiles_s_)]) {
+  for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) tiles_[k].store(nullptr);
+}
+
+SurfaceAtlas::~SurfaceAtlas() {
+  for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) delete tiles_[k].load();
+}
+
+std::unique_ptr<SurfaceAtlas::Tile> SurfaceAtlas::computeTile(std::int64_t tile_i, std::int64_t tile_j) const {
+  auto tile = std::make_unique<Tile>();
+  tile->height.resize(kTilePoints * kTilePoints);
+  tile->albedo.resize(kTilePoints * kTilePoints);
+  for (int b = 0; b < kTilePoints; ++b) {
+    for (int a = 0; a < kTilePoints; ++a) {
+      const double x = (tile_i * kTileCells + a) * kSpacingM, s = (tile_j * kTileCells + b) * kSpacingM;
+      const SurfaceDetail detail = appearance_.detailAt(x, s);
+      const size_t k = static_cast<size_t>(b) * kTilePoints + a;
+      tile->height[k] = detail.height_m;
+      for (int c = 0; c < 3; ++c) {
+        tile->albedo[k][c] = static_cast<std::uint16_t>(std::lround(65535.0 * std::clamp(detail.albedo[c], 0.0f, 1.0f)));
+      }
+    }
+  }
+  auto highestOver = [&](int cells, int per_tile) {
+    std::vector<float> highest(per_tile * per_tile);
+    for (int bj = 0; bj < per_tile; ++bj) {
+      for (int bi = 0; bi < per_tile; ++bi) {
+        float top = -INFINITY;
+        for (int b = bj * cells; b <= (bj + 1) * cells; ++b) {
+          for (int a = bi * cells; a <= (bi + 1) * cells; ++a) top = std::max(top, tile->heightAt(a, b));
+        }
+        highest[bj * per_tile + bi] = top;
+      }
+    }
+    return highest;
+  };
+  tile->fine_highest = highestOver(kFineBlockCells, kFinePerTile);
+  tile->coarse_highest = highestOver(kCoarseBlockCells, kCoarsePerTile);
+  tile->highest = *std::max_element(tile->coarse_highest.begin(), tile->coarse_highest.end());
+  return tile;
+}
+
+const SurfaceAtlas::Tile& SurfaceAtlas::tile(std::int64_t tile_i, std::int64_t tile_j) const {
+  std::atomic<Tile*>& slot = tiles_[tile_j * tiles_x_ + tile_i];
+  Tile* found = slot.load(std::memory_order_acquire);
+  if (!found) {
+    std::unique_ptr<Tile> computed = computeTile(tile_i, tile_j);
+    Tile* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, computed.get(), std::memory_order_acq_rel)) {
+      found = computed.release();
+    } else {
+      found = expected;  // another thread was first, with the same values
+    }
+  }
+  // Written only when it changes, so that threads reading one tile do not
+  // contend for its cache line.
+  if (found->last_used.load(std::memory_order_relaxed) != frame_) found->last_used.store(frame_, std::memory_order_relaxed);
+  return *found;
+}
+
+float SurfaceAtlas::gridHeight(std::int64_t i, std::int64_t j) const {
+  const std::int64_t ti = std::min(floorDivide(i, kTileCells), tiles_x_ - 1);
+  const std::int64_t tj = std::min(floorDivide(j, kTileCells), tiles_s_ - 1);
+  return tile(ti, tj).heightAt(static_cast<int>(i - ti * kTileCells), static_cast<int>(j - tj * kTileCells));
+}
+
+SurfaceAtlas::HeightSample SurfaceAtlas::heightWithSlope(double x, double s) const {
+  return sample(x, s, false).relief;
+}
+
+double SurfaceAtlas::height(double x, double s) const { return sample(x, s, false).relief.height_m; }
+
+SurfaceAtlas::Sample SurfaceAtlas::sample(double x, double s, bool with_albedo) const {
+  const GridPosition gx = gridPosition(x), gs = gridPosition(s);
+  const std::int64_t ti = floorDivide(gx.cell, kTileCells), tj = floorDivide(gs.cell, kTileCells);
+  const Tile& t = tile(ti, tj);
+  const int a = static_cast<int>(gx.cell - ti * kTileCells), b = static_cast<int>(gs.cell - tj * kTileCells);
+  const double h00 = t.heightAt(a, b), h10 = t.heightAt(a + 1, b);
+  const double h01 = t.heightAt(a, b + 1), h11 = t.heightAt(a + 1, b + 1);
+  constexpr double kCellsPerMetre = 1 / kSpacingM;
+  Sample result;
+  HeightSample& relief = result.relief;
+  if (gx.fraction >= gs.fraction) {  // the triangle (0,0) (1,0) (1,1)
+    relief.slope_x = (h10 - h00) * kCellsPerMetre;
+    relief.slope_s = (h11 - h10) * kCellsPerMetre;
+  } else {  // the triangle (0,0) (0,1) (1,1)
+    relief.slope_x = (h11 - h01) * kCellsPerMetre;
+    relief.slope_s = (h01 - h00) * kCellsPerMetre;
+  }
+  relief.height_m = h00 + (gx.fraction * relief.slope_x + gs.fraction * relief.slope_s) * kSpacingM;
+  if (with_albedo) {
+    auto at = [&](int da, int db) {
+      const auto& v = t.albedo[static_cast<size_t>(b + db) * kTilePoints + a + da];
+      return Eigen::Vector3f(v[0], v[1], v[2]);
+    };
+    const float fu = static_cast<float>(gx.fraction), fv = static_cast<float>(gs.fraction);
+    result.albedo = ((1 - fv) * ((1 - fu) * at(0, 0) + fu * at(1, 0)) + fv * ((1 - fu) * at(0, 1) + fu * at(1, 1))) *
+                    (1 / 65535.0f);
+  }
+  return result;
+}
+
+SurfaceAtlas::Block SurfaceAtlas::blockBelow(double x, double s, double height_m) const {
+  const GridPosition gx = gridPosition(x), gs = gridPosition(s);
+  const std::int64_t ti = floorDivide(gx.cell, kTileCells), tj = floorDivide(gs.cell, kTileCells);
+  const Tile& t = tile(ti, tj);
+  auto square = [&](float highest, int cells, std::int64_t bi, std::int64_t bj) {
+    const double size = cells * kSpacingM;
+    return Block{highest, bi * size, (bi + 1) * size, bj * size, (bj + 1) * size};
+  };
+  if (t.highest < height_m) return square(t.highest, kTileCells, ti, tj);
+  const std::int64_t ci = floorDivide(gx.cell, kCoarseBlockCells), cj = floorDivide(gs.cell, kCoarseBlockCells);
+  const float coarse = t.coarse_highest[(cj - tj * kCoarsePerTile) * kCoarsePerTile + (ci - ti * kCoarsePerTile)];
+  if (coarse < height_m) return square(coarse, kCoarseBlockCells, ci, cj);
+  const std::int64_t fi = floorDivide(gx.cell, kFineBlockCells), fj = floorDivide(gs.cell, kFineBlockCells);
+  return square(t.fine_highest[(fj - tj * kFinePerTile) * kFinePerTile + (fi - ti * kFinePerTile)], kFineBlockCells,
+                fi, fj);
+}
+
+void SurfaceAtlas::beginFrame() {
+  for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
+    Tile* resident = tiles_[k].load();
+    if (resident && resident->last_used.load() < frame_ - 1) {
+      tiles_[k].store(nullptr);
+      delete resident;
+    }
+  }
+  ++frame_;
+}
+
+std::size_t SurfaceAtlas::residentBytes() const {
+  std::size_t bytes = 0;
+  for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
+    if (tiles_[k].load()) bytes += sizeof(Tile) + kTilePoints * kTilePoints * (sizeof(float) + 3 * sizeof(std::uint16_t));
+  }
+  return bytes;
+}
+
+}  // namespace hullmap

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "simulator/hull_appearance.h"
+
+namespace hullmap {
+
+// The hull's surface detail (hull_appearance.h) sampled on a 0.5 mm grid in
+// surface coordinates (x, s), so that a ray costs a few table reads rather
+// than the procedural evaluation, which is several hundred times dearer.
+//
+// The relief is defined by this grid: each grid cell is split along its
+// diagonal from (i, j) to (i + 1, j + 1) into two triangles over which the
+// height is linear. The ray tracer (hull_scene.h), the depth maps and the
+// ground-truth mesh (hull_mesh.h) all use that one surface.
+//
+// Tiles of 256 x 256 cells are computed when a ray first needs them (from
+// any thread, without locks: a tile's content depends only on where it is,
+// so two threads racing for one tile compute the same values) and released
+// when unused for two frames, which keeps memory bounded on long surveys.
+class SurfaceAtlas {
+ public:
+  static constexpr double kSpacingM = 0.0005;
+  static constexpr int kTileCells = 256;
+  // The tile's highest relief is kept for the tile and for its blocks of
+  // 32 x 32 and of 4 x 4 cells, so that rays cross relief-free space in
+  // long steps.
+  static constexpr int kCoarseBlockCells = 32;
+  static constexpr int kFineBlockCells = 4;
+
+  // Covers x in [0, length_m] and s in [0, section_length_m].
+  SurfaceAtlas(const HullAppearance& appearance, double length_m, double section_length_m);
+  ~SurfaceAtlas();
+  SurfaceAtlas(const SurfaceAtlas&) = delete;
+  SurfaceAtlas& operator=(const SurfaceAtlas&) = delete;
+
+  bool covers(double x, double s) const { return x >= 0 && s >= 0 && x < length_m_ && s < section_length_m_; }
+
+  struct HeightSample {
+    double height_m = 0;
+    double slope_x = 0, slope_s = 0;  // dh/dx and dh/ds on the triangle
+  };
+  struct Sample {
+    HeightSample relief;
+    Eigen::Vector3f albedo;  // bilinear between grid points
+  };
+  // At a covered point; the albedo only if asked for.
+  Sample sample(double x, double s, bool with_albedo) const;
+  double height(double x, double s) const;
+  HeightSample heightWithSlope(double x, double s) const;
+  // A square of cells and its highest relief.
+  struct Block {
+    float highest_m;
+    double x0, x1, s0, s1;
+  };
+  // The largest block holding (x, s) (the tile, a coarse or a fine block)
+  // whose relief lies wholly below `height_m`; the fine block if none does.
+  Block blockBelow(double x, double s, double height_m) const;
+  // The height at grid point (i, j), at (i kSpacingM, j kSpacingM), for
+  // the points of covered cells.
+  float gridHeight(std::int64_t i, std::int64_t j) const;
+
+  // Call between frames, never while rendering: releases the tiles that no
+  // ray has needed during this frame and the one before.
+  void beginFrame();
+  // The memory the resident tiles take.
+  std::size_t residentBytes() const;
+
+ private:
+  struct Tile;
+  const Tile& tile(std::int64_t tile_i, std::int64_t tile_j) const;
+  std::unique_ptr<Tile> computeTile(std::int64_t tile_i, std::int64_t tile_j) const;
+
+  const HullAppearance& appearance_;
+  double length_m_, section_length_m_;
+  std::int64_t tiles_x_, tiles_s_;
+  std::unique_ptr<std::atomic<Tile*>[]> tiles_;
+  int frame_ = 0;
+};
+
+}  // namespace hullmap

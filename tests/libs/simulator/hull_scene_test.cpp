@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "simulator/hull_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace hullmap {
+namespace {
+
+const HullForm kHull{30.0, 6.0, 5.0, 1.5};
+
+HullStructure withSeaChest() {
+  HullStructure structure;
+  structure.sea_chest = SeaChest{};
+  return structure;
+}
+
+TEST(SurfaceAtlas, HoldsTheAppearanceAtItsGridPointsAndIsLinearOnItsTriangles) {
+  const HullAppearance appearance(3, withSeaChest());
+  const SurfaceAtlas atlas(appearance, kHull.length_m, kHull.sectionLength());
+  const double d = SurfaceAtlas::kSpacingM;
+  std::mt19937_64 random(1);
+  std::uniform_int_distribution<std::int64_t> i(20000, 23000), j(5000, 6400);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const std::int64_t a = i(random), b = j(random);
+    const SurfaceDetail detail = appearance.detailAt(a * d, b * d);
+    ASSERT_EQ(atlas.gridHeight(a, b), detail.height_m);
+    ASSERT_NEAR(atlas.height(a * d, b * d), detail.height_m, 1e-9);
+    ASSERT_NEAR((atlas.sample(a * d, b * d, true).albedo - detail.albedo).norm(), 0, 1e-4);
+    // Inside the cell's lower triangle, the plane through its three corners.
+    const double h00 = atlas.gridHeight(a, b), h10 = atlas.gridHeight(a + 1, b), h11 = atlas.gridHeight(a + 1, b + 1);
+    const double fu = 0.7, fv = 0.2;
+    const SurfaceAtlas::HeightSample inside = atlas.heightWithSlope((a + fu) * d, (b + fv) * d);
+    ASSERT_NEAR(inside.height_m, h00 + fu * (h10 - h00) + fv * (h11 - h10), 1e-9);
+    ASSERT_NEAR(inside.slope_x, (h10 - h00) / d, 1e-6);
+    // A block's highest relief bounds every height in it.
+    for (double above : {-1.0, 0.0, 0.001, 0.01}) {
+      const SurfaceAtlas::Block block = atlas.blockBelow((a + fu) * d, (b + fv) * d, above);
+      ASSERT_GE(block.highest_m, inside.height_m);
+      ASSERT_LE(block.highest_m, appearance.highestRelief());
+      ASSERT_GE((a + fu) * d, block.x0);
+      ASSERT_LT((a + fu) * d, block.x1);
+      if (block.highest_m >= above) ASSERT_NEAR(block.x1 - block.x0, 4 * d, 1e-12);
+    }
+  }
+}
+
+TEST(SurfaceAtlas, ReleasesTilesNoRayNeededForTwoFrames) {
+  const HullAppearance appearance(3, HullStructure{});
+  SurfaceAtlas atlas(appearance, kHull.length_m, kHull.sectionLength());
+  atlas.beginFrame();
+  atlas.height(10, 2);
+  const std::size_t one_tile = atlas.residentBytes();
+  EXPECT_GT(one_tile, 0u);
+  atlas.height(11, 2);
+  EXPECT_EQ(atlas.residentBytes(), 2 * one_tile);
+  atlas.beginFrame();
+  atlas.height(11, 2);
+  atlas.beginFrame();  // the tile at x = 10 m went unused for a frame: kept
+  EXPECT_EQ(atlas.residentBytes(), 2 * one_tile);
+  atlas.beginFrame();  // and now for two
+  EXPECT_EQ(atlas.residentBytes(), one_tile);
+}
+
+// The first crossing of the relief along a ray, by brute force: dense
+// sampling of the ray, then bisection.
+std::optional<double> firstCrossing(const HullForm& hull, const SurfaceAtlas& atlas, const Eigen::Vector3d& origin,
+                                    const Eigen::Vector3d& direction, double from, double to) {
+  auto above = [&](double t) {
+    const SurfaceLocation location = locateOnHull(hull, origin + t * direction);
+    return location.height - atlas.height(location.x, location.s);
+  };
+  constexpr double kStep = 2e-6;
+  for (double t = from; t < to; t += kStep) {
+    if (above(t + kStep) > 0) continue;
+    double low = t, high = t + kStep;
+    for (int k = 0; k < 40; ++k) (above(0.5 * (low + high)) > 0 ? low : high) = 0.5 * (low + high);
+    return 0.5 * (low + high);
+  }
+  return std::nullopt;
+}
+
+TEST(HullScene, FindsTheFirstCrossingOfTheReliefAsBruteForceDoes) {
+  const HullAppearance appearance(3, withSeaChest());
+  const HullScene scene(kHull, appearance);
+  std::mt19937_64 random(2);
+  // Rays at up to 60 degrees from the normal onto the side, the bilge and the sea chest.
+  std::uniform_real_distribution<double> x(10.9, 11.5), s(2.75, 4.2), tilt(-1.0, 1.0);
+  int relief_hits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double x0 = x(random), s0 = s(random);
+    const Eigen::Vector3d normal = kHull.normalAt(s0), tangent = kHull.sectionTangentAt(s0);
+    const Eigen::Vector3d direction =
+        (-normal + tilt(random) * Eigen::Vector3d::UnitX() + tilt(random) * tangent).normalized();
+    const Eigen::Vector3d origin = kHull.pointAt(x0, s0) - 0.5 * direction;
+    const std::optional<SurfaceSample> hit = scene.intersect(origin, direction);
+    ASSERT_TRUE(hit);
+    const std::optional<double> expected = firstCrossing(kHull, scene.atlas(), origin, direction, 0.4, 0.6);
+    ASSERT_TRUE(expected);
+    ASSERT_NEAR(hit->distance, *expected, 1e-7) << "x " << x0 << " s " << s0;
+    const SurfaceLocation location = locateOnHull(kHull, hit->point);
+    relief_hits += std::abs(location.height) > 1e-4;
+    ASSERT_LT(hit->normal.dot(direction), 0);
+    ASSERT_NEAR(hit->normal.norm(), 1, 1e-12);
+  }
+  EXPECT_GT(relief_hits, 30);  // the rays met fouling, welds and the recess, not only paint
+}
+
+TEST(HullScene, MissesWhatLiesOffTheHull) {
+  const HullAppearance appearance(3, HullStructure{});
+  const HullScene scene(kHull, appearance);
+  EXPECT_FALSE(scene.intersect({10, 7, -2}, {0, 1, 0}));   // looking away
+  EXPECT_FALSE(scene.intersect({-1, 7, -2}, Eigen::Vector3d(-1, -1, 0).normalized()));  // past the stern
+}
+
+TEST(Fouling, NicheAreasFoulMoreThanTheOpenHull) {
+  const HullAppearance appearance(3, withSeaChest());
+  const double chest = appearance.macrofoulingCover(kSeaChestRegion);
+  const double open_hull = appearance.macrofoulingCover(appearance.regionAt(11.2, 2.2));
+  EXPECT_GT(chest, open_hull);
+  EXPECT_EQ(appearance.regionAt(11.0, 3.0), kSeaChestRegion);
+  EXPECT_EQ(appearance.regionName(appearance.regionAt(11.2, 2.2)), "x 11-12 m, s 2-3 m");
+  const int level = appearance.levelOfFouling(kSeaChestRegion);
+  EXPECT_GE(level, appearance.levelOfFouling(appearance.regionAt(11.2, 2.2)));
+  EXPECT_LE(level, 5);
+}
+
+}  // namespace
+}  // namespace hullmap
