@@ -65,6 +65,7 @@ add_library(hullmap_simulator
   simulator/fouling.cpp
   simulator/hull_appearance.cpp
   simulator/surface_atlas.cpp
+  simulator/bilge_keel.cpp
   simulator/hull_scene.cpp
   simulator/survey.cpp
   simulator/depth_render.cpp

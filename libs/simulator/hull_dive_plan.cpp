@@ -38,6 +38,7 @@ HullDivePlan planHullDive(const SimulationOptions& options, const StereoRig& rig
     survey.s_start_m = 1.0;
     survey.s_end_m = 4.6;
     plan.structure.sea_chest = SeaChest{};
+    plan.structure.bilge_keel = BilgeKeel{};
     plan.mesh_stride_cells = 8;
   } else {
     throw InputError("unknown preset '" + options.preset + "' (tiny, demo, survey, calibration)");

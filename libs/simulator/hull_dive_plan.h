@@ -28,9 +28,9 @@ struct HullDivePlan {
 
 // The presets that survey a hull: tiny (three frames at 1 sample per pixel,
 // for tests), demo (a 1.5 m x 1.2 m patch round a sea chest, crossed by a
-// butt and a seam weld) and survey (20 m of side and bilge, thousands of
-// frames, for scale; its mesh is sampled every 4 mm, since meshing 90 m^2
-// at 0.5 mm would take gigabytes).
+// butt and a seam weld) and survey (20 m of side and bilge with its bilge
+// keel, thousands of frames, for scale; its mesh is sampled every 4 mm,
+// since meshing 90 m^2 at 0.5 mm would take gigabytes).
 std::vector<std::string> hullDivePresets();
 
 // The plan of a hull preset for a rig whose channels see the optics'

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "simulator/hull_mesh.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "simulator/bilge_keel.h"
 
 namespace hullmap {
 namespace {
@@ -108,6 +110,32 @@ void writeBinary(std::ofstream& out, const Value& value) {
   out.write(reinterpret_cast<const char*>(&value), sizeof(Value));
 }
 
+// The bilge keel's faces that show (its root is inside the hull), where its
+// root lies in the patch and for the stretch of it along the patch.
+void addBilgeKeel(const BilgeKeelGeometry& geometry, const BilgeKeel& keel, const HullAppearance& appearance,
+                  const SurfacePatch& patch, std::vector<Eigen::Vector3f>& vertices, std::vector<Face>& faces) {
+  const double x0 = std::max(keel.x_start_m, patch.x0), x1 = std::min(keel.x_end_m, patch.x1);
+  if (x0 >= x1 || geometry.rootS() < patch.s0 || geometry.rootS() > patch.s1) return;
+  std::array<Eigen::Vector3d, 8> corners = geometry.corners();
+  for (int k = 0; k < 8; ++k) corners[k].x() = k & 1 ? x1 : x0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& corner : corners) centre += corner / 8;
+  const auto first = static_cast<std::int32_t>(vertices.size());
+  for (const Eigen::Vector3d& corner : corners) vertices.push_back(corner.cast<float>());
+  // The two sides, the top and the two ends, each as two triangles wound outwards.
+  constexpr std::array<std::array<int, 4>, 5> kQuads = {{{0, 1, 5, 4}, {2, 3, 7, 6}, {4, 5, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}}};
+  for (const std::array<int, 4>& quad : kQuads) {
+    std::array<int, 4> q = quad;
+    const Eigen::Vector3d normal = (corners[q[1]] - corners[q[0]]).cross(corners[q[2]] - corners[q[0]]);
+    const Eigen::Vector3d face_centre = (corners[q[0]] + corners[q[1]] + corners[q[2]] + corners[q[3]]) / 4;
+    if (normal.dot(face_centre - centre) < 0) std::reverse(q.begin(), q.end());
+    const int region = appearance.regionAt(face_centre.x(), geometry.rootS());
+    const auto level = static_cast<std::uint8_t>(appearance.levelOfFouling(region));
+    faces.push_back({{first + q[0], first + q[1], first + q[2]}, HullPart::kBilgeKeel, region, level});
+    faces.push_back({{first + q[0], first + q[2], first + q[3]}, HullPart::kBilgeKeel, region, level});
+  }
+}
+
 }  // namespace
 
 HullPart hullPartAt(const HullForm& hull, const HullAppearance& appearance, double x, double s) {
@@ -181,13 +209,17 @@ MeshSummary writeHullMeshPly(const HullForm& hull, const HullAppearance& appeara
     }
   }
 
+  if (const std::optional<BilgeKeel>& keel = appearance.structure().bilge_keel) {
+    addBilgeKeel(BilgeKeelGeometry(hull, *keel), *keel, appearance, patch, vertices, faces);
+  }
+
   std::ofstream out(path, std::ios::binary);
   if (!out) throw RuntimeFailure(path + ": cannot write the hull mesh");
   out << "ply\nformat binary_little_endian 1.0\n"
       << "comment hullmap simulated hull: the ground-truth surface, world frame, metres\n"
       << "comment sampled every " << stride_cells * SurfaceAtlas::kSpacingM * 1000
       << " mm (the surface atlas' own grid: 0.5 mm)\n"
-      << "comment hull_part: 0 side, 1 bilge, 2 bottom, 3 sea chest; region: see regions.json\n"
+      << "comment hull_part: 0 side, 1 bilge, 2 bottom, 3 sea chest, 4 bilge keel; region: see regions.json\n"
       << "element vertex " << vertices.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
       << "element face " << faces.size() << "\nproperty list uchar int vertex_indices\n"
       << "property uchar hull_part\nproperty int region\nproperty uchar level_of_fouling\nend_header\n";

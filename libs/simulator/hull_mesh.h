@@ -16,7 +16,7 @@ struct SurfacePatch {
 };
 
 // The hull's part of the section a face lies on.
-enum class HullPart : unsigned char { kSide = 0, kBilge = 1, kBottom = 2, kSeaChest = 3 };
+enum class HullPart : unsigned char { kSide = 0, kBilge = 1, kBottom = 2, kSeaChest = 3, kBilgeKeel = 4 };
 HullPart hullPartAt(const HullForm& hull, const HullAppearance& appearance, double x, double s);
 
 struct MeshSummary {
@@ -33,7 +33,9 @@ struct MeshSummary {
 // shares its edges, so that the mesh stays watertight). Releases the
 // atlas' tiles as it goes (SurfaceAtlas::beginFrame): call it between frames. Vertices: float x, y, z (world, metres). Faces: the vertex
 // indices, uchar hull_part (HullPart), int region (HullAppearance::regionAt)
-// and uchar level_of_fouling (0 to 5) of the face's centre.
+// and uchar level_of_fouling (0 to 5) of the face's centre. A bilge keel
+// whose root lies in the patch is added as the five faces of its box that
+// show, with the region of the hull at its root.
 MeshSummary writeHullMeshPly(const HullForm& hull, const HullAppearance& appearance, SurfaceAtlas& atlas,
                              const SurfacePatch& patch, int stride_cells, const std::string& path);
 

@@ -75,10 +75,36 @@ HullScene::HullScene(const HullForm& hull, const HullAppearance& appearance)
     : hull_(hull),
       appearance_(appearance),
       atlas_(appearance, hull.length_m, hull.sectionLength()),
-      relief_top_(hull.offsetBy(appearance.highestRelief() + 1e-4)) {}
+      relief_top_(hull.offsetBy(appearance.highestRelief() + 1e-4)) {
+  if (appearance.structure().bilge_keel) bilge_keel_.emplace(hull, *appearance.structure().bilge_keel);
+}
 
 std::optional<SurfaceSample> HullScene::intersect(const Eigen::Vector3d& origin,
                                                   const Eigen::Vector3d& direction) const {
+  std::optional<SurfaceSample> relief = intersectRelief(origin, direction);
+  if (!bilge_keel_) return relief;
+  std::optional<SurfaceSample> keel = intersectBilgeKeel(origin, direction);
+  if (keel && (!relief || keel->distance < relief->distance)) return keel;
+  return relief;
+}
+
+std::optional<SurfaceSample> HullScene::intersectBilgeKeel(const Eigen::Vector3d& origin,
+                                                           const Eigen::Vector3d& direction) const {
+  const std::optional<KeelHit> hit = bilge_keel_->intersect(origin, direction);
+  if (!hit) return std::nullopt;
+  // Painted and fouled like the hull, as if the bar's faces were unrolled
+  // from its root: the paint and fouling of (x, root s + up + across).
+  const double s = bilge_keel_->rootS() + hit->up + hit->across;
+  SurfaceSample sample;
+  sample.distance = hit->distance;
+  sample.point = origin + hit->distance * direction;
+  sample.normal = hit->normal;
+  sample.albedo = appearance_.detailAt(hit->x, s).albedo;
+  return sample;
+}
+
+std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& origin,
+                                                        const Eigen::Vector3d& direction) const {
   const std::optional<HullHit> entry = intersectHull(relief_top_, origin, direction);
   if (!entry) return std::nullopt;
   auto at = [&](double t) -> std::optional<RayPoint> {

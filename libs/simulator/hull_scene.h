@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <optional>
+
+#include "simulator/bilge_keel.h"
 #include "simulator/hull_appearance.h"
 #include "simulator/hull_form.h"
 #include "simulator/scene.h"
@@ -10,8 +13,8 @@ namespace hullmap {
 
 // The hull as the camera sees it: the moulded hull form displaced along its
 // normal by the relief of the surface atlas (weld beads, fouling, the sea
-// chest), with the atlas' colours. Rays are traced exactly against the
-// atlas' triangulated relief.
+// chest), with the atlas' colours, and the bilge keel if it has one. Rays
+// are traced exactly against the atlas' triangulated relief and the keel's box.
 class HullScene : public Scene {
  public:
   HullScene(const HullForm& hull, const HullAppearance& appearance);
@@ -23,12 +26,17 @@ class HullScene : public Scene {
   const HullAppearance& appearance() const { return appearance_; }
   SurfaceAtlas& atlas() { return atlas_; }
   const SurfaceAtlas& atlas() const { return atlas_; }
+  const std::optional<BilgeKeelGeometry>& bilgeKeel() const { return bilge_keel_; }
 
  private:
+  std::optional<SurfaceSample> intersectRelief(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  std::optional<SurfaceSample> intersectBilgeKeel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+
   HullForm hull_;
   const HullAppearance& appearance_;
   SurfaceAtlas atlas_;
   HullForm relief_top_;  // the surface just above the highest relief, where the search starts
+  std::optional<BilgeKeelGeometry> bilge_keel_;
 };
 
 }  // namespace hullmap

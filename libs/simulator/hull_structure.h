@@ -5,6 +5,14 @@
 
 namespace hullmap {
 
+// A bilge keel: a flat bar welded along the middle of the bilge turn,
+// standing out along the hull's normal there, that damps the ship's roll.
+// Its root sits a little inside the hull, where the weld hides it.
+struct BilgeKeel {
+  double x_start_m = 8, x_end_m = 22;
+  double height_m = 0.3, thickness_m = 0.015;
+};
+
 // A sea chest: a recess in the shell plating behind a grating, through
 // which the engines draw cooling water. Niche areas like it foul far more
 // than the open hull (Moser et al. 2017), so a hull inspection must find and
@@ -23,12 +31,14 @@ struct SeaChest {
 
 // The steelwork of the hull in surface coordinates (x along the ship, s down
 // the section; hull_form.h): plates joined by butt welds across the ship
-// and seam welds along it, each a raised bead, and optionally a sea chest.
+// and seam welds along it, each a raised bead, and optionally a sea chest
+// and a bilge keel.
 struct HullStructure {
   double butt_offset_m = 1.2, butt_spacing_m = 2.4;  // butt welds at x = offset + k spacing
   double seam_spacing_m = 2.6;                       // seam welds at s = k spacing, k >= 1
   double weld_half_width_m = 0.004, weld_height_m = 0.0015;
   std::optional<SeaChest> sea_chest;
+  std::optional<BilgeKeel> bilge_keel;
 
   // The distance, in the surface, from (x, s) to the nearest weld's centre line.
   double weldDistance(double x, double s) const;

@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "dataset/trajectory.h"
 #include "rig/default_rig.h"
+#include "simulator/hull_scene.h"
 #include "simulator/simulate.h"
 
 namespace hullmap {
@@ -210,6 +211,40 @@ TEST(HullMesh, TheGroundTruthDepthLiesOnTheGroundTruthMesh) {
   }
   EXPECT_GT(outward, static_cast<int>(mesh.faces.size() * 95 / 100));
   fs::remove_all(root);
+}
+
+TEST(HullMesh, HoldsTheBilgeKeelWhereRaysMeetIt) {
+  char folder[] = "/tmp/hullmap-keel-XXXXXX";
+  ASSERT_NE(mkdtemp(folder), nullptr);
+  const HullForm hull{30, 6, 5, 1.5};
+  HullStructure structure;
+  structure.bilge_keel = BilgeKeel{};
+  const HullAppearance appearance(2, structure);
+  HullScene scene(hull, appearance);
+  ASSERT_TRUE(scene.bilgeKeel());
+  const double root = scene.bilgeKeel()->rootS();
+  const std::string path = std::string(folder) + "/keel.ply";
+  writeHullMeshPly(hull, appearance, scene.atlas(), {10, 10.2, root - 0.1, root + 0.1}, 1, path);
+  const PlyMesh mesh = readHullMesh(path);
+  const TriangleIndex index(mesh);
+  int on_keel = 0, keel_faces = 0;
+  for (int part : mesh.part) keel_faces += part == static_cast<int>(HullPart::kBilgeKeel);
+  EXPECT_EQ(keel_faces, 10);
+  // Rays from a camera 0.6 m off the hull beside the keel, sweeping across it.
+  const Eigen::Vector3d normal = hull.normalAt(root), across = hull.sectionTangentAt(root);
+  const Eigen::Vector3d camera = hull.pointAt(10.1, root) + 0.6 * normal + 0.25 * across;
+  double worst = 0;
+  for (int k = 0; k <= 40; ++k) {
+    const Eigen::Vector3d target = hull.pointAt(10.1, root - 0.09 + 0.0045 * k);
+    const Eigen::Vector3d direction = (target - camera).normalized();
+    const std::optional<SurfaceSample> hit = scene.intersect(camera, direction);
+    ASSERT_TRUE(hit);
+    on_keel += std::abs(across.dot(hit->point - hull.pointAt(hit->point.x(), root))) < 0.0076;
+    worst = std::max(worst, index.distance(hit->point));
+  }
+  EXPECT_GT(on_keel, 3);  // the keel hides part of the hull behind it
+  EXPECT_LT(worst, 1e-4);
+  fs::remove_all(folder);
 }
 
 }  // namespace
