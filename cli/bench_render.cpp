@@ -24,6 +24,7 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 double median(std::vector<double> values) {
+  if (values.empty()) return NAN;
   std::sort(values.begin(), values.end());
   const size_t n = values.size();
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
@@ -72,6 +73,8 @@ RenderBenchmark benchmarkRendering(const std::string& preset, int frames) {
   result.seconds_per_pair = median(pair_seconds);
   result.depth_seconds_per_pair = median(depth_seconds);
   const ImageSize& size = rig.left.imageSize();
+  result.width = size.width;
+  result.height = size.height;
   result.rays_per_second = 2.0 * size.width * size.height * result.samples_per_pixel * 3 / result.seconds_per_pair;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -82,7 +85,8 @@ RenderBenchmark benchmarkRendering(const std::string& preset, int frames) {
 std::string toJson(const RenderBenchmark& r) {
   const nlohmann::json document{{"benchmark", "render"},
                                 {"preset", r.preset},
-                                {"image", "1024x768, both cameras, 3 channels traced apart"},
+                                {"image", std::to_string(r.width) + "x" + std::to_string(r.height) +
+                                              ", both cameras, 3 channels traced apart"},
                                 {"samples_per_pixel", r.samples_per_pixel},
                                 {"threads", r.threads},
                                 {"timed_pairs", r.pairs},
@@ -111,7 +115,7 @@ void addBenchRenderCommand(CLI::App& bench) {
   render->add_option("--preset", options->preset, "tiny, demo or survey")
       ->check(CLI::IsMember(hullDivePresets()))
       ->capture_default_str();
-  render->add_option("--frames", options->frames, "timed stereo pairs")->check(CLI::Range(1, 1000))->capture_default_str();
+  render->add_option("--frames", options->frames, "timed stereo pairs (at most the preset's frames less one)")->check(CLI::Range(1, 1000))->capture_default_str();
   render->callback([options] { std::cout << toJson(benchmarkRendering(options->preset, options->frames)) << std::endl; });
 }
 

@@ -9,7 +9,7 @@ namespace hullmap::cli {
 
 struct RenderBenchmark {
   std::string preset;
-  int samples_per_pixel = 0, threads = 0, pairs = 0;
+  int samples_per_pixel = 0, threads = 0, pairs = 0, width = 0, height = 0;
   double seconds_per_pair = 0, first_pair_seconds = 0, depth_seconds_per_pair = 0, rays_per_second = 0;
   std::size_t atlas_peak_bytes = 0, peak_resident_bytes = 0;
 };

@@ -32,7 +32,13 @@ std::uint64_t Fouling::key(std::uint64_t layer) const { return mix64(seed_ * 31 
 
 double Fouling::density(double x, double s) const {
   const double open_hull = valueNoise(x, s, 1.7, key(3));
-  return structure_.inSeaChest(x, s) ? std::min(1.0, open_hull + 0.6) : open_hull;
+  if (!structure_.sea_chest) return open_hull;
+  // The niche's extra settlement fades out over 5 cm round it, so that no
+  // patch of fouling ends in a cut at its edge.
+  const SeaChest& chest = *structure_.sea_chest;
+  const double outside = std::hypot(std::max({chest.x_start_m - x, 0.0, x - chest.x_end_m}),
+                                    std::max({chest.s_start_m - s, 0.0, s - chest.s_end_m}));
+  return std::min(1.0, open_hull + 0.6 * std::max(0.0, 1 - outside / 0.05));
 }
 
 double Fouling::slime(double x, double s) const {
@@ -42,12 +48,13 @@ double Fouling::slime(double x, double s) const {
 
 std::optional<Organism> Fouling::barnacle(double x, double s) const {
   constexpr double kCellM = 0.014;
-  const double settle = 0.55 * std::pow(density(x, s), 2);
   const std::uint64_t k = key(6);
   std::optional<Organism> found;
   forNeighbourCells(x, s, kCellM, [&](std::int64_t i, std::int64_t j) {
-    if (latticeValue(i, j, k) > settle) return;  // no barnacle settled in this cell
+    // Whether a barnacle settled in this cell depends on the cell, not on
+    // the point asked about, so that no shell is cut where density changes.
     const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
+    if (latticeValue(i, j, k) > 0.55 * std::pow(density(cx, cs), 2)) return;
     const double radius = 0.0025 + 0.0035 * latticeValue(i, j, k + 3);
     const double r = std::hypot(x - cx, s - cs) / radius;
     if (r >= 1) return;
@@ -71,12 +78,11 @@ std::optional<Organism> Fouling::barnacle(double x, double s) const {
 
 std::optional<Organism> Fouling::tubeWorm(double x, double s) const {
   constexpr double kCellM = 0.04;
-  const double settle = 0.45 * std::pow(density(x, s), 2);
   const std::uint64_t k = key(12);
   std::optional<Organism> found;
   forNeighbourCells(x, s, kCellM, [&](std::int64_t i, std::int64_t j) {
-    if (latticeValue(i, j, k) > settle) return;
     const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
+    if (latticeValue(i, j, k) > 0.45 * std::pow(density(cx, cs), 2)) return;  // as for barnacles
     const double arc_radius = 0.006 + 0.009 * latticeValue(i, j, k + 3);
     const double start = 2 * M_PI * latticeValue(i, j, k + 4);
     const double sweep = 1 + 2.5 * latticeValue(i, j, k + 5);

@@ -79,6 +79,8 @@ double HullAppearance::macrofoulingCover(int region) const {
 }
 
 int HullAppearance::levelOfFouling(int region) const {
+  // Below 1 % cover the scale has no macrofouling rank: such a region
+  // counts by its slime, as 1 or 0.
   const double cover = macrofoulingCover(region);
   if (cover > 40) return 5;
   if (cover > 15) return 4;

@@ -21,15 +21,25 @@ constexpr int kBlock = 8;  // mesh cells per side of a block that may merge
 // The grid points and blocks of a patch, and which grid points the mesh uses.
 class MeshGrid {
  public:
-  MeshGrid(SurfaceAtlas& atlas, const SurfacePatch& patch, int stride) : stride_(stride) {
+  MeshGrid(SurfaceAtlas& atlas, const HullForm& hull, const SurfacePatch& patch, int stride) : stride_(stride) {
     const double spacing = SurfaceAtlas::kSpacingM * stride;
-    // Whole blocks, snapped outwards, inside the atlas.
+    // Whole blocks, snapped outwards, and no further than the atlas' grid.
     i0_ = kBlock * static_cast<std::int64_t>(std::floor(patch.x0 / spacing / kBlock));
     j0_ = kBlock * static_cast<std::int64_t>(std::floor(patch.s0 / spacing / kBlock));
-    blocks_i_ = static_cast<int>(std::ceil(patch.x1 / spacing / kBlock)) - static_cast<int>(i0_ / kBlock);
-    blocks_j_ = static_cast<int>(std::ceil(patch.s1 / spacing / kBlock)) - static_cast<int>(j0_ / kBlock);
+    const std::int64_t blocks_fit_i = (atlas.gridPointsX() / stride - i0_) / kBlock;
+    const std::int64_t blocks_fit_j = (atlas.gridPointsS() / stride - j0_) / kBlock;
+    blocks_i_ = static_cast<int>(std::min<std::int64_t>(
+        blocks_fit_i, static_cast<std::int64_t>(std::ceil(patch.x1 / spacing / kBlock)) - i0_ / kBlock));
+    blocks_j_ = static_cast<int>(std::min<std::int64_t>(
+        blocks_fit_j, static_cast<std::int64_t>(std::ceil(patch.s1 / spacing / kBlock)) - j0_ / kBlock));
     points_i_ = blocks_i_ * kBlock + 1;
     points_j_ = blocks_j_ * kBlock + 1;
+    // A merged block is a flat chord of the surface: on the bilge only
+    // where it sags less than 10 um below the curve (a 4 mm block: 1.3 um).
+    const double block_m = kBlock * spacing;
+    merge_on_bilge_ = block_m * block_m / (8 * hull.bilge_radius_m) < 1e-5;
+    bilge_from_ = hull.sideLength();
+    bilge_to_ = hull.sideLength() + hull.bilgeLength();
     heights_.resize(static_cast<size_t>(points_i_) * points_j_);
     // Band by band of the atlas' tile rows, releasing the tiles behind, so
     // that a long survey's mesh needs no more of the atlas than a frame does.
@@ -82,6 +92,7 @@ class MeshGrid {
 
  private:
   bool blockIsFlat(int bi, int bj) const {
+    if (!merge_on_bilge_ && s((bj + 1) * kBlock) > bilge_from_ && s(bj * kBlock) < bilge_to_) return false;
     const float first = height(bi * kBlock, bj * kBlock);
     for (int b = bj * kBlock; b <= (bj + 1) * kBlock; ++b) {
       for (int a = bi * kBlock; a <= (bi + 1) * kBlock; ++a) {
@@ -92,6 +103,8 @@ class MeshGrid {
   }
 
   int stride_;  // atlas cells per mesh cell
+  bool merge_on_bilge_ = true;
+  double bilge_from_ = 0, bilge_to_ = 0;  // the bilge turn, in s
   std::int64_t i0_ = 0, j0_ = 0;  // the first mesh point, in mesh cells
   int blocks_i_ = 0, blocks_j_ = 0, points_i_ = 0, points_j_ = 0;
   std::vector<float> heights_;
@@ -148,7 +161,12 @@ HullPart hullPartAt(const HullForm& hull, const HullAppearance& appearance, doub
 MeshSummary writeHullMeshPly(const HullForm& hull, const HullAppearance& appearance, SurfaceAtlas& atlas,
                              const SurfacePatch& patch, int stride_cells, const std::string& path) {
   if (stride_cells < 1) throw InputError("the mesh's stride must be at least one atlas cell");
-  const MeshGrid grid(atlas, patch, stride_cells);
+  if (!(std::isfinite(patch.x0) && std::isfinite(patch.x1) && std::isfinite(patch.s0) && std::isfinite(patch.s1)) ||
+      !(patch.x0 >= 0 && patch.s0 >= 0 && patch.x1 > patch.x0 && patch.s1 > patch.s0)) {
+    throw InputError("the hull mesh needs a patch of the hull with positive extent");
+  }
+  const MeshGrid grid(atlas, hull, patch, stride_cells);
+  if (grid.blocksI() < 1 || grid.blocksJ() < 1) throw InputError("the hull mesh's patch lies beyond the hull");
   // Vertex numbers in row order over the used grid points.
   std::vector<std::int32_t> vertex_of(static_cast<size_t>(grid.pointsI()) * grid.pointsJ(), -1);
   std::vector<Eigen::Vector3f> vertices;
@@ -234,7 +252,10 @@ MeshSummary writeHullMeshPly(const HullForm& hull, const HullAppearance& appeara
     writeBinary(out, face.level_of_fouling);
   }
   if (!out.flush()) throw RuntimeFailure(path + ": cannot write the hull mesh");
-  return {static_cast<long>(vertices.size()), static_cast<long>(faces.size())};
+  MeshSummary summary{static_cast<long>(vertices.size()), static_cast<long>(faces.size()), {}};
+  for (const auto& [region, level] : level_of_region) summary.regions.insert(region);
+  for (const Face& face : faces) summary.regions.insert(face.region);  // the bilge keel's too
+  return summary;
 }
 
 }  // namespace hullmap

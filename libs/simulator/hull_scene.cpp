@@ -113,13 +113,14 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
     return RayPoint{t, location, location.height - atlas_.height(location.x, location.s)};
   };
   const double give_up = entry->distance + kMaxPathInReliefM;
-  const double highest = appearance_.highestRelief() + 1e-4;
+  const double highest = appearance_.highestRelief() + 1e-4, lowest = appearance_.lowestRelief() - 1e-4;
   // March from one edge of the relief's triangles to the next, so that no
   // crossing is missed however steep the relief, except above a block
   // whose highest relief the ray clears: that block is skipped until the
   // ray leaves it or sinks to its top, without reading the relief.
   double t = entry->distance;
-  RayPoint above{t, {}, NAN};  // the last point known to lie above the relief (its height there if read)
+  // The last point known to lie above the relief (its height there if read).
+  RayPoint above{t, locateOnHull(hull_, origin + t * direction), NAN};
   std::optional<RayPoint> inside;
   SurfaceRates rates{};
   std::optional<SectionPart> rates_part;  // where `rates` were taken
@@ -135,8 +136,11 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
     const SurfaceAtlas::Block block = atlas_.blockBelow(here.x, here.s, here.height);
     if (here.height > block.highest_m) {
       if (rates.height >= 0 && here.height > highest) return std::nullopt;  // rising out of the relief
-      const double leave = std::min(timeToLeave(here.x, rates.x, rates.inverse_x, block.x0, block.x1),
-                                    timeToLeave(here.s, rates.s, rates.inverse_s, block.s0, block.s1)) + 1e-9;
+      double leave = std::min(timeToLeave(here.x, rates.x, rates.inverse_x, block.x0, block.x1),
+                              timeToLeave(here.s, rates.s, rates.inverse_s, block.s0, block.s1));
+      // On the bilge the rates change as the ray sinks (by far less than
+      // this margin over a block): stop short of the edge rather than past it.
+      leave = part == SectionPart::kBilge ? 0.95 * leave : leave + 1e-9;
       const double sink = rates.height < 0 ? (block.highest_m - here.height) * rates.inverse_height : INFINITY;
       step = std::max(step, std::min(leave, sink));
       above = RayPoint{t, here, NAN};
@@ -148,6 +152,9 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
       }
       above = point;
     }
+    // Never past the bottom of the relief: a ray along the normal crosses
+    // no edge at all, and must still land inside.
+    if (rates.height < 0) step = std::min(step, (lowest - here.height) * rates.inverse_height);
     t += step;
     if (t > give_up) return std::nullopt;
   }

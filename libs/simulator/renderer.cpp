@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "simulator/procedural_noise.h"
@@ -49,6 +50,10 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
   const bool moving = !exposure.open.translation.isApprox(exposure.close.translation, 0) ||
                       !exposure.open.rotation.isApprox(exposure.close.rotation, 0);
   const std::uint64_t seed = mix64(frame_seed * 0x2545f4914f6cdd1dULL);
+  // Sample k's moment is stratum (k * time_stride + shift) mod samples: a
+  // permutation, since the stride shares no factor with the count.
+  int time_stride = 7;
+  while (std::gcd(time_stride, samples) != 1) time_stride += 2;
 #pragma omp parallel
   {
     std::vector<PixelSample> pixel_samples(samples);
@@ -67,7 +72,8 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
                               ? camera.lens().backprojectToDirection(position)
                               : std::nullopt;
           sample.world_from_camera =
-              moving ? poseDuringExposure(exposure, ((k * 7 + time_shift) % samples + 0.5) / samples) : exposure.open;
+              moving ? poseDuringExposure(exposure, ((k * time_stride + time_shift) % samples + 0.5) / samples)
+                     : exposure.open;
         }
         cv::Vec3f& pixel = image(v, u);
         for (Channel channel : kAllChannels) {

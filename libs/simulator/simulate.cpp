@@ -56,15 +56,8 @@ void growToFootprint(SurfacePatch& patch, const HullForm& hull, const Refractive
   patch.s1 = std::min(patch.s1, hull.sectionLength());
 }
 
-// The Level of Fouling regions that overlap a patch, as JSON.
-nlohmann::json foulingRegions(const HullAppearance& appearance, const SurfacePatch& patch) {
-  std::set<int> regions;
-  constexpr double kStepM = 0.05;
-  for (double x = patch.x0; x <= patch.x1 + kStepM; x += kStepM) {
-    for (double s = patch.s0; s <= patch.s1 + kStepM; s += kStepM) {
-      regions.insert(appearance.regionAt(std::min(x, patch.x1), std::min(s, patch.s1)));
-    }
-  }
+// The Level of Fouling regions of the mesh's faces, as JSON.
+nlohmann::json foulingRegions(const HullAppearance& appearance, const std::set<int>& regions) {
   nlohmann::json list = nlohmann::json::array();
   for (int region : regions) {
     list.push_back({{"region", region},
@@ -152,8 +145,11 @@ SimulationReport simulateDive(const SimulationOptions& options) {
                            {"recess_m", chest->recess_m}};
     }
     writeFileAtomically((staging / "ground_truth" / "hull.json").string(), hull.dump(2) + "\n");
-    writeHullMeshPly(plan.hull, appearance, scene.atlas(), seen, plan.mesh_stride_cells, (staging / "ground_truth" / "hull_mesh.ply").string());
-    writeFileAtomically((staging / "ground_truth" / "regions.json").string(), foulingRegions(appearance, seen).dump(2) + "\n");
+    if (!(seen.x1 > seen.x0)) throw RuntimeFailure("the cameras never saw the hull");
+    const MeshSummary mesh = writeHullMeshPly(plan.hull, appearance, scene.atlas(), seen, plan.mesh_stride_cells,
+                                              (staging / "ground_truth" / "hull_mesh.ply").string());
+    writeFileAtomically((staging / "ground_truth" / "regions.json").string(),
+                        foulingRegions(appearance, mesh.regions).dump(2) + "\n");
     writeFileAtomically((staging / kDiveFileName).string(), diveToJson(dive));
   } catch (const fs::filesystem_error& failure) {
     throw InputError(options.output_folder + ": cannot write the dive: " + failure.what());

@@ -13,15 +13,17 @@ constexpr int kTilePoints = SurfaceAtlas::kTileCells + 1;  // grid points per ti
 constexpr int kCoarsePerTile = SurfaceAtlas::kTileCells / SurfaceAtlas::kCoarseBlockCells;
 constexpr int kFinePerTile = SurfaceAtlas::kTileCells / SurfaceAtlas::kFineBlockCells;
 
-// Where a coordinate falls on the grid: the cell, and the fraction across it.
+// Where a covered coordinate falls on the grid: the cell (the last one
+// where rounding would push a point on the far edge past it), and the
+// fraction across it.
 struct GridPosition {
   std::int64_t cell;
   double fraction;
 };
-GridPosition gridPosition(double coordinate) {
+GridPosition gridPosition(double coordinate, std::int64_t cells) {
   constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
   const double u = coordinate * kCellsPerMetre;
-  const double cell = std::floor(u);
+  const double cell = std::min(std::floor(u), static_cast<double>(cells - 1));
   return {static_cast<std::int64_t>(cell), u - cell};
 }
 
@@ -118,7 +120,7 @@ SurfaceAtlas::HeightSample SurfaceAtlas::heightWithSlope(double x, double s) con
 double SurfaceAtlas::height(double x, double s) const { return sample(x, s, false).relief.height_m; }
 
 SurfaceAtlas::Sample SurfaceAtlas::sample(double x, double s, bool with_albedo) const {
-  const GridPosition gx = gridPosition(x), gs = gridPosition(s);
+  const GridPosition gx = gridPosition(x, gridPointsX()), gs = gridPosition(s, gridPointsS());
   const std::int64_t ti = floorDivide(gx.cell, kTileCells), tj = floorDivide(gs.cell, kTileCells);
   const Tile& t = tile(ti, tj);
   const int a = static_cast<int>(gx.cell - ti * kTileCells), b = static_cast<int>(gs.cell - tj * kTileCells);
@@ -148,7 +150,7 @@ SurfaceAtlas::Sample SurfaceAtlas::sample(double x, double s, bool with_albedo) 
 }
 
 SurfaceAtlas::Block SurfaceAtlas::blockBelow(double x, double s, double height_m) const {
-  const GridPosition gx = gridPosition(x), gs = gridPosition(s);
+  const GridPosition gx = gridPosition(x, gridPointsX()), gs = gridPosition(s, gridPointsS());
   const std::int64_t ti = floorDivide(gx.cell, kTileCells), tj = floorDivide(gs.cell, kTileCells);
   const Tile& t = tile(ti, tj);
   auto square = [&](float highest, int cells, std::int64_t bi, std::int64_t bj) {
@@ -178,7 +180,10 @@ void SurfaceAtlas::beginFrame() {
 std::size_t SurfaceAtlas::residentBytes() const {
   std::size_t bytes = 0;
   for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
-    if (tiles_[k].load()) bytes += sizeof(Tile) + kTilePoints * kTilePoints * (sizeof(float) + 3 * sizeof(std::uint16_t));
+    if (tiles_[k].load()) {
+      bytes += sizeof(Tile) + kTilePoints * kTilePoints * (sizeof(float) + 3 * sizeof(std::uint16_t)) +
+               (kFinePerTile * kFinePerTile + kCoarsePerTile * kCoarsePerTile) * sizeof(float);
+    }
   }
   return bytes;
 }

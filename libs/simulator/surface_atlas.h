@@ -41,6 +41,9 @@ class SurfaceAtlas {
   SurfaceAtlas& operator=(const SurfaceAtlas&) = delete;
 
   bool covers(double x, double s) const { return x >= 0 && s >= 0 && x < length_m_ && s < section_length_m_; }
+  // The last grid point along x and along s (the tiles reach past the hull's end).
+  std::int64_t gridPointsX() const { return tiles_x_ * kTileCells; }
+  std::int64_t gridPointsS() const { return tiles_s_ * kTileCells; }
 
   struct HeightSample {
     double height_m = 0;

@@ -41,7 +41,9 @@ TEST(SurfaceAtlas, HoldsTheAppearanceAtItsGridPointsAndIsLinearOnItsTriangles) {
       ASSERT_LE(block.highest_m, appearance.highestRelief());
       ASSERT_GE((a + fu) * d, block.x0);
       ASSERT_LT((a + fu) * d, block.x1);
-      if (block.highest_m >= above) ASSERT_NEAR(block.x1 - block.x0, 4 * d, 1e-12);
+      if (block.highest_m >= above) {
+        ASSERT_NEAR(block.x1 - block.x0, 4 * d, 1e-12);
+      }
     }
   }
 }
@@ -105,6 +107,22 @@ TEST(HullScene, FindsTheFirstCrossingOfTheReliefAsBruteForceDoes) {
     ASSERT_NEAR(hit->normal.norm(), 1, 1e-12);
   }
   EXPECT_GT(relief_hits, 30);  // the rays met fouling, welds and the recess, not only paint
+}
+
+TEST(HullScene, HitsTheReliefHeadOnAlongTheNormal) {
+  const HullAppearance appearance(3, withSeaChest());
+  const HullScene scene(kHull, appearance);
+  for (double s0 : {2.2, 2.9, 4.3, 6.5}) {  // side, sea chest, bilge, bottom
+    const Eigen::Vector3d normal = kHull.normalAt(s0), tangent = kHull.sectionTangentAt(s0);
+    for (double tilt : {0.0, 1e-9, 1e-4}) {
+      const Eigen::Vector3d direction = (-normal + tilt * (Eigen::Vector3d::UnitX() + tangent)).normalized();
+      const Eigen::Vector3d origin = kHull.pointAt(11.0, s0) - 0.6 * direction;
+      const std::optional<SurfaceSample> hit = scene.intersect(origin, direction);
+      ASSERT_TRUE(hit) << "s " << s0 << " tilt " << tilt;
+      const SurfaceLocation location = locateOnHull(kHull, hit->point);
+      EXPECT_NEAR(location.height, scene.atlas().height(location.x, location.s), 1e-8) << "s " << s0;
+    }
+  }
 }
 
 TEST(HullScene, MissesWhatLiesOffTheHull) {
