@@ -2,7 +2,9 @@
 #include "simulator/fouling.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 
 #include "simulator/procedural_noise.h"
 
@@ -28,7 +30,39 @@ std::optional<Organism> taller(const std::optional<Organism>& a, const std::opti
 
 }  // namespace
 
+Fouling::Fouling(std::uint64_t seed, const HullStructure& structure) : seed_(seed), structure_(structure) {
+  // Everything density() depends on: the seed and the sea chest.
+  identity_ = mix64(seed);
+  if (const std::optional<SeaChest>& chest = structure.sea_chest) {
+    for (double bound : {chest->x_start_m, chest->x_end_m, chest->s_start_m, chest->s_end_m}) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &bound, sizeof bits);
+      identity_ = mix64(identity_ ^ bits);
+    }
+  }
+}
+
 std::uint64_t Fouling::key(std::uint64_t layer) const { return mix64(seed_ * 31 + layer); }
+
+double Fouling::cellDensity(std::int64_t i, std::int64_t j, std::uint64_t layer, double x, double s) const {
+  // The surface atlas asks about every point of a cell's neighbourhood in
+  // turn, so a small cache per thread saves nearly every evaluation. It is
+  // keyed by what the density depends on (identity_), as several fouling
+  // layouts may be in use at once.
+  struct Entry {
+    std::uint64_t identity, layer;
+    std::int64_t i, j;
+    double density;
+    bool filled;
+  };
+  constexpr size_t kEntries = 512;
+  thread_local std::array<Entry, kEntries> cache{};
+  Entry& entry = cache[mix64(static_cast<std::uint64_t>(i) * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(j) ^ layer) % kEntries];
+  if (!entry.filled || entry.identity != identity_ || entry.layer != layer || entry.i != i || entry.j != j) {
+    entry = Entry{identity_, layer, i, j, density(x, s), true};
+  }
+  return entry.density;
+}
 
 double Fouling::density(double x, double s) const {
   const double open_hull = valueNoise(x, s, 1.7, key(3));
@@ -54,7 +88,7 @@ std::optional<Organism> Fouling::barnacle(double x, double s) const {
     // Whether a barnacle settled in this cell depends on the cell, not on
     // the point asked about, so that no shell is cut where density changes.
     const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
-    if (latticeValue(i, j, k) > 0.55 * std::pow(density(cx, cs), 2)) return;
+    if (latticeValue(i, j, k) > 0.55 * std::pow(cellDensity(i, j, k, cx, cs), 2)) return;
     const double radius = 0.0025 + 0.0035 * latticeValue(i, j, k + 3);
     const double r = std::hypot(x - cx, s - cs) / radius;
     if (r >= 1) return;
@@ -82,7 +116,7 @@ std::optional<Organism> Fouling::tubeWorm(double x, double s) const {
   std::optional<Organism> found;
   forNeighbourCells(x, s, kCellM, [&](std::int64_t i, std::int64_t j) {
     const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
-    if (latticeValue(i, j, k) > 0.45 * std::pow(density(cx, cs), 2)) return;  // as for barnacles
+    if (latticeValue(i, j, k) > 0.45 * std::pow(cellDensity(i, j, k, cx, cs), 2)) return;  // as for barnacles
     const double arc_radius = 0.006 + 0.009 * latticeValue(i, j, k + 3);
     const double start = 2 * M_PI * latticeValue(i, j, k + 4);
     const double sweep = 1 + 2.5 * latticeValue(i, j, k + 5);

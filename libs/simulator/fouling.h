@@ -28,7 +28,7 @@ struct Organism {
 // Niche areas (the sea chest) foul more densely. Deterministic for a seed.
 class Fouling {
  public:
-  Fouling(std::uint64_t seed, const HullStructure& structure) : seed_(seed), structure_(structure) {}
+  Fouling(std::uint64_t seed, const HullStructure& structure);
 
   // How strongly the spot invites settlement, 0 to 1.
   double density(double x, double s) const;
@@ -42,8 +42,11 @@ class Fouling {
 
  private:
   std::uint64_t key(std::uint64_t layer) const;
+  // density() at the centre (x, s) of cell (i, j) of an organism layer.
+  double cellDensity(std::int64_t i, std::int64_t j, std::uint64_t layer, double x, double s) const;
   std::uint64_t seed_;
   HullStructure structure_;
+  std::uint64_t identity_;  // a hash of what density() depends on
 };
 
 }  // namespace hullmap
