@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: set up, build, simulate the demo dive
-# (once: about 10 minutes on 2 cores, with progress), check it, and run every
+# (once: about 11 minutes on 2 cores, with progress), check it, and run every
 # stage that exists on it, printing where the outputs are.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -132,7 +132,8 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
       rates = ratesAlong(hull_, here, direction);
       rates_part = part;
     }
-    double step = timeToNextEdge(here, rates) * (1 + 1e-9) + 1e-12;
+    auto edgeStep = [&] { return timeToNextEdge(here, rates) * (1 + 1e-9) + 1e-12; };
+    double step;
     const SurfaceAtlas::Block block = atlas_.blockBelow(here.x, here.s, here.height);
     if (here.height > block.highest_m) {
       if (rates.height >= 0 && here.height > highest) return std::nullopt;  // rising out of the relief
@@ -140,9 +141,12 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
                               timeToLeave(here.s, rates.s, rates.inverse_s, block.s0, block.s1));
       // On the bilge the rates change as the ray sinks (by far less than
       // this margin over a block): stop short of the edge rather than past it.
+      // There, at least to the next edge of the triangles, which stays in
+      // the block or leaves it; elsewhere at least a nanometre, so that a
+      // ray that sank to the block's top passes below it.
       leave = part == SectionPart::kBilge ? 0.95 * leave : leave + 1e-9;
       const double sink = rates.height < 0 ? (block.highest_m - here.height) * rates.inverse_height : INFINITY;
-      step = std::max(step, std::min(leave, sink));
+      step = std::max(part == SectionPart::kBilge ? edgeStep() : 1e-9, std::min(leave, sink));
       above = RayPoint{t, here, NAN};
     } else {
       const RayPoint point{t, here, here.height - atlas_.height(here.x, here.s)};
@@ -151,6 +155,7 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
         break;
       }
       above = point;
+      step = edgeStep();
     }
     // Never past the bottom of the relief: a ray along the normal crosses
     // no edge at all, and must still land inside.
