@@ -21,7 +21,9 @@ constexpr int kBlock = 8;  // mesh cells per side of a block that may merge
 // The grid points and blocks of a patch, and which grid points the mesh uses.
 class MeshGrid {
  public:
-  MeshGrid(SurfaceAtlas& atlas, const HullForm& hull, const SurfacePatch& patch, int stride) : stride_(stride) {
+  MeshGrid(SurfaceAtlas& atlas, const HullAppearance& appearance, const HullForm& hull, const SurfacePatch& patch,
+           int stride)
+      : stride_(stride) {
     const double spacing = SurfaceAtlas::kSpacingM * stride;
     // Whole blocks, snapped outwards, and no further than the atlas' grid.
     i0_ = kBlock * static_cast<std::int64_t>(std::floor(patch.x0 / spacing / kBlock));
@@ -41,15 +43,22 @@ class MeshGrid {
     bilge_from_ = hull.sideLength();
     bilge_to_ = hull.sideLength() + hull.bilgeLength();
     heights_.resize(static_cast<size_t>(points_i_) * points_j_);
-    // Band by band of the atlas' tile rows, releasing the tiles behind, so
-    // that a long survey's mesh needs no more of the atlas than a frame does.
-    const int rows_per_band = std::max(1, SurfaceAtlas::kTileCells / stride);
-    for (int band = 0; band < points_j_; band += rows_per_band) {
+    if (stride == 1) {
+      // Band by band of the atlas' tile rows, releasing the tiles behind.
+      for (int band = 0; band < points_j_; band += SurfaceAtlas::kTileCells) {
 #pragma omp parallel for schedule(dynamic, 1)
-      for (int b = band; b < std::min(points_j_, band + rows_per_band); ++b) {
-        for (int a = 0; a < points_i_; ++a) heights_[index(a, b)] = atlas.gridHeight(atlasI(a), atlasJ(b));
+        for (int b = band; b < std::min(points_j_, band + SurfaceAtlas::kTileCells); ++b) {
+          for (int a = 0; a < points_i_; ++a) heights_[index(a, b)] = atlas.gridHeight(atlasI(a), atlasJ(b));
+        }
+        atlas.beginFrame();
       }
-      atlas.beginFrame();
+    } else {
+      // Sampling the atlas sparsely: its grid points' values straight from
+      // the appearance it holds, without building whole tiles.
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int b = 0; b < points_j_; ++b) {
+        for (int a = 0; a < points_i_; ++a) heights_[index(a, b)] = appearance.detailAt(x(a), s(b)).height_m;
+      }
     }
     flat_.resize(static_cast<size_t>(blocks_i_) * blocks_j_);
     for (int bj = 0; bj < blocks_j_; ++bj) {
@@ -165,7 +174,7 @@ MeshSummary writeHullMeshPly(const HullForm& hull, const HullAppearance& appeara
       !(patch.x0 >= 0 && patch.s0 >= 0 && patch.x1 > patch.x0 && patch.s1 > patch.s0)) {
     throw InputError("the hull mesh needs a patch of the hull with positive extent");
   }
-  const MeshGrid grid(atlas, hull, patch, stride_cells);
+  const MeshGrid grid(atlas, appearance, hull, patch, stride_cells);
   if (grid.blocksI() < 1 || grid.blocksJ() < 1) throw InputError("the hull mesh's patch lies beyond the hull");
   // Vertex numbers in row order over the used grid points.
   std::vector<std::int32_t> vertex_of(static_cast<size_t>(grid.pointsI()) * grid.pointsJ(), -1);

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <thread>
 #include <vector>
 
 namespace hullmap {
@@ -31,6 +33,9 @@ std::int64_t floorDivide(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b
 
 }  // namespace
 
+// A slot's mark while one thread computes its tile: never dereferenced.
+SurfaceAtlas::Tile* const SurfaceAtlas::kBeingComputed = reinterpret_cast<SurfaceAtlas::Tile*>(alignof(std::max_align_t));
+
 struct SurfaceAtlas::Tile {
   std::vector<float> height;                          // kTilePoints^2, row j, column i
   std::vector<std::array<std::uint16_t, 3>> albedo;   // the same points, 1/65535 steps
@@ -52,7 +57,9 @@ SurfaceAtlas::SurfaceAtlas(const HullAppearance& appearance, double length_m, do
 }
 
 SurfaceAtlas::~SurfaceAtlas() {
-  for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) delete tiles_[k].load();
+  for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
+    if (Tile* resident = tiles_[k].load(); resident != kBeingComputed) delete resident;
+  }
 }
 
 std::unique_ptr<SurfaceAtlas::Tile> SurfaceAtlas::computeTile(std::int64_t tile_i, std::int64_t tile_j) const {
@@ -93,13 +100,19 @@ const SurfaceAtlas::Tile& SurfaceAtlas::tile(std::int64_t tile_i, std::int64_t t
   std::atomic<Tile*>& slot = tiles_[tile_j * tiles_x_ + tile_i];
   Tile* found = slot.load(std::memory_order_acquire);
   if (!found) {
-    std::unique_ptr<Tile> computed = computeTile(tile_i, tile_j);
+    // The first thread to need the tile claims its slot and computes it;
+    // the others wait for it rather than computing it again.
     Tile* expected = nullptr;
-    if (slot.compare_exchange_strong(expected, computed.get(), std::memory_order_acq_rel)) {
-      found = computed.release();
+    if (slot.compare_exchange_strong(expected, kBeingComputed, std::memory_order_acq_rel)) {
+      found = computeTile(tile_i, tile_j).release();
+      slot.store(found, std::memory_order_release);
     } else {
-      found = expected;  // another thread was first, with the same values
+      found = expected;
     }
+  }
+  while (found == kBeingComputed) {
+    std::this_thread::yield();
+    found = slot.load(std::memory_order_acquire);
   }
   // Written only when it changes, so that threads reading one tile do not
   // contend for its cache line.
@@ -169,7 +182,7 @@ SurfaceAtlas::Block SurfaceAtlas::blockBelow(double x, double s, double height_m
 void SurfaceAtlas::beginFrame() {
   for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
     Tile* resident = tiles_[k].load();
-    if (resident && resident->last_used.load() < frame_ - 1) {
+    if (resident && resident != kBeingComputed && resident->last_used.load() < frame_ - 1) {
       tiles_[k].store(nullptr);
       delete resident;
     }
@@ -180,7 +193,7 @@ void SurfaceAtlas::beginFrame() {
 std::size_t SurfaceAtlas::residentBytes() const {
   std::size_t bytes = 0;
   for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
-    if (tiles_[k].load()) {
+    if (Tile* resident = tiles_[k].load(); resident && resident != kBeingComputed) {
       bytes += sizeof(Tile) + kTilePoints * kTilePoints * (sizeof(float) + 3 * sizeof(std::uint16_t)) +
                (kFinePerTile * kFinePerTile + kCoarsePerTile * kCoarsePerTile) * sizeof(float);
     }

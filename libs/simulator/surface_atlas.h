@@ -20,10 +20,10 @@ namespace hullmap {
 // height is linear. The ray tracer (hull_scene.h), the depth maps and the
 // ground-truth mesh (hull_mesh.h) all use that one surface.
 //
-// Tiles of 256 x 256 cells are computed when a ray first needs them (from
-// any thread, without locks: a tile's content depends only on where it is,
-// so two threads racing for one tile compute the same values) and released
-// when unused for two frames, which keeps memory bounded on long surveys.
+// Tiles of 256 x 256 cells are computed when a ray first needs them, from
+// any thread (the first to need one claims it atomically, others wait for
+// it), and released when unused for two frames, which keeps memory bounded
+// on long surveys.
 class SurfaceAtlas {
  public:
   static constexpr double kSpacingM = 0.0005;
@@ -77,6 +77,7 @@ class SurfaceAtlas {
 
  private:
   struct Tile;
+  static Tile* const kBeingComputed;
   const Tile& tile(std::int64_t tile_i, std::int64_t tile_j) const;
   std::unique_ptr<Tile> computeTile(std::int64_t tile_i, std::int64_t tile_j) const;
 
