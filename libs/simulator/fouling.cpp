@@ -11,17 +11,6 @@
 namespace hullmap {
 namespace {
 
-// Visits the cells of a square grid of pitch `cell_m` around (x, s): the
-// cell holding the point and its eight neighbours.
-template <typename Visit>
-void forNeighbourCells(double x, double s, double cell_m, Visit visit) {
-  const auto ci = static_cast<std::int64_t>(std::floor(x / cell_m));
-  const auto cj = static_cast<std::int64_t>(std::floor(s / cell_m));
-  for (std::int64_t i = ci - 1; i <= ci + 1; ++i) {
-    for (std::int64_t j = cj - 1; j <= cj + 1; ++j) visit(i, j);
-  }
-}
-
 std::optional<Organism> taller(const std::optional<Organism>& a, const std::optional<Organism>& b) {
   if (!a) return b;
   if (!b) return a;
@@ -64,6 +53,21 @@ double Fouling::cellDensity(std::int64_t i, std::int64_t j, std::uint64_t layer,
   return entry.density;
 }
 
+template <typename Visit>
+void Fouling::forSettledCells(double x, double s, double cell_m, std::uint64_t k, double settle_fraction,
+                              Visit visit) const {
+  const auto ci = static_cast<std::int64_t>(std::floor(x / cell_m));
+  const auto cj = static_cast<std::int64_t>(std::floor(s / cell_m));
+  for (std::int64_t i = ci - 1; i <= ci + 1; ++i) {
+    for (std::int64_t j = cj - 1; j <= cj + 1; ++j) {
+      // Whether an organism settled in a cell depends on the cell, not on
+      // the point asked about, so that none is cut where density changes.
+      const double cx = (i + latticeValue(i, j, k + 1)) * cell_m, cs = (j + latticeValue(i, j, k + 2)) * cell_m;
+      if (latticeValue(i, j, k) <= settle_fraction * std::pow(cellDensity(i, j, k, cx, cs), 2)) visit(i, j, cx, cs);
+    }
+  }
+}
+
 double Fouling::density(double x, double s) const {
   const double open_hull = valueNoise(x, s, 1.7, key(3));
   if (!structure_.sea_chest) return open_hull;
@@ -84,11 +88,7 @@ std::optional<Organism> Fouling::barnacle(double x, double s) const {
   constexpr double kCellM = 0.014;
   const std::uint64_t k = key(6);
   std::optional<Organism> found;
-  forNeighbourCells(x, s, kCellM, [&](std::int64_t i, std::int64_t j) {
-    // Whether a barnacle settled in this cell depends on the cell, not on
-    // the point asked about, so that no shell is cut where density changes.
-    const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
-    if (latticeValue(i, j, k) > 0.55 * std::pow(cellDensity(i, j, k, cx, cs), 2)) return;
+  forSettledCells(x, s, kCellM, k, 0.55, [&](std::int64_t i, std::int64_t j, double cx, double cs) {
     const double radius = 0.0025 + 0.0035 * latticeValue(i, j, k + 3);
     const double r = std::hypot(x - cx, s - cs) / radius;
     if (r >= 1) return;
@@ -114,9 +114,7 @@ std::optional<Organism> Fouling::tubeWorm(double x, double s) const {
   constexpr double kCellM = 0.04;
   const std::uint64_t k = key(12);
   std::optional<Organism> found;
-  forNeighbourCells(x, s, kCellM, [&](std::int64_t i, std::int64_t j) {
-    const double cx = (i + latticeValue(i, j, k + 1)) * kCellM, cs = (j + latticeValue(i, j, k + 2)) * kCellM;
-    if (latticeValue(i, j, k) > 0.45 * std::pow(cellDensity(i, j, k, cx, cs), 2)) return;  // as for barnacles
+  forSettledCells(x, s, kCellM, k, 0.45, [&](std::int64_t i, std::int64_t j, double cx, double cs) {
     const double arc_radius = 0.006 + 0.009 * latticeValue(i, j, k + 3);
     const double start = 2 * M_PI * latticeValue(i, j, k + 4);
     const double sweep = 1 + 2.5 * latticeValue(i, j, k + 5);

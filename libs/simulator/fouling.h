@@ -42,6 +42,12 @@ class Fouling {
 
  private:
   std::uint64_t key(std::uint64_t layer) const;
+  // Visits the cells of an organism layer (key k, square cells of cell_m)
+  // round (x, s), the one holding it and its eight neighbours, in which an
+  // organism settled: one is drawn with probability settle_fraction times
+  // the squared density. visit(i, j, cx, cs) gets the organism's centre.
+  template <typename Visit>
+  void forSettledCells(double x, double s, double cell_m, std::uint64_t k, double settle_fraction, Visit visit) const;
   // density() at the centre (x, s) of cell (i, j) of an organism layer.
   double cellDensity(std::int64_t i, std::int64_t j, std::uint64_t layer, double x, double s) const;
   std::uint64_t seed_;
