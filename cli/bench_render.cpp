@@ -40,7 +40,6 @@ RenderBenchmark benchmarkRendering(const std::string& preset, int frames) {
   const HullDivePlan plan = planHullDive(options, rig, defaultRigOptics());
   const HullAppearance appearance(options.seed, plan.structure);
   HullScene scene(plan.hull, appearance);
-  const RigidTransform left_from_right = rig.right_from_left.inverse();
   RenderBenchmark result;
   result.preset = preset;
   result.samples_per_pixel = plan.render.samples_per_axis * plan.render.samples_per_axis;
@@ -49,8 +48,7 @@ RenderBenchmark benchmarkRendering(const std::string& preset, int frames) {
   Progress progress("bench render " + preset, static_cast<long>(plan.poses.size()));
   for (size_t i = 0; i < plan.poses.size(); ++i) {
     scene.atlas().beginFrame();
-    const Exposure left{plan.poses[i].world_from_camera, plan.poses_at_shutter_close[i].world_from_camera};
-    const Exposure right{left.open * left_from_right, left.close * left_from_right};
+    const auto [left, right] = stereoExposure(plan, i, rig);
     const auto start = std::chrono::steady_clock::now();
     renderImage(scene, plan.water, rig.left, left, plan.render, 2 * i + 1);
     renderImage(scene, plan.water, rig.right, right, plan.render, 2 * i + 2);

@@ -14,6 +14,12 @@ constexpr double kTransectOverlap = 0.6;  // of the vertical footprint
 
 }  // namespace
 
+StereoExposure stereoExposure(const HullDivePlan& plan, size_t frame, const StereoRig& rig) {
+  const RigidTransform left_from_right = rig.right_from_left.inverse();
+  const Exposure left{plan.poses[frame].world_from_camera, plan.poses_at_shutter_close[frame].world_from_camera};
+  return {left, Exposure{left.open * left_from_right, left.close * left_from_right}};
+}
+
 std::vector<std::string> hullDivePresets() { return {"tiny", "demo", "survey"}; }
 
 HullDivePlan planHullDive(const SimulationOptions& options, const StereoRig& rig, const RigOptics& optics) {

@@ -26,6 +26,12 @@ struct HullDivePlan {
   int mesh_stride_cells = 1;  // the ground-truth mesh samples the atlas every this many cells
 };
 
+// Where both cameras of a rig are while frame `frame`'s shutter is open.
+struct StereoExposure {
+  Exposure left, right;
+};
+StereoExposure stereoExposure(const HullDivePlan& plan, size_t frame, const StereoRig& rig);
+
 // The presets that survey a hull: tiny (three frames at 1 sample per pixel,
 // for tests), demo (a 1.5 m x 1.2 m patch round a sea chest, crossed by a
 // butt and a seam weld) and survey (20 m of side and bilge with its bilge

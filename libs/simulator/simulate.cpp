@@ -96,16 +96,14 @@ SimulationReport simulateDive(const SimulationOptions& options) {
     writeRigFile(rig, (staging / "rig.json").string(), rig_optics);
     Progress progress("simulate " + options.preset, static_cast<long>(poses.size()));
     const auto start = std::chrono::steady_clock::now();
-    const RigidTransform left_from_right = rig.right_from_left.inverse();
-    const std::string extension = ".png";  // 8 or 16 bits, one or three channels
+      const std::string extension = ".png";  // 8 or 16 bits, one or three channels
     dive.encoding = options.encoding;
     dive.bit_depth = options.bit_depth;
     double rendering_seconds = 0;
     SurfacePatch seen{INFINITY, -INFINITY, INFINITY, -INFINITY};
     for (size_t i = 0; i < poses.size(); ++i) {
       scene.atlas().beginFrame();
-      const Exposure left{poses[i].world_from_camera, plan.poses_at_shutter_close[i].world_from_camera};
-      const Exposure right{left.open * left_from_right, left.close * left_from_right};
+      const auto [left, right] = stereoExposure(plan, i, rig);
       const std::string stem = frameFileStem(i);
       const auto render_start = std::chrono::steady_clock::now();
       const cv::Mat3f left_image = renderImage(scene, plan.water, rig.left, left, plan.render, 2 * i + 1);
