@@ -37,7 +37,6 @@ class HullAppearance {
   double lowestRelief() const;
 
   const HullStructure& structure() const { return structure_; }
-  const Fouling& fouling() const { return fouling_; }
 
   // The region holding (x, s): kSeaChestRegion, or 1 + 100 floor(x) + floor(s)
   // for the open hull's square at (floor(x), floor(s)) metres.

@@ -22,8 +22,6 @@ class HullScene : public Scene {
   std::optional<SurfaceSample> intersect(const Eigen::Vector3d& origin,
                                          const Eigen::Vector3d& direction) const override;
 
-  const HullForm& hull() const { return hull_; }
-  const HullAppearance& appearance() const { return appearance_; }
   SurfaceAtlas& atlas() { return atlas_; }
   const SurfaceAtlas& atlas() const { return atlas_; }
   const std::optional<BilgeKeelGeometry>& bilgeKeel() const { return bilge_keel_; }

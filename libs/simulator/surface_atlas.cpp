@@ -126,10 +126,6 @@ float SurfaceAtlas::gridHeight(std::int64_t i, std::int64_t j) const {
   return tile(ti, tj).heightAt(static_cast<int>(i - ti * kTileCells), static_cast<int>(j - tj * kTileCells));
 }
 
-SurfaceAtlas::HeightSample SurfaceAtlas::heightWithSlope(double x, double s) const {
-  return sample(x, s, false).relief;
-}
-
 double SurfaceAtlas::height(double x, double s) const { return sample(x, s, false).relief.height_m; }
 
 SurfaceAtlas::Sample SurfaceAtlas::sample(double x, double s, bool with_albedo) const {

@@ -56,7 +56,6 @@ class SurfaceAtlas {
   // At a covered point; the albedo only if asked for.
   Sample sample(double x, double s, bool with_albedo) const;
   double height(double x, double s) const;
-  HeightSample heightWithSlope(double x, double s) const;
   // A square of cells and its highest relief.
   struct Block {
     float highest_m;

@@ -31,7 +31,7 @@ TEST(SurfaceAtlas, HoldsTheAppearanceAtItsGridPointsAndIsLinearOnItsTriangles) {
     // Inside the cell's lower triangle, the plane through its three corners.
     const double h00 = atlas.gridHeight(a, b), h10 = atlas.gridHeight(a + 1, b), h11 = atlas.gridHeight(a + 1, b + 1);
     const double fu = 0.7, fv = 0.2;
-    const SurfaceAtlas::HeightSample inside = atlas.heightWithSlope((a + fu) * d, (b + fv) * d);
+    const SurfaceAtlas::HeightSample inside = atlas.sample((a + fu) * d, (b + fv) * d, false).relief;
     ASSERT_NEAR(inside.height_m, h00 + fu * (h10 - h00) + fv * (h11 - h10), 1e-9);
     ASSERT_NEAR(inside.slope_x, (h10 - h00) / d, 1e-6);
     // A block's highest relief bounds every height in it.
