@@ -66,6 +66,7 @@ add_library(hullmap_simulator
   simulator/hull_appearance.cpp
   simulator/surface_atlas.cpp
   simulator/bilge_keel.cpp
+  simulator/flat_relief_march.cpp
   simulator/hull_scene.cpp
   simulator/survey.cpp
   simulator/depth_render.cpp

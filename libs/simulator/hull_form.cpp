@@ -77,26 +77,33 @@ std::optional<HullHit> intersectHull(const HullForm& hull, const Eigen::Vector3d
                                      const Eigen::Vector3d& direction) {
   const double beam = hull.half_beam_m, draft = hull.draft_m, radius = hull.bilge_radius_m;
   const Eigen::Vector2d centre = bilgeCentre(hull);
-  std::optional<HullHit> best;
-  auto consider = [&](double distance, double s) {
+  // The nearest candidate so far, with its outward normal; its s is worked
+  // out once at the end, since on the bilge that takes an arctangent.
+  enum class Part { kSide, kBottom, kBilge };
+  struct Candidate {
+    double distance;
+    Part part;
+    Eigen::Vector3d normal;
+  };
+  std::optional<Candidate> best;
+  auto consider = [&](double distance, Part part, const Eigen::Vector3d& normal) {
     if (!(distance > 1e-12) || (best && distance >= best->distance)) return;
-    const Eigen::Vector3d point = origin + distance * direction;
-    if (point.x() < 0 || point.x() > hull.length_m) return;
-    const Eigen::Vector3d normal = hull.normalAt(s);
+    const double x = origin.x() + distance * direction.x();
+    if (x < 0 || x > hull.length_m) return;
     if (normal.dot(direction) >= 0) return;  // meets the surface from inside
-    best = HullHit{distance, point, normal, point.x(), s};
+    best = Candidate{distance, part, normal};
   };
   // The side, y = half_beam, for -(draft - radius) <= z <= 0.
   if (direction.y() != 0) {
     const double distance = (beam - origin.y()) / direction.y();
     const double z = origin.z() + distance * direction.z();
-    if (z <= 0 && z >= centre.y()) consider(distance, -z);
+    if (z <= 0 && z >= centre.y()) consider(distance, Part::kSide, Eigen::Vector3d::UnitY());
   }
   // The bottom, z = -draft, for 0 <= y <= half_beam - radius.
   if (direction.z() != 0) {
     const double distance = (-draft - origin.z()) / direction.z();
     const double y = origin.y() + distance * direction.y();
-    if (y >= 0 && y <= centre.x()) consider(distance, hull.sideLength() + hull.bilgeLength() + (centre.x() - y));
+    if (y >= 0 && y <= centre.x()) consider(distance, Part::kBottom, -Eigen::Vector3d::UnitZ());
   }
   // The bilge: the cylinder about the x axis through the centre, in its outer
   // lower quadrant (y >= centre y, z <= centre z). In the (y, z) plane:
@@ -115,12 +122,25 @@ std::optional<HullHit> intersectHull(const HullForm& hull, const Eigen::Vector3d
         if (!std::isfinite(distance)) continue;
         const Eigen::Vector2d offset = o + distance * d;
         if (offset.x() < 0 || offset.y() > 0) continue;  // another quadrant of the cylinder
-        const double angle = std::atan2(-offset.y(), offset.x());
-        consider(distance, hull.sideLength() + angle * radius);
+        consider(distance, Part::kBilge, Eigen::Vector3d(0, offset.x() / radius, offset.y() / radius));
       }
     }
   }
-  return best;
+  if (!best) return std::nullopt;
+  const Eigen::Vector3d point = origin + best->distance * direction;
+  double s = 0;
+  switch (best->part) {
+    case Part::kSide:
+      s = -point.z();
+      break;
+    case Part::kBottom:
+      s = hull.sideLength() + hull.bilgeLength() + (centre.x() - point.y());
+      break;
+    case Part::kBilge:
+      s = hull.sideLength() + radius * std::atan2(-(point.z() - centre.y()), point.y() - centre.x());
+      break;
+  }
+  return HullHit{best->distance, point, best->normal, point.x(), s};
 }
 
 }  // namespace hullmap

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "simulator/flat_relief_march.h"
+
 namespace hullmap {
 namespace {
 
@@ -103,22 +105,21 @@ std::optional<SurfaceSample> HullScene::intersectBilgeKeel(const Eigen::Vector3d
   return sample;
 }
 
-std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& origin,
-                                                        const Eigen::Vector3d& direction) const {
-  const std::optional<HullHit> entry = intersectHull(relief_top_, origin, direction);
-  if (!entry) return std::nullopt;
+std::optional<double> HullScene::marchOverRelief(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                                 double t, double give_up) const {
   auto at = [&](double t) -> std::optional<RayPoint> {
     const SurfaceLocation location = locateOnHull(hull_, origin + t * direction);
     if (!atlas_.covers(location.x, location.s)) return std::nullopt;  // off the ends or out of the water
     return RayPoint{t, location, location.height - atlas_.height(location.x, location.s)};
   };
-  const double give_up = entry->distance + kMaxPathInReliefM;
   const double highest = appearance_.highestRelief() + 1e-4, lowest = appearance_.lowestRelief() - 1e-4;
   // March from one edge of the relief's triangles to the next, so that no
   // crossing is missed however steep the relief, except above a block
   // whose highest relief the ray clears: that block is skipped until the
-  // ray leaves it or sinks to its top, without reading the relief.
-  double t = entry->distance;
+  // ray leaves it or sinks to its top, without reading the relief. The
+  // surface coordinates are taken afresh at every step, since on the bilge
+  // they are not linear along the ray.
+  //
   // The last point known to lie above the relief (its height there if read).
   RayPoint above{t, locateOnHull(hull_, origin + t * direction), NAN};
   std::optional<RayPoint> inside;
@@ -188,8 +189,51 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
       weight_above *= 0.5;
     }
   }
-  const SurfaceLocation& location = hit.location;
-  const SurfaceAtlas::Sample surface = atlas_.sample(location.x, location.s, true);
+  return hit.t;
+}
+
+std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& origin,
+                                                        const Eigen::Vector3d& direction) const {
+  const std::optional<HullHit> entry = intersectHull(relief_top_, origin, direction);
+  if (!entry) return std::nullopt;
+  const double give_up = entry->distance + kMaxPathInReliefM;
+  double t = entry->distance;
+  // Where the ray meets the relief: its parameter, surface coordinates and the atlas there.
+  std::optional<double> hit;
+  SurfaceLocation location;
+  SurfaceAtlas::Sample surface;
+  const SurfaceLocation start = locateOnHull(hull_, origin + t * direction);
+  if (sectionPart(hull_, start.s) != SectionPart::kBilge) {
+    // The side and the bottom, where most rays land, have their own fast
+    // and exact march; a ray that passes onto the bilge goes on below.
+    constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
+    const SurfaceRates rates = ratesAlong(hull_, start, direction);
+    const FlatPartRay ray{start.x * kCellsPerMetre, start.s * kCellsPerMetre, start.height,
+                          rates.x * kCellsPerMetre, rates.s * kCellsPerMetre, rates.height};
+    const bool side = sectionPart(hull_, start.s) == SectionPart::kSide;
+    FlatPartBounds bounds;
+    bounds.v_low = side ? 0 : (hull_.sideLength() + hull_.bilgeLength()) * kCellsPerMetre;
+    bounds.v_high = side ? hull_.sideLength() * kCellsPerMetre : INFINITY;
+    bounds.u_end = hull_.length_m * kCellsPerMetre;
+    bounds.v_end = hull_.sectionLength() * kCellsPerMetre;
+    bounds.highest_m = appearance_.highestRelief() + 1e-4;
+    bounds.lowest_m = appearance_.lowestRelief() - 1e-4;
+    bounds.give_up = give_up - t;
+    const FlatPartCrossing crossing = marchOverFlatPart(atlas_, ray, bounds);
+    if (crossing.outcome == FlatPartCrossing::Outcome::kMiss) return std::nullopt;
+    if (crossing.outcome == FlatPartCrossing::Outcome::kHit) {
+      hit = t + crossing.t;
+      location = SurfaceLocation{crossing.x, crossing.s, crossing.surface.relief.height_m};
+      surface = crossing.surface;
+    }
+    t += crossing.t;
+  }
+  if (!hit) {
+    hit = marchOverRelief(origin, direction, t, give_up);
+    if (!hit) return std::nullopt;
+    location = locateOnHull(hull_, origin + *hit * direction);
+    surface = atlas_.sample(location.x, location.s, true);
+  }
   const SurfaceAtlas::HeightSample& relief = surface.relief;
   // The normal of a height field h(x, s) over a surface with unit tangents
   // e_x, e_s and normal n: n - h_x e_x - h_s e_s, normalised.
@@ -197,8 +241,8 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
                                   relief.slope_s * hull_.sectionTangentAt(location.s))
                                      .normalized();
   SurfaceSample sample;
-  sample.distance = hit.t;
-  sample.point = origin + hit.t * direction;
+  sample.distance = *hit;
+  sample.point = origin + *hit * direction;
   sample.normal = normal.dot(direction) <= 0 ? normal : -normal;
   sample.albedo = surface.albedo;
   return sample;

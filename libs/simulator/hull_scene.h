@@ -28,6 +28,10 @@ class HullScene : public Scene {
 
  private:
   std::optional<SurfaceSample> intersectRelief(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  // The first crossing of the relief from parameter t, where the ray is
+  // above it, on any part of the hull, the curved bilge too.
+  std::optional<double> marchOverRelief(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t,
+                                        double give_up) const;
   std::optional<SurfaceSample> intersectBilgeKeel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
 
   HullForm hull_;

@@ -126,34 +126,41 @@ float SurfaceAtlas::gridHeight(std::int64_t i, std::int64_t j) const {
   return tile(ti, tj).heightAt(static_cast<int>(i - ti * kTileCells), static_cast<int>(j - tj * kTileCells));
 }
 
+SurfaceAtlas::TileView SurfaceAtlas::tileView(std::int64_t tile_i, std::int64_t tile_j) const {
+  const Tile& t = tile(tile_i, tile_j);
+  return {t.height.data(), t.albedo.data(), t.coarse_highest.data(), t.fine_highest.data(), t.highest};
+}
+
 double SurfaceAtlas::height(double x, double s) const { return sample(x, s, false).relief.height_m; }
 
 SurfaceAtlas::Sample SurfaceAtlas::sample(double x, double s, bool with_albedo) const {
   const GridPosition gx = gridPosition(x, gridPointsX()), gs = gridPosition(s, gridPointsS());
   const std::int64_t ti = floorDivide(gx.cell, kTileCells), tj = floorDivide(gs.cell, kTileCells);
-  const Tile& t = tile(ti, tj);
-  const int a = static_cast<int>(gx.cell - ti * kTileCells), b = static_cast<int>(gs.cell - tj * kTileCells);
-  const double h00 = t.heightAt(a, b), h10 = t.heightAt(a + 1, b);
-  const double h01 = t.heightAt(a, b + 1), h11 = t.heightAt(a + 1, b + 1);
+  return tileView(ti, tj).sample(static_cast<int>(gx.cell - ti * kTileCells), static_cast<int>(gs.cell - tj * kTileCells),
+                                 gx.fraction, gs.fraction, with_albedo);
+}
+
+SurfaceAtlas::Sample SurfaceAtlas::TileView::sample(int a, int b, double fu, double fv, bool with_albedo) const {
+  const double h00 = height(a, b), h10 = height(a + 1, b), h01 = height(a, b + 1), h11 = height(a + 1, b + 1);
   constexpr double kCellsPerMetre = 1 / kSpacingM;
   Sample result;
   HeightSample& relief = result.relief;
-  if (gx.fraction >= gs.fraction) {  // the triangle (0,0) (1,0) (1,1)
+  if (fu >= fv) {  // the triangle (0,0) (1,0) (1,1)
     relief.slope_x = (h10 - h00) * kCellsPerMetre;
     relief.slope_s = (h11 - h10) * kCellsPerMetre;
   } else {  // the triangle (0,0) (0,1) (1,1)
     relief.slope_x = (h11 - h01) * kCellsPerMetre;
     relief.slope_s = (h01 - h00) * kCellsPerMetre;
   }
-  relief.height_m = h00 + (gx.fraction * relief.slope_x + gs.fraction * relief.slope_s) * kSpacingM;
+  relief.height_m = h00 + (fu * relief.slope_x + fv * relief.slope_s) * kSpacingM;
   if (with_albedo) {
     auto at = [&](int da, int db) {
-      const auto& v = t.albedo[static_cast<size_t>(b + db) * kTilePoints + a + da];
+      const auto& v = albedo[static_cast<size_t>(b + db) * kTilePoints + a + da];
       return Eigen::Vector3f(v[0], v[1], v[2]);
     };
-    const float fu = static_cast<float>(gx.fraction), fv = static_cast<float>(gs.fraction);
-    result.albedo = ((1 - fv) * ((1 - fu) * at(0, 0) + fu * at(1, 0)) + fv * ((1 - fu) * at(0, 1) + fu * at(1, 1))) *
-                    (1 / 65535.0f);
+    const auto u = static_cast<float>(fu), v = static_cast<float>(fv);
+    result.albedo =
+        ((1 - v) * ((1 - u) * at(0, 0) + u * at(1, 0)) + v * ((1 - u) * at(0, 1) + u * at(1, 1))) * (1 / 65535.0f);
   }
   return result;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -67,6 +68,33 @@ class SurfaceAtlas {
   // The height at grid point (i, j), at (i kSpacingM, j kSpacingM), for
   // the points of covered cells.
   float gridHeight(std::int64_t i, std::int64_t j) const;
+
+  // Direct reads of one tile, for a tracer that walks the grid cell by
+  // cell; valid until the next beginFrame(). (a, b) counts cells from the
+  // tile's first, 0 to kTileCells for grid points, to kTileCells - 1 for cells.
+  struct TileView {
+    const float* heights;  // (kTileCells + 1)^2 grid points, row b, column a
+    const std::array<std::uint16_t, 3>* albedo;  // the same points, in 1/65535 steps
+    const float* coarse_highest;
+    const float* fine_highest;
+    float highest;
+
+    float height(int a, int b) const { return heights[b * (kTileCells + 1) + a]; }
+    // The highest relief of the coarse and of the fine block holding cell (a, b).
+    float coarseHighest(int a, int b) const {
+      constexpr int kPerRow = kTileCells / kCoarseBlockCells;
+      return coarse_highest[b / kCoarseBlockCells * kPerRow + a / kCoarseBlockCells];
+    }
+    float fineHighest(int a, int b) const {
+      constexpr int kPerRow = kTileCells / kFineBlockCells;
+      return fine_highest[b / kFineBlockCells * kPerRow + a / kFineBlockCells];
+    }
+    // At fraction (fu, fv) across cell (a, b).
+    Sample sample(int a, int b, double fu, double fv, bool with_albedo) const;
+  };
+  // The tile of cells tile_i kTileCells to (tile_i + 1) kTileCells - 1
+  // along x, and likewise along s.
+  TileView tileView(std::int64_t tile_i, std::int64_t tile_j) const;
 
   // Call between frames, never while rendering: releases the tiles that no
   // ray has needed during this frame and the one before.

@@ -109,6 +109,30 @@ TEST(HullScene, FindsTheFirstCrossingOfTheReliefAsBruteForceDoes) {
   EXPECT_GT(relief_hits, 30);  // the rays met fouling, welds and the recess, not only paint
 }
 
+TEST(HullScene, FollowsRaysThatCrossFromAFlatPartOntoTheBilgeInsideTheRelief) {
+  const HullAppearance appearance(3, HullStructure{});
+  const HullScene scene(kHull, appearance);
+  std::mt19937_64 random(4);
+  // Grazing rays along the section, aimed within millimetres of where the
+  // side and the bottom meet the bilge, from either side of each seam.
+  const double side_end = kHull.sideLength(), bottom_start = kHull.sideLength() + kHull.bilgeLength();
+  std::uniform_real_distribution<double> x(10.0, 12.0), offset(-0.004, 0.004), along(-0.2, 0.2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double s0 = (trial % 2 ? side_end : bottom_start) + offset(random);
+    const Eigen::Vector3d normal = kHull.normalAt(s0), tangent = kHull.sectionTangentAt(s0);
+    const double sign = trial % 4 < 2 ? 1 : -1;  // down or up the section
+    const Eigen::Vector3d direction =
+        (-0.15 * normal + sign * tangent + along(random) * Eigen::Vector3d::UnitX()).normalized();
+    const Eigen::Vector3d origin = kHull.pointAt(x(random), s0) - 0.1 * direction;
+    const std::optional<SurfaceSample> hit = scene.intersect(origin, direction);
+    const std::optional<double> expected = firstCrossing(kHull, scene.atlas(), origin, direction, 0.0, 0.3);
+    ASSERT_EQ(hit.has_value(), expected.has_value()) << "trial " << trial;
+    // Within a micrometre: the bilge's march meets its tolerance in height,
+    // which these grazing rays stretch along their length.
+    if (hit) ASSERT_NEAR(hit->distance, *expected, 1e-6) << "trial " << trial;
+  }
+}
+
 TEST(HullScene, HitsTheReliefHeadOnAlongTheNormal) {
   const HullAppearance appearance(3, withSeaChest());
   const HullScene scene(kHull, appearance);

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "simulator/surface_atlas.h"
+
+namespace hullmap {
+
+// A ray over a flat part of the hull (its side or its bottom) in surface
+// coordinates, where they change linearly along it: u and v are x and s in
+// grid cells (metres / SurfaceAtlas::kSpacingM), height in metres, each at
+// the ray's parameter 0 and its rate per unit of the parameter.
+struct FlatPartRay {
+  double u, v, height;
+  double u_rate, v_rate, height_rate;
+};
+
+struct FlatPartBounds {
+  double v_low, v_high;        // the flat part, in grid cells along s
+  double u_end, v_end;         // the atlas covers [0, u_end) x [0, v_end)
+  double highest_m, lowest_m;  // below and above all relief
+  double give_up;              // the parameter beyond which the ray is not followed
+};
+
+struct FlatPartCrossing {
+  enum class Outcome { kHit, kMiss, kLeftPart };
+  Outcome outcome;
+  double t;  // the crossing (kHit), or where the ray left the flat part (kLeftPart)
+  // At the crossing: its surface coordinates, and the atlas there with its albedo.
+  double x = 0, s = 0;
+  SurfaceAtlas::Sample surface;
+};
+
+// The first crossing of the ray with the atlas' triangulated relief, from
+// parameter 0, where the ray is above it. Over a flat part the relief under
+// the ray is one plane between two crossings of the triangles' edges, and so
+// is the ray's height: a digital differential analyser walks the ray from
+// edge to edge, and one division gives the crossing exactly. Blocks whose
+// highest relief the ray clears are skipped without reading the relief.
+FlatPartCrossing marchOverFlatPart(const SurfaceAtlas& atlas, const FlatPartRay& ray, const FlatPartBounds& bounds);
+
+}  // namespace hullmap
