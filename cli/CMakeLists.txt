@@ -14,10 +14,12 @@ add_library(hullmap_commands
   rig_commands.cpp
   dive_commands.cpp
   simulate_command.cpp
+  calibrate_commands.cpp
+  calibration_report.cpp
   exit_codes.cpp)
 target_include_directories(hullmap_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_commands
-  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator CLI11::CLI11
+  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgcodecs opencv_imgproc)
 
 add_executable(hullmap main.cpp)

@@ -32,6 +32,7 @@ int runHullmap(int argc, char** argv) {
   addOpticsCommands(app);
   addDiveCommands(app);
   addSimulateCommand(app);
+  addCalibrateCommands(app);
   addBenchCommands(app);
   try {
     app.parse(argc, argv);

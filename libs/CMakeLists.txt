@@ -56,7 +56,17 @@ add_library(hullmap_dataset
   dataset/image_file.cpp
   dataset/dive_check.cpp
   dataset/dive_init.cpp)
-target_link_libraries(hullmap_dataset PUBLIC hullmap_rig PRIVATE opencv_imgcodecs)
+target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgcodecs)
+
+# Calibration: board detection, the lens in air, the port under water.
+add_library(hullmap_calibration
+  calibration/checkerboard.cpp
+  calibration/board_detection.cpp
+  calibration/air_calibration.cpp
+  calibration/stereo_refinement.cpp)
+target_link_libraries(hullmap_calibration
+  PUBLIC hullmap_stereo opencv_core
+  PRIVATE hullmap_dataset Ceres::ceres opencv_calib3d opencv_imgproc OpenMP::OpenMP_CXX)
 
 # The dive simulator: hull, survey and image formation, for ground truth.
 add_library(hullmap_simulator
@@ -79,5 +89,5 @@ add_library(hullmap_simulator
   simulator/hull_dive_plan.cpp
   simulator/simulate.cpp)
 target_link_libraries(hullmap_simulator
-  PUBLIC hullmap_dataset hullmap_stereo opencv_core
+  PUBLIC hullmap_dataset hullmap_stereo hullmap_calibration opencv_core
   PRIVATE OpenMP::OpenMP_CXX opencv_imgcodecs)

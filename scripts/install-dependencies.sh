@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev   # rig files and reports
   libcli11-dev         # the command line
   libgtest-dev libgmock-dev libbenchmark-dev
+  opencv-doc           # real stereo checkerboard images with OpenCV's reference calibration (a test)
 )
 
 missing=()

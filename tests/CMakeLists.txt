@@ -36,6 +36,8 @@ hullmap_test(test_image_encoding libs/simulator/image_encoding_test.cpp hullmap_
 hullmap_test(test_renderer libs/simulator/renderer_test.cpp hullmap_simulator hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_jerlov_water libs/simulator/jerlov_water_test.cpp hullmap_simulator)
 hullmap_test(test_simulate libs/simulator/simulate_test.cpp hullmap_simulator opencv_imgcodecs)
+hullmap_test(test_checkerboard libs/calibration/checkerboard_test.cpp hullmap_calibration)
+hullmap_test(test_air_calibration libs/calibration/air_calibration_test.cpp hullmap_calibration)
 hullmap_test(test_calibration_board libs/simulator/calibration_board_test.cpp hullmap_simulator opencv_calib3d opencv_imgproc opencv_imgcodecs)
 hullmap_test(test_trajectory libs/dataset/trajectory_test.cpp hullmap_dataset)
 hullmap_test(test_cli cli/cli_test.cpp hullmap_commands)

@@ -19,57 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// "img2" before "img10": digits compare as numbers, so that a frame rate
-// gives frames named without zero padding their right times.
-bool naturalLess(const std::string& a, const std::string& b) {
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
-      size_t end_i = i, end_j = j;
-      while (end_i < a.size() && std::isdigit(static_cast<unsigned char>(a[end_i]))) ++end_i;
-      while (end_j < b.size() && std::isdigit(static_cast<unsigned char>(b[end_j]))) ++end_j;
-      const std::string digits_a = a.substr(i, end_i - i), digits_b = b.substr(j, end_j - j);
-      const size_t zeros_a = digits_a.find_first_not_of('0'), zeros_b = digits_b.find_first_not_of('0');
-      const std::string value_a = zeros_a == std::string::npos ? "" : digits_a.substr(zeros_a);
-      const std::string value_b = zeros_b == std::string::npos ? "" : digits_b.substr(zeros_b);
-      if (value_a.size() != value_b.size()) return value_a.size() < value_b.size();
-      if (value_a != value_b) return value_a < value_b;
-      i = end_i;
-      j = end_j;
-    } else {
-      if (a[i] != b[j]) return a[i] < b[j];
-      ++i;
-      ++j;
-    }
-  }
-  return a.size() - i < b.size() - j;
-}
-
-std::vector<fs::path> imagesIn(const std::string& folder) {
-  std::error_code error;
-  if (!fs::is_directory(folder, error)) throw InputError(folder + ": not a folder");
-  std::vector<fs::path> images;
-  std::map<std::string, fs::path> by_stem;
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-    std::string extension = entry.path().extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
-    if (!entry.is_regular_file() || (extension != ".png" && extension != ".jpg" && extension != ".jpeg")) {
-      continue;
-    }
-    const auto [other, is_new] = by_stem.emplace(entry.path().stem().string(), entry.path());
-    if (!is_new) {
-      throw InputError(entry.path().string() + " and " + other->second.string() +
-                       " share a name: which one is the frame?");
-    }
-    images.push_back(entry.path());
-  }
-  std::sort(images.begin(), images.end(), [](const fs::path& a, const fs::path& b) {
-    return naturalLess(a.filename().string(), b.filename().string());
-  });
-  if (images.empty()) throw InputError(folder + ": no PNG or JPEG images");
-  return images;
-}
-
 std::optional<double> numberIn(const std::string& text) { return parseDecimal(text); }
 
 struct Pair {
@@ -160,7 +109,7 @@ DiveInitReport initDive(const DiveInitOptions& options) {
 
   DiveInitReport report;
   const std::vector<Pair> pairs =
-      pairImages(imagesIn(options.left_folder), imagesIn(options.right_folder), &report.unmatched);
+      pairImages(listImageFiles(options.left_folder), listImageFiles(options.right_folder), &report.unmatched);
   if (pairs.empty()) throw InputError("no image in " + options.left_folder + " has a partner in " + options.right_folder);
   const std::map<std::string, double> csv_times =
       options.timestamps_csv.empty() ? std::map<std::string, double>() : readTimestamps(options.timestamps_csv);

@@ -1,15 +1,47 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dataset/image_file.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "core/error.h"
+
 namespace hullmap {
 namespace {
+
+// "img2" before "img10": digits compare as numbers, so that a frame rate
+// gives frames named without zero padding their right times.
+bool naturalLess(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      size_t end_i = i, end_j = j;
+      while (end_i < a.size() && std::isdigit(static_cast<unsigned char>(a[end_i]))) ++end_i;
+      while (end_j < b.size() && std::isdigit(static_cast<unsigned char>(b[end_j]))) ++end_j;
+      const std::string digits_a = a.substr(i, end_i - i), digits_b = b.substr(j, end_j - j);
+      const size_t zeros_a = digits_a.find_first_not_of('0'), zeros_b = digits_b.find_first_not_of('0');
+      const std::string value_a = zeros_a == std::string::npos ? "" : digits_a.substr(zeros_a);
+      const std::string value_b = zeros_b == std::string::npos ? "" : digits_b.substr(zeros_b);
+      if (value_a.size() != value_b.size()) return value_a.size() < value_b.size();
+      if (value_a != value_b) return value_a < value_b;
+      i = end_i;
+      j = end_j;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
 
 bool startsWith(const std::vector<unsigned char>& bytes, std::initializer_list<unsigned char> prefix) {
   return bytes.size() >= prefix.size() && std::equal(prefix.begin(), prefix.end(), bytes.begin());
@@ -22,7 +54,7 @@ bool endsWith(const std::vector<unsigned char>& bytes, std::initializer_list<uns
 
 }  // namespace
 
-std::optional<ImageFileInfo> inspectImageFile(const std::string& path, std::string* problem) {
+std::optional<cv::Mat> readImageFile(const std::string& path, std::string* problem) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *problem = errno == ENOENT ? "missing" : std::string("cannot be read: ") + std::strerror(errno);
@@ -63,8 +95,41 @@ std::optional<ImageFileInfo> inspectImageFile(const std::string& path, std::stri
     *problem = "cannot be decoded";
     return std::nullopt;
   }
-  const int depth = image.depth() == CV_16U ? 16 : image.depth() == CV_8U ? 8 : 0;
-  return ImageFileInfo{image.cols, image.rows, image.channels(), depth};
+  return image;
 }
+
+std::optional<ImageFileInfo> inspectImageFile(const std::string& path, std::string* problem) {
+  const std::optional<cv::Mat> image = readImageFile(path, problem);
+  if (!image) return std::nullopt;
+  const int depth = image->depth() == CV_16U ? 16 : image->depth() == CV_8U ? 8 : 0;
+  return ImageFileInfo{image->cols, image->rows, image->channels(), depth};
+}
+
+std::vector<std::filesystem::path> listImageFiles(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (!fs::is_directory(folder, error)) throw InputError(folder + ": not a folder");
+  std::vector<fs::path> images;
+  std::map<std::string, fs::path> by_stem;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    std::string extension = entry.path().extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+    if (!entry.is_regular_file() || (extension != ".png" && extension != ".jpg" && extension != ".jpeg")) {
+      continue;
+    }
+    const auto [other, is_new] = by_stem.emplace(entry.path().stem().string(), entry.path());
+    if (!is_new) {
+      throw InputError(entry.path().string() + " and " + other->second.string() +
+                       " share a name: which one is the frame?");
+    }
+    images.push_back(entry.path());
+  }
+  std::sort(images.begin(), images.end(), [](const fs::path& a, const fs::path& b) {
+    return naturalLess(a.filename().string(), b.filename().string());
+  });
+  if (images.empty()) throw InputError(folder + ": no PNG or JPEG images");
+  return images;
+}
+
 
 }  // namespace hullmap

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace hullmap {
 
@@ -19,5 +22,12 @@ struct ImageFileInfo {
 // end-of-image marker; decoders often return a half-grey image for those
 // instead of failing), or undecodable.
 std::optional<ImageFileInfo> inspectImageFile(const std::string& path, std::string* problem);
+// The same checks, and the decoded image as it is in the file (depth and channels unchanged).
+std::optional<cv::Mat> readImageFile(const std::string& path, std::string* problem);
+
+// The PNG and JPEG files in a folder, in natural order of their names
+// ("img2" before "img10"). Throws InputError if the folder is missing, holds
+// none, or holds two with one name (a.png and a.jpg: which is the frame?).
+std::vector<std::filesystem::path> listImageFiles(const std::string& folder);
 
 }  // namespace hullmap

@@ -218,7 +218,8 @@ json mediaJson(const Media& media) {
 LoadedRig parseRigJson(const std::string& text, const std::string& source_name) {
   const json document = parseJsonStrictly(text, source_name);
   const JsonField root(document, "", source_name);
-  root.expectObject({"format", "description", "media", "environment", "wavelengths_nm", "port", "cameras"});
+  root.expectObject(
+      {"format", "description", "media", "environment", "wavelengths_nm", "port", "cameras", "calibration"});
   const std::string format = root.required("format").string();
   if (format != kFormat) {
     root.child("format").fail(std::string("must be \"") + kFormat + "\", got \"" + format + "\"");
@@ -251,9 +252,14 @@ LoadedRig parseRigJson(const std::string& text, const std::string& source_name) 
   if (!(right_from_left.translation.norm() > 1e-4)) {
     cameras.fail("the two cameras sit at the same place: a stereo rig needs a baseline");
   }
+  std::string calibration_json;
+  if (root.has("calibration")) {
+    if (!root.child("calibration").value().is_object()) root.child("calibration").fail("must be an object");
+    calibration_json = root.child("calibration").value().dump();
+  }
   for (std::string& warning : warnings) warning = source_name + ": " + warning;
   return LoadedRig{StereoRig{std::move(left.camera), std::move(right.camera), right_from_left},
-                   rig_optics, warnings};
+                   rig_optics, warnings, calibration_json};
 }
 
 LoadedRig readRigFile(const std::string& path) { return parseRigJson(readFile(path), path); }
@@ -261,7 +267,7 @@ LoadedRig readRigFile(const std::string& path) { return parseRigJson(readFile(pa
 LoadedRig loadRigWithOptics(const std::string& spec) {
   if (spec == "default") {
     // The built-in rig's blue channel lies below Millard & Seaver's range: say so, as for any rig.
-    LoadedRig loaded{defaultRig(), defaultRigOptics(), {}};
+    LoadedRig loaded{defaultRig(), defaultRigOptics(), {}, {}};
     optics::mediaFromEnvironment(loaded.optics->environment, loaded.optics->wavelengths_nm, &loaded.warnings);
     for (std::string& warning : loaded.warnings) warning = "default rig: " + warning;
     return loaded;
@@ -271,7 +277,8 @@ LoadedRig loadRigWithOptics(const std::string& spec) {
 
 StereoRig loadRig(const std::string& spec) { return loadRigWithOptics(spec).rig; }
 
-std::string rigToJson(const StereoRig& rig, const std::optional<RigOptics>& rig_optics) {
+std::string rigToJson(const StereoRig& rig, const std::optional<RigOptics>& rig_optics,
+                      const std::string& calibration_json) {
   json right = cameraJson(rig.right, rig.right_from_left.inverse());
   if (!sameMedia(rig.right.media(), rig.left.media())) right["media"] = mediaJson(rig.right.media());
   json document{{"format", kFormat},
@@ -281,12 +288,14 @@ std::string rigToJson(const StereoRig& rig, const std::optional<RigOptics>& rig_
   } else {
     document["media"] = mediaJson(rig.left.media());
   }
+  if (!calibration_json.empty()) document["calibration"] = json::parse(calibration_json);
   return document.dump(2) + "\n";
 }
 
 void writeRigFile(const StereoRig& rig, const std::string& path,
-                  const std::optional<RigOptics>& rig_optics, ExistingFile existing) {
-  writeFileAtomically(path, rigToJson(rig, rig_optics), existing);
+                  const std::optional<RigOptics>& rig_optics, ExistingFile existing,
+                  const std::string& calibration_json) {
+  writeFileAtomically(path, rigToJson(rig, rig_optics, calibration_json), existing);
 }
 
 }  // namespace hullmap

@@ -21,6 +21,10 @@ struct LoadedRig {
   StereoRig rig;
   std::optional<RigOptics> optics;  // when the media came from an environment
   optics::Warnings warnings;        // e.g. a temperature outside a formula's range
+  // The file's "calibration" section (JSON text, empty if none): how the
+  // rig was calibrated, its uncertainties and residuals. A record for
+  // people and later calibrations; nothing in it changes the model.
+  std::string calibration_json;
 };
 
 // Rig files: JSON, "format": "hullmap-rig/1", documented in the README.
@@ -35,9 +39,11 @@ StereoRig loadRig(const std::string& spec);
 
 // The rig as a rig file (ports written per camera); with `optics`, its
 // environment instead of the media numbers.
-std::string rigToJson(const StereoRig& rig, const std::optional<RigOptics>& optics = std::nullopt);
+// With `calibration_json` (a JSON object's text), its "calibration" section.
+std::string rigToJson(const StereoRig& rig, const std::optional<RigOptics>& optics = std::nullopt,
+                      const std::string& calibration_json = "");
 void writeRigFile(const StereoRig& rig, const std::string& path,
                   const std::optional<RigOptics>& optics = std::nullopt,
-                  ExistingFile existing = ExistingFile::kReplace);
+                  ExistingFile existing = ExistingFile::kReplace, const std::string& calibration_json = "");
 
 }  // namespace hullmap

@@ -41,15 +41,6 @@ bool boardWellInside(const CheckerboardGeometry& board, const RigidTransform& ca
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> checkerboardCorners(const CheckerboardGeometry& board) {
-  std::vector<Eigen::Vector3d> corners;
-  corners.reserve(static_cast<size_t>(board.inner_columns) * board.inner_rows);
-  for (int j = 0; j < board.inner_rows; ++j) {
-    for (int i = 0; i < board.inner_columns; ++i) corners.emplace_back(i * board.square_m, j * board.square_m, 0);
-  }
-  return corners;
-}
-
 CheckerboardScene::CheckerboardScene(const CheckerboardGeometry& board, const RigidTransform& world_from_board)
     : board_(board), world_from_board_(world_from_board), board_from_world_(world_from_board.inverse()) {}
 

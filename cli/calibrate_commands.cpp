@@ -1,0 +1,210 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "calibration/air_calibration.h"
+#include "calibration_report.h"
+#include "commands.h"
+#include "core/error.h"
+#include "core/staging_folder.h"
+
+namespace hullmap::cli {
+namespace {
+
+using nlohmann::json;
+
+struct AirOptions {
+  std::string left_folder, right_folder;
+  std::string board = "checkerboard:9x6";
+  double square_m = 0;
+  std::string output_path;
+  std::string report_folder;  // default: beside the rig file
+  std::string template_rig = "default";
+  bool rational = false;
+};
+
+bool exists(const std::string& path) {
+  struct stat status;
+  return stat(path.c_str(), &status) == 0;
+}
+
+std::string defaultReportFolder(const std::string& rig_path) {
+  std::filesystem::path path(rig_path);
+  return (path.parent_path() / (path.stem().string() + "-report")).string();
+}
+
+json lensJson(const LensCalibration& lens, int images_with_board) {
+  const Intrinsics& k = lens.lens.intrinsics();
+  const Intrinsics& sigma = lens.intrinsics_sigma;
+  const char* names[8] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
+  json distortion, distortion_sigma;
+  for (int i = 0; i < 8; ++i) {
+    distortion[names[i]] = lens.lens.distortion().coefficients[i];
+    distortion_sigma[names[i]] = lens.distortion_sigma[i];
+  }
+  int outliers = 0;
+  for (const ViewResidual& view : lens.residuals) outliers += view.outlier;
+  return {{"images_with_board", images_with_board},
+          {"images_used", images_with_board - outliers},
+          {"rms_px", lens.rms_px},
+          {"intrinsics", {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}},
+          {"intrinsics_sigma", {{"fx", sigma.fx}, {"fy", sigma.fy}, {"cx", sigma.cx}, {"cy", sigma.cy}}},
+          {"distortion", distortion},
+          {"distortion_sigma", distortion_sigma}};
+}
+
+json residualsJson(const std::vector<ViewResidual>& residuals) {
+  json list = json::array();
+  for (const ViewResidual& view : residuals) {
+    list.push_back({{"image", view.image}, {"rms_px", view.rms_px}, {"outlier", view.outlier}});
+  }
+  return list;
+}
+
+json skippedJson(const std::vector<SkippedImage>& skipped) {
+  json list = json::array();
+  for (const SkippedImage& image : skipped) list.push_back({{"image", image.image}, {"reason", image.reason}});
+  return list;
+}
+
+std::vector<BoardView> foundViews(const BoardDetections& detections) {
+  std::vector<BoardView> views;
+  for (const std::optional<BoardView>& view : detections.views) {
+    if (view) views.push_back(*view);
+  }
+  return views;
+}
+
+void printLens(const char* name, const LensCalibration& lens) {
+  const Intrinsics& k = lens.lens.intrinsics();
+  const Intrinsics& s = lens.intrinsics_sigma;
+  int outliers = 0;
+  for (const ViewResidual& view : lens.residuals) outliers += view.outlier;
+  std::printf("%s: fx %.3f +- %.3f, fy %.3f +- %.3f, cx %.3f +- %.3f, cy %.3f +- %.3f px; RMS %.3f px over %zu images",
+              name, k.fx, s.fx, k.fy, s.fy, k.cx, s.cx, k.cy, s.cy, lens.rms_px, lens.residuals.size() - outliers);
+  std::printf(outliers ? ", %d outlier images left out\n" : "\n", outliers);
+}
+
+void runAir(const AirOptions& options) {
+  const CheckerboardGeometry board = parseBoardSpec(options.board, options.square_m);
+  const std::string report_folder = options.report_folder.empty() ? defaultReportFolder(options.output_path)
+                                                                  : options.report_folder;
+  // Checked before any work; the writes below refuse to replace as well.
+  if (exists(options.output_path)) throw InputError(options.output_path + ": already exists; choose a new rig file");
+  if (exists(report_folder)) throw InputError(report_folder + ": already exists; choose a new report folder (--report)");
+  const LoadedRig template_rig = loadRigAndWarn(options.template_rig);
+  AirCalibrationOptions calibration;
+  calibration.rational = options.rational;
+
+  auto detect = [&](const std::string& folder, const char* camera) {
+    std::fprintf(stderr, "calibrate air: finding the board in %s (%s)\n", folder.c_str(), camera);
+    BoardDetections detections = detectBoards(folder, board);
+    for (const SkippedImage& image : detections.skipped) {
+      std::fprintf(stderr, "calibrate air: skipped %s: %s\n", image.image.c_str(), image.reason.c_str());
+    }
+    std::fprintf(stderr, "calibrate air: board found in %d of %zu images\n", detections.found(), detections.views.size());
+    return detections;
+  };
+  const BoardDetections left = detect(options.left_folder, "left");
+  std::optional<BoardDetections> right;
+  if (!options.right_folder.empty()) right = detect(options.right_folder, "right");
+
+  StereoRig rig = template_rig.rig;
+  json report{{"format", "hullmap-calibration-report/1"},
+              {"kind", "air"},
+              {"board", {{"spec", options.board}, {"square_m", options.square_m}}},
+              {"template_rig", options.template_rig}};
+  json section{{"air", {{"board", options.board}, {"square_m", options.square_m}}}};
+  std::vector<BoardView> left_views = foundViews(left), right_views;
+  if (right) {
+    right_views = foundViews(*right);
+    const StereoAirCalibration stereo = calibrateStereoInAir(left.views, right->views, board, calibration);
+    rig.left = RefractiveCamera(stereo.left.lens, rig.left.port(), rig.left.media());
+    rig.right = RefractiveCamera(stereo.right.lens, rig.right.port(), rig.right.media());
+    rig.right_from_left = stereo.right_from_left;
+    section["air"]["left"] = lensJson(stereo.left, left.found());
+    section["air"]["right"] = lensJson(stereo.right, right->found());
+    int pair_outliers = 0;
+    for (const ViewResidual& pair : stereo.pairs) pair_outliers += pair.outlier;
+    section["air"]["stereo"] = {{"pairs_used", static_cast<int>(stereo.pairs.size()) - pair_outliers},
+                                {"rms_px", stereo.rms_px},
+                                {"baseline_m", stereo.right_from_left.translation.norm()},
+                                {"baseline_sigma_m", stereo.baseline_sigma_m},
+                                {"translation_m", {stereo.right_from_left.translation.x(),
+                                                   stereo.right_from_left.translation.y(),
+                                                   stereo.right_from_left.translation.z()}},
+                                {"translation_sigma_m", {stereo.translation_sigma_m.x(), stereo.translation_sigma_m.y(),
+                                                         stereo.translation_sigma_m.z()}},
+                                {"rotation_sigma_deg", {stereo.rotation_sigma_rad.x() * 180 / M_PI,
+                                                        stereo.rotation_sigma_rad.y() * 180 / M_PI,
+                                                        stereo.rotation_sigma_rad.z() * 180 / M_PI}},
+                                {"sigma_method", "covariance of the joint refinement of both lenses, the rig and "
+                                                 "every board pose"}};
+    report["left"] = {{"residuals", residualsJson(stereo.left.residuals)}, {"skipped", skippedJson(left.skipped)}};
+    report["right"] = {{"residuals", residualsJson(stereo.right.residuals)}, {"skipped", skippedJson(right->skipped)}};
+    report["stereo_pairs"] = residualsJson(stereo.pairs);
+    printLens("left", stereo.left);
+    printLens("right", stereo.right);
+    std::printf("stereo: baseline %.3f +- %.3f mm, RMS %.3f px over %d pairs\n", rig.baselineM() * 1000,
+                stereo.baseline_sigma_m * 1000, stereo.rms_px, static_cast<int>(stereo.pairs.size()) - pair_outliers);
+  } else {
+    const LensCalibration lens = calibrateLensInAir(left_views, board, calibration);
+    rig.left = RefractiveCamera(lens.lens, rig.left.port(), rig.left.media());
+    section["air"]["left"] = lensJson(lens, left.found());
+    section["air"]["right"] = "from the template rig (no --right images)";
+    report["left"] = {{"residuals", residualsJson(lens.residuals)}, {"skipped", skippedJson(left.skipped)}};
+    printLens("left", lens);
+    std::printf("right: kept from %s (give --right to calibrate it and the baseline)\n", options.template_rig.c_str());
+  }
+  report["calibration"] = section["air"];
+
+  // The report folder appears whole, and only with the rig beside it.
+  StagingFolder staging(report_folder);
+  const double left_coverage = writeCornerCoveragePng((staging.path() / "coverage_left.png").string(), left_views,
+                                                      rig.left.imageSize(), "left", ExistingFile::kKeep);
+  report["corner_coverage"]["left"] = left_coverage;
+  if (right) {
+    report["corner_coverage"]["right"] = writeCornerCoveragePng(
+        (staging.path() / "coverage_right.png").string(), right_views, rig.right.imageSize(), "right", ExistingFile::kKeep);
+  }
+  section["air"]["corner_coverage"] = report["corner_coverage"];
+  writeFileAtomically((staging.path() / "report.json").string(), report.dump(2) + "\n", ExistingFile::kKeep);
+  writeRigFile(rig, options.output_path, template_rig.optics, ExistingFile::kKeep, section.dump());
+  staging.commit();
+  std::printf("%s: written (ports and media from %s); report in %s\n", options.output_path.c_str(),
+              options.template_rig.c_str(), report_folder.c_str());
+}
+
+}  // namespace
+
+void addCalibrateCommands(CLI::App& app) {
+  CLI::App* calibrate = app.add_subcommand("calibrate", "calibrate a rig from images of a checkerboard");
+  calibrate->require_subcommand(1);
+
+  auto options = std::make_shared<AirOptions>();
+  CLI::App* air = calibrate->add_subcommand(
+      "air",
+      "calibrate the bare lenses in air (intrinsics, distortion, and with --right the stereo baseline) with "
+      "OpenCV; images without a board are listed and skipped, outlier images left out. Writes a rig file "
+      "whose ports and media come from a template rig, with a \"calibration\" section (uncertainties, "
+      "residuals), and a report folder (report.json, corner coverage PNGs).\n\n"
+      "Example:\n  hullmap calibrate air --left air/left --right air/right --board checkerboard:9x6 "
+      "--square-m 0.025 --out air-rig.json");
+  air->add_option("--left", options->left_folder, "folder of the left camera's images")->required();
+  air->add_option("--right", options->right_folder, "folder of the right camera's images, paired by order");
+  air->add_option("--board", options->board, "checkerboard:COLUMNSxROWS, inner corners")->capture_default_str();
+  air->add_option("--square-m", options->square_m, "side of a square in metres")->required();
+  air->add_option("--out", options->output_path, "rig file to write (must not exist)")->required();
+  air->add_option("--report", options->report_folder, "report folder to write (default: beside --out, NAME-report)");
+  air->add_option("--template", options->template_rig, "rig whose ports and media the new rig takes")
+      ->capture_default_str();
+  air->add_flag("--rational", options->rational, "also estimate k4 k5 k6 (OpenCV's rational model; wide-angle lenses)");
+  air->callback([options] { runAir(*options); });
+}
+
+}  // namespace hullmap::cli
