@@ -29,7 +29,7 @@ run() {
 # Help on every command, with an example.
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
-               "dive" "dive init" "dive check" "simulate"; do
+               "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -198,6 +198,32 @@ run 2 simulate --preset tiny --encoding bayer_xyzw --out "$work/sim3"
 check "an unknown encoding is named" grep -q "bayer_xyzw" "$work/err"
 run 2 simulate --preset tiny --bit-depth 12 --out "$work/sim3"
 check "nothing is left of refused simulations" test ! -e "$work/sim3"
+
+# In-air calibration on OpenCV's sample stereo images (Debian's opencv-doc).
+sample=/usr/share/doc/opencv-doc/examples/data
+mkdir -p "$work/cal/left" "$work/cal/right"
+for n in 01 02 03 04 05 06 07 08 09 11 12 13 14; do
+  cp "$sample/left$n.jpg" "$work/cal/left/"
+  cp "$sample/right$n.jpg" "$work/cal/right/"
+done
+head -c 5000 "$sample/left03.jpg" >"$work/cal/left/left15.jpg"  # truncated
+cp "$sample/right03.jpg" "$work/cal/right/right15.jpg"
+run 0 calibrate air --left "$work/cal/left" --right "$work/cal/right" --board checkerboard:9x6 --square-m 0.025 \
+  --out "$work/cal/rig.json"
+check "the truncated image is skipped by name" grep -q "left15.jpg: truncated JPEG" "$work/err"
+check "the rig carries its calibration" grep -q '"baseline_sigma_m"' "$work/cal/rig.json"
+check "the report folder" test -s "$work/cal/rig-report/report.json" -a -s "$work/cal/rig-report/coverage_left.png"
+run 0 rig check --rig "$work/cal/rig.json"
+cp "$work/cal/rig.json" "$work/cal/rig-before.json"
+run 2 calibrate air --left "$work/cal/left" --right "$work/cal/right" --square-m 0.025 --out "$work/cal/rig.json"
+check "an existing rig is not overwritten" cmp -s "$work/cal/rig.json" "$work/cal/rig-before.json"
+run 2 calibrate air --left "$work/cal/left" --board checkerboard:9 --square-m 0.025 --out "$work/cal/other.json"
+check "a malformed board is named" grep -q "checkerboard:9" "$work/err"
+mkdir -p "$work/cal/few"
+cp "$sample/left01.jpg" "$sample/left02.jpg" "$work/cal/few/"
+run 2 calibrate air --left "$work/cal/few" --square-m 0.025 --out "$work/cal/few.json"
+check "too few images is an error" grep -q "at least" "$work/err"
+check "nothing is written for a refused calibration" test ! -e "$work/cal/few.json" -a ! -e "$work/cal/few-report"
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
