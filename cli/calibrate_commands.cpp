@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/air_calibration.h"
+#include "calibration/port_calibration.h"
 #include "calibration_report.h"
 #include "commands.h"
 #include "core/error.h"
@@ -180,6 +181,114 @@ void runAir(const AirOptions& options) {
               options.template_rig.c_str(), report_folder.c_str());
 }
 
+struct PortOptions {
+  std::string rig;
+  std::string left_folder, right_folder;
+  std::string board = "checkerboard:9x6";
+  double square_m = 0;
+  std::string output_path;
+  std::string report_folder;
+  bool shared_port = false;
+  bool estimate_thickness = false;
+};
+
+json portJson(const PortEstimate& estimate, bool thickness_estimated) {
+  const FlatPort& port = estimate.port;
+  json result{{"normal", {port.normal.x(), port.normal.y(), port.normal.z()}},
+              {"tilt_deg", estimate.tilt_deg},
+              {"normal_sigma_deg", estimate.normal_sigma_deg},
+              {"distance_m", port.distance_m},
+              {"distance_sigma_m", estimate.distance_sigma_m},
+              {"thickness_m", port.thickness_m}};
+  if (thickness_estimated) {
+    result["thickness_sigma_m"] = estimate.thickness_sigma_m;
+  } else {
+    result["thickness"] = "from the rig file, not estimated";
+  }
+  return result;
+}
+
+void runPort(const PortOptions& options) {
+  const CheckerboardGeometry board = parseBoardSpec(options.board, options.square_m);
+  const std::string report_folder = options.report_folder.empty() ? defaultReportFolder(options.output_path)
+                                                                  : options.report_folder;
+  if (exists(options.output_path)) throw InputError(options.output_path + ": already exists; choose a new rig file");
+  if (exists(report_folder)) throw InputError(report_folder + ": already exists; choose a new report folder (--report)");
+  const LoadedRig loaded = loadRigAndWarn(options.rig);
+  const StereoRig& rig = loaded.rig;
+
+  auto detect = [&](const std::string& folder, const RefractiveCamera& camera, const char* name) {
+    std::fprintf(stderr, "calibrate port: finding the board in %s (%s)\n", folder.c_str(), name);
+    BoardDetections detections = detectBoards(folder, board, camera.imageSize());
+    for (const SkippedImage& image : detections.skipped) {
+      std::fprintf(stderr, "calibrate port: skipped %s: %s\n", image.image.c_str(), image.reason.c_str());
+    }
+    std::fprintf(stderr, "calibrate port: board found in %d of %zu images\n", detections.found(), detections.views.size());
+    return detections;
+  };
+  const BoardDetections left = detect(options.left_folder, rig.left, "left");
+  const BoardDetections right = detect(options.right_folder, rig.right, "right");
+  PortCalibrationOptions calibration;
+  calibration.shared_port = options.shared_port;
+  calibration.estimate_thickness = options.estimate_thickness;
+  std::fprintf(stderr, "calibrate port: searching the port distance, then refining everything\n");
+  const PortCalibration result = calibratePortsUnderWater(rig, left.views, right.views, board, calibration);
+
+  int outliers = 0;
+  for (const ViewResidual& pair : result.pairs) outliers += pair.outlier;
+  json port_section{{"board", options.board},
+                    {"square_m", options.square_m},
+                    {"model", "exact refractive reprojection error, green channel, lenses from the air calibration fixed"},
+                    {"shared_port", options.shared_port},
+                    {"pairs_used", static_cast<int>(result.pairs.size()) - outliers},
+                    {"rms_px", result.rms_px},
+                    {"left_port", portJson(result.left, options.estimate_thickness)},
+                    {"right_port", portJson(result.right, options.estimate_thickness)},
+                    {"baseline_m", result.rig.baselineM()},
+                    {"baseline_sigma_m", result.baseline_sigma_m},
+                    {"translation_sigma_m", {result.translation_sigma_m.x(), result.translation_sigma_m.y(),
+                                             result.translation_sigma_m.z()}},
+                    {"rotation_sigma_deg", {result.rotation_sigma_rad.x() * 180 / M_PI,
+                                            result.rotation_sigma_rad.y() * 180 / M_PI,
+                                            result.rotation_sigma_rad.z() * 180 / M_PI}},
+                    {"undetermined", result.undetermined},
+                    {"sigma_method", "covariance of the joint refinement, scaled by the residual variance"}};
+  json section = loaded.calibration_json.empty() ? json::object() : json::parse(loaded.calibration_json);
+  section["port"] = port_section;
+  json report{{"format", "hullmap-calibration-report/1"},
+              {"kind", "port"},
+              {"rig", options.rig},
+              {"calibration", port_section},
+              {"initial_search", {{"left_distance_m", result.initial_distance_left_m},
+                                  {"right_distance_m", result.initial_distance_right_m}}},
+              {"pairs", residualsJson(result.pairs)},
+              {"skipped", skippedJson(left.skipped)}};
+  for (const json& skipped : skippedJson(right.skipped)) report["skipped"].push_back(skipped);
+
+  for (const char* name : {"left", "right"}) {
+    const PortEstimate& e = std::string(name) == "left" ? result.left : result.right;
+    std::printf("%s port: tilt %.3f +- %.3f degrees, distance %.3f +- %.3f mm, thickness %.3f mm%s\n", name,
+                e.tilt_deg, e.normal_sigma_deg, e.port.distance_m * 1000, e.distance_sigma_m * 1000,
+                e.port.thickness_m * 1000,
+                options.estimate_thickness ? (" +- " + std::to_string(e.thickness_sigma_m * 1000)).c_str() : " (given)");
+  }
+  std::printf("baseline %.3f +- %.3f mm; RMS %.3f px over %d pairs%s\n", result.rig.baselineM() * 1000,
+              result.baseline_sigma_m * 1000, result.rms_px, static_cast<int>(result.pairs.size()) - outliers,
+              outliers ? (", " + std::to_string(outliers) + " outlier pairs left out").c_str() : "");
+  for (const std::string& problem : result.undetermined) std::printf("not determined by these images: %s\n", problem.c_str());
+
+  StagingFolder staging(report_folder);
+  report["corner_coverage"]["left"] = writeCornerCoveragePng(
+      (staging.path() / "coverage_left.png").string(), foundViews(left), rig.left.imageSize(), "left", ExistingFile::kKeep);
+  report["corner_coverage"]["right"] = writeCornerCoveragePng((staging.path() / "coverage_right.png").string(),
+                                                              foundViews(right), rig.right.imageSize(), "right",
+                                                              ExistingFile::kKeep);
+  writeFileAtomically((staging.path() / "report.json").string(), report.dump(2) + "\n", ExistingFile::kKeep);
+  writeRigFile(result.rig, options.output_path, loaded.optics, ExistingFile::kKeep, section.dump());
+  staging.commit();
+  std::printf("%s: written; report in %s\n", options.output_path.c_str(), report_folder.c_str());
+}
+
 }  // namespace
 
 void addCalibrateCommands(CLI::App& app) {
@@ -205,6 +314,28 @@ void addCalibrateCommands(CLI::App& app) {
       ->capture_default_str();
   air->add_flag("--rational", options->rational, "also estimate k4 k5 k6 (OpenCV's rational model; wide-angle lenses)");
   air->callback([options] { runAir(*options); });
+
+  auto port = std::make_shared<PortOptions>();
+  CLI::App* port_command = calibrate->add_subcommand(
+      "port",
+      "calibrate the ports under water: each camera's port normal and distance (and with --estimate-thickness "
+      "its thickness), the baseline and every board pose, refined together on the exact refractive "
+      "reprojection error (green channel) with the lenses of --rig (calibrated in air) held fixed. Needs no "
+      "initial guess. Writes a rig file with the estimates and their standard deviations in its "
+      "\"calibration\" section, and a report folder; says which parameters the images could not determine.\n\n"
+      "Example:\n  hullmap calibrate port --rig air-rig.json --left water/left --right water/right "
+      "--board checkerboard:9x6 --square-m 0.04 --out rig.json");
+  port_command->add_option("--rig", port->rig, "rig file from `calibrate air` (lenses, thickness, media)")->required();
+  port_command->add_option("--left", port->left_folder, "folder of the left camera's underwater images")->required();
+  port_command->add_option("--right", port->right_folder, "folder of the right camera's images, paired by order")
+      ->required();
+  port_command->add_option("--board", port->board, "checkerboard:COLUMNSxROWS, inner corners")->capture_default_str();
+  port_command->add_option("--square-m", port->square_m, "side of a square in metres")->required();
+  port_command->add_option("--out", port->output_path, "rig file to write (must not exist)")->required();
+  port_command->add_option("--report", port->report_folder, "report folder (default: beside --out, NAME-report)");
+  port_command->add_flag("--shared-port", port->shared_port, "both cameras behind one physical window");
+  port_command->add_flag("--estimate-thickness", port->estimate_thickness, "estimate the ports' thickness too");
+  port_command->callback([port] { runPort(*port); });
 }
 
 }  // namespace hullmap::cli

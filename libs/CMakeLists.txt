@@ -63,7 +63,8 @@ add_library(hullmap_calibration
   calibration/checkerboard.cpp
   calibration/board_detection.cpp
   calibration/air_calibration.cpp
-  calibration/stereo_refinement.cpp)
+  calibration/stereo_refinement.cpp
+  calibration/port_calibration.cpp)
 target_link_libraries(hullmap_calibration
   PUBLIC hullmap_stereo opencv_core
   PRIVATE hullmap_dataset Ceres::ceres opencv_calib3d opencv_imgproc OpenMP::OpenMP_CXX)

@@ -11,13 +11,13 @@
 namespace hullmap {
 namespace {
 
-// An 8-bit grey copy of an image of any depth and channel count as read.
+// The 8-bit green channel of a colour image (OpenCV's BGR order), or the
+// grey image itself, of either depth. Green: the channel the camera model
+// is referred to, free of the red and blue fringes a port adds.
 cv::Mat toGrey8(const cv::Mat& image) {
   cv::Mat grey;
-  if (image.channels() == 3) {
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  } else if (image.channels() == 4) {
-    cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+  if (image.channels() >= 3) {
+    cv::extractChannel(image, grey, 1);
   } else {
     grey = image;
   }

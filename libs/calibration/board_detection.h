@@ -44,8 +44,8 @@ std::optional<std::vector<Eigen::Vector2d>> findCheckerboard(const cv::Mat& grey
 // Every PNG and JPEG image of a folder, in natural order of names (in
 // parallel). Images that cannot be read, are not `expected_size` (when
 // given), or show no board are listed in `skipped` with the reason; never
-// fatal. Colour images are detected on their luminance, 16-bit ones scaled
-// to 8 bits.
+// fatal. Colour images are searched in their green channel, 16-bit ones
+// scaled to 8 bits.
 BoardDetections detectBoards(const std::string& folder, const CheckerboardGeometry& board,
                              const std::optional<ImageSize>& expected_size = std::nullopt);
 

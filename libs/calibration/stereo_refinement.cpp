@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "calibration/pose_block.h"
 #include "core/error.h"
 
 namespace hullmap {
@@ -39,23 +40,6 @@ struct CornerError {
     return true;
   }
 };
-
-std::array<double, 6> poseBlock(const RigidTransform& transform) {
-  const Eigen::AngleAxisd angle_axis(transform.rotation);
-  const Eigen::Vector3d rotation = angle_axis.angle() * angle_axis.axis();
-  return {rotation.x(), rotation.y(), rotation.z(), transform.translation.x(), transform.translation.y(),
-          transform.translation.z()};
-}
-
-RigidTransform transformOf(const std::array<double, 6>& block) {
-  const Eigen::Vector3d rotation(block[0], block[1], block[2]);
-  RigidTransform transform;
-  const double angle = rotation.norm();
-  transform.rotation = angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle))
-                                 : Eigen::Quaterniond::Identity();
-  transform.translation = Eigen::Vector3d(block[3], block[4], block[5]);
-  return transform;
-}
 
 // A lens' parameter blocks: fx fy cx cy, and OpenCV's eight coefficients.
 struct LensBlocks {

@@ -29,7 +29,7 @@ run() {
 # Help on every command, with an example.
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
-               "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air"; do
+               "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -224,6 +224,13 @@ cp "$sample/left01.jpg" "$sample/left02.jpg" "$work/cal/few/"
 run 2 calibrate air --left "$work/cal/few" --square-m 0.025 --out "$work/cal/few.json"
 check "too few images is an error" grep -q "at least" "$work/err"
 check "nothing is written for a refused calibration" test ! -e "$work/cal/few.json" -a ! -e "$work/cal/few-report"
+
+# Port calibration refuses images of another size than the rig's cameras.
+run 2 calibrate port --rig default --left "$work/cal/left" --right "$work/cal/right" --square-m 0.025 \
+  --out "$work/cal/port.json"
+check "images of the wrong size are named" grep -q "left01.jpg: is 640 x 480 px, the others 1024 x 768 px" "$work/err"
+check "no pairs is an error" grep -q "only 0 pairs show the board" "$work/err"
+check "nothing is written for a refused port calibration" test ! -e "$work/cal/port.json" -a ! -e "$work/cal/port-report"
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <string>
+#include <vector>
+
+#include "calibration/air_calibration.h"
+#include "calibration/board_detection.h"
+#include "stereo/stereo_rig.h"
+
+namespace hullmap {
+
+// Calibration of the ports under water, with the lenses calibrated in air
+// held fixed: each camera's port normal and distance (and with
+// estimate_thickness its thickness), the stereo baseline and every board
+// pose, refined together with Ceres on the exact pixel error of every
+// corner through the refractive model (green channel), with a robust loss.
+// No initial guess is needed: the port distance is searched coarsely with
+// the normal on the optical axis first.
+struct PortCalibrationOptions {
+  bool shared_port = false;         // both cameras behind one physical window
+  bool estimate_thickness = false;  // otherwise the rig's thickness holds
+  double huber_px = 1.0;            // residuals beyond count linearly
+  double outlier_factor = 2.5;      // as for the air calibration
+  int minimum_pairs = 5;
+};
+
+// A port's estimate and one standard deviation of each of its parameters.
+struct PortEstimate {
+  FlatPort port;
+  double tilt_deg = 0;          // of the normal from the optical axis
+  double normal_sigma_deg = 0;  // of the normal's direction
+  double distance_sigma_m = 0;
+  double thickness_sigma_m = 0;  // 0 when the thickness was not estimated
+};
+
+struct PortCalibration {
+  explicit PortCalibration(StereoRig estimated) : rig(std::move(estimated)) {}
+
+  StereoRig rig;  // the given rig with the ports and rig estimated
+  PortEstimate left, right;
+  Eigen::Vector3d translation_sigma_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_sigma_rad = Eigen::Vector3d::Zero();
+  double baseline_sigma_m = 0;
+  double rms_px = 0;                 // over every corner of the pairs used
+  std::vector<ViewResidual> pairs;   // every pair with a board in either image (named by an image of it)
+  std::vector<RigidTransform> left_from_board;  // per entry of `pairs` (identity for outliers)
+  // The parameters these images could not determine, in words (for
+  // example a port distance from boards that all face the camera far away).
+  std::vector<std::string> undetermined;
+  double initial_distance_left_m = 0, initial_distance_right_m = 0;  // from the coarse search
+};
+
+// `left` and `right`: the water images' views, pair by pair. Throws
+// InputError when fewer than options.minimum_pairs pairs show the board.
+PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector<std::optional<BoardView>>& left,
+                                         const std::vector<std::optional<BoardView>>& right,
+                                         const CheckerboardGeometry& board, const PortCalibrationOptions& options);
+
+}  // namespace hullmap
