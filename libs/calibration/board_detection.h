@@ -35,10 +35,9 @@ struct BoardDetections {
 };
 
 // The board's inner corners in an 8-bit grey image, or nothing. OpenCV's
-// sector-based detector (findChessboardCornersSB), whose corners are
-// accurate to a few hundredths of a pixel without a separate refinement
-// and which, unlike the classic detector, copes with the dark and noisy
-// backgrounds of underwater images.
+// sector-based detector (findChessboardCornersSB), which unlike the
+// classic detector copes with the dark and noisy backgrounds of underwater
+// images, then cornerSubPix's saddle-point refinement.
 std::optional<std::vector<Eigen::Vector2d>> findCheckerboard(const cv::Mat& grey, const CheckerboardGeometry& board);
 
 // Every PNG and JPEG image of a folder, in natural order of names (in
