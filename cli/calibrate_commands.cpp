@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/air_calibration.h"
+#include "calibration/perspective_comparison.h"
 #include "calibration/port_calibration.h"
 #include "calibration_report.h"
 #include "commands.h"
@@ -277,7 +278,27 @@ void runPort(const PortOptions& options) {
               outliers ? (", " + std::to_string(outliers) + " outlier pairs left out").c_str() : "");
   for (const std::string& problem : result.undetermined) std::printf("not determined by these images: %s\n", problem.c_str());
 
+  // The perspective approximation on the same images, beside the exact model.
+  const PerspectiveFit left_pinhole = fitPerspectiveToViews(foundViews(left), board);
+  const PerspectiveFit right_pinhole = fitPerspectiveToViews(foundViews(right), board);
+
   StagingFolder staging(report_folder);
+  auto residualMap = [&](const char* file, const std::vector<CornerResidual>& residuals, const std::string& title) {
+    return writeResidualMapPng((staging.path() / file).string(), residuals, rig.left.imageSize(), title,
+                               ExistingFile::kKeep);
+  };
+  const double refractive_left = residualMap("residuals_refractive_left.png", result.left_residuals, "left, refractive");
+  const double refractive_right = residualMap("residuals_refractive_right.png", result.right_residuals, "right, refractive");
+  residualMap("residuals_perspective_left.png", left_pinhole.residuals, "left, perspective approximation");
+  residualMap("residuals_perspective_right.png", right_pinhole.residuals, "right, perspective approximation");
+  report["perspective_approximation"] = {
+      {"model", "OpenCV pinhole with k1 k2 p1 p2 k3, calibrated on these underwater images"},
+      {"left_rms_px", left_pinhole.rms_px},
+      {"right_rms_px", right_pinhole.rms_px},
+      {"refractive_left_rms_px", refractive_left},
+      {"refractive_right_rms_px", refractive_right}};
+  std::printf("perspective approximation on the same images: RMS %.3f px left, %.3f px right (refractive: %.3f, %.3f)\n",
+              left_pinhole.rms_px, right_pinhole.rms_px, refractive_left, refractive_right);
   report["corner_coverage"]["left"] = writeCornerCoveragePng(
       (staging.path() / "coverage_left.png").string(), foundViews(left), rig.left.imageSize(), "left", ExistingFile::kKeep);
   report["corner_coverage"]["right"] = writeCornerCoveragePng((staging.path() / "coverage_right.png").string(),

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "heat_map.h"
 
 namespace hullmap::cli {
 
@@ -50,6 +51,33 @@ double writeCornerCoveragePng(const std::string& path, const std::vector<BoardVi
   if (!cv::imencode(".png", canvas, png)) throw RuntimeFailure(path + ": the PNG could not be encoded");
   writeFileAtomically(path, std::string(png.begin(), png.end()), existing);
   return fraction;
+}
+
+double writeResidualMapPng(const std::string& path, const std::vector<CornerResidual>& residuals,
+                           const ImageSize& size, const std::string& title, ExistingFile existing) {
+  constexpr int kCell = 32;
+  ImageField field;
+  field.step_px = kCell;
+  field.columns = (size.width + kCell - 1) / kCell;
+  field.rows = (size.height + kCell - 1) / kCell;
+  std::vector<double> sums(field.columns * field.rows, 0);
+  std::vector<int> counts(field.columns * field.rows, 0);
+  double squares = 0;
+  for (const CornerResidual& residual : residuals) {
+    const int column = std::clamp(static_cast<int>((residual.pixel.x() + 0.5) / kCell), 0, field.columns - 1);
+    const int row = std::clamp(static_cast<int>((residual.pixel.y() + 0.5) / kCell), 0, field.rows - 1);
+    sums[row * field.columns + column] += residual.error_px;
+    ++counts[row * field.columns + column];
+    squares += residual.error_px * residual.error_px;
+  }
+  for (size_t k = 0; k < sums.size(); ++k) {
+    field.values.push_back(counts[k] ? static_cast<float>(sums[k] / counts[k]) : NAN);
+  }
+  const double rms = residuals.empty() ? NAN : std::sqrt(squares / residuals.size());
+  char caption[160];
+  std::snprintf(caption, sizeof caption, "%s: mean reprojection error per 32 px cell, RMS %.3f px", title.c_str(), rms);
+  writeHeatMapPng(path, field, caption, "px", existing);
+  return rms;
 }
 
 }  // namespace hullmap::cli

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "calibration/board_detection.h"
+#include "calibration/port_calibration.h"
 #include "core/atomic_file.h"
 
 namespace hullmap::cli {
@@ -16,5 +17,10 @@ namespace hullmap::cli {
 // Returns the fraction of grid cells that hold at least one corner.
 double writeCornerCoveragePng(const std::string& path, const std::vector<BoardView>& views, const ImageSize& size,
                               const std::string& title, ExistingFile existing);
+
+// The mean length of the corners' reprojection errors in cells of 32 x 32
+// px, as a heat map PNG (black where no corner fell). Returns their RMS.
+double writeResidualMapPng(const std::string& path, const std::vector<CornerResidual>& residuals,
+                           const ImageSize& size, const std::string& title, ExistingFile existing);
 
 }  // namespace hullmap::cli

@@ -64,7 +64,8 @@ add_library(hullmap_calibration
   calibration/board_detection.cpp
   calibration/air_calibration.cpp
   calibration/stereo_refinement.cpp
-  calibration/port_calibration.cpp)
+  calibration/port_calibration.cpp
+  calibration/perspective_comparison.cpp)
 target_link_libraries(hullmap_calibration
   PUBLIC hullmap_stereo opencv_core
   PRIVATE hullmap_dataset Ceres::ceres opencv_calib3d opencv_imgproc OpenMP::OpenMP_CXX)

@@ -247,8 +247,9 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
     ceres::Solve(solver, &problem, &summary);
     if (!summary.IsSolutionUsable()) throw RuntimeFailure("port calibration failed to converge: " + summary.BriefReport());
   };
-  // Each pair's RMS residual over both its images under the current estimate.
-  auto pairResiduals = [&] {
+  // Each pair's RMS residual over both its images under the current estimate;
+  // with `corners_out`, every corner's residual of the pairs used.
+  auto pairResiduals = [&](PortCalibration* corners_out) {
     std::vector<double> rms(pairs.size(), 0);
     PortBlocks& right_port_blocks = options.shared_port ? left_blocks : right_blocks;
     for (size_t p = 0; p < pairs.size(); ++p) {
@@ -267,6 +268,10 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
                                                                     port.distance_thickness.data(), residual);
           sum += residual[0] * residual[0] + residual[1] * residual[1];
           ++count;
+          if (corners_out && used[p]) {
+            (in_right ? corners_out->right_residuals : corners_out->left_residuals)
+                .push_back({view->corners[c], std::hypot(residual[0], residual[1])});
+          }
         }
       }
       rms[p] = std::sqrt(sum / count);
@@ -280,7 +285,7 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
     ceres::Problem problem;
     buildProblem(problem, true);
     solve(problem);
-    const std::vector<double> rms = pairResiduals();
+    const std::vector<double> rms = pairResiduals(nullptr);
     std::vector<double> used_rms;
     for (size_t p = 0; p < pairs.size(); ++p) {
       if (used[p]) used_rms.push_back(rms[p]);
@@ -306,7 +311,7 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
   solve(problem);
 
   // Residuals.
-  const std::vector<double> rms = pairResiduals();
+  const std::vector<double> rms = pairResiduals(&result);
   double sum = 0;
   int residual_count = 0;
   for (size_t p = 0; p < pairs.size(); ++p) {

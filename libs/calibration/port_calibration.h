@@ -36,6 +36,12 @@ struct PortEstimate {
   double thickness_sigma_m = 0;  // 0 when the thickness was not estimated
 };
 
+// A corner's pixel and the length of its reprojection error under a model.
+struct CornerResidual {
+  Eigen::Vector2d pixel;
+  double error_px;
+};
+
 struct PortCalibration {
   explicit PortCalibration(StereoRig estimated) : rig(std::move(estimated)) {}
 
@@ -47,6 +53,7 @@ struct PortCalibration {
   double rms_px = 0;                 // over every corner of the pairs used
   std::vector<ViewResidual> pairs;   // every pair with a board in either image (named by an image of it)
   std::vector<RigidTransform> left_from_board;  // per entry of `pairs` (identity for outliers)
+  std::vector<CornerResidual> left_residuals, right_residuals;  // every corner of the pairs used
   // The parameters these images could not determine, in words (for
   // example a port distance from boards that all face the camera far away).
   std::vector<std::string> undetermined;
