@@ -10,10 +10,12 @@
 #include "calibration/air_calibration.h"
 #include "calibration/perspective_comparison.h"
 #include "calibration/port_calibration.h"
+#include "calibration/wavelength_calibration.h"
 #include "calibration_report.h"
 #include "commands.h"
 #include "core/error.h"
 #include "core/staging_folder.h"
+#include "optics/environment.h"
 
 namespace hullmap::cli {
 namespace {
@@ -191,6 +193,7 @@ struct PortOptions {
   std::string report_folder;
   bool shared_port = false;
   bool estimate_thickness = false;
+  bool wavelengths = false;
 };
 
 json portJson(const PortEstimate& estimate, bool thickness_estimated) {
@@ -254,6 +257,40 @@ void runPort(const PortOptions& options) {
                                             result.rotation_sigma_rad.z() * 180 / M_PI}},
                     {"undetermined", result.undetermined},
                     {"sigma_method", "covariance of the joint refinement, scaled by the residual variance"}};
+  StereoRig calibrated = result.rig;
+  std::optional<RigOptics> optics = loaded.optics;
+  if (options.wavelengths) {
+    if (!optics) throw InputError(options.rig + ": --wavelengths needs a rig with an environment (its indices then follow the wavelength)");
+    std::fprintf(stderr, "calibrate port: finding the board in the red and blue channels\n");
+    ChannelViews red, blue;
+    red.left = detectBoards(options.left_folder, board, rig.left.imageSize(), Channel::kRed).views;
+    red.right = detectBoards(options.right_folder, board, rig.right.imageSize(), Channel::kRed).views;
+    blue.left = detectBoards(options.left_folder, board, rig.left.imageSize(), Channel::kBlue).views;
+    blue.right = detectBoards(options.right_folder, board, rig.right.imageSize(), Channel::kBlue).views;
+    std::vector<std::optional<RigidTransform>> poses(left.views.size());
+    for (size_t p = 0; p < result.pairs.size(); ++p) {
+      if (!result.pairs[p].outlier) poses[result.pair_index[p]] = result.left_from_board[p];
+    }
+    const WavelengthCalibration wavelengths = calibrateWavelengths(result.rig, *optics, poses, red, blue, board);
+    optics->wavelengths_nm[Channel::kRed] = wavelengths.red.wavelength_nm;
+    optics->wavelengths_nm[Channel::kBlue] = wavelengths.blue.wavelength_nm;
+    optics::Warnings warnings;
+    const Media media = optics::mediaFromEnvironment(optics->environment, optics->wavelengths_nm, &warnings);
+    printWarnings(warnings);
+    calibrated = StereoRig{RefractiveCamera(calibrated.left.lens(), calibrated.left.port(), media),
+                           RefractiveCamera(calibrated.right.lens(), calibrated.right.port(), media),
+                           calibrated.right_from_left};
+    auto channelJson = [](const WavelengthEstimate& e) {
+      return json{{"wavelength_nm", e.wavelength_nm}, {"sigma_nm", e.sigma_nm}, {"rms_px", e.rms_px}, {"corners", e.corners}};
+    };
+    port_section["wavelengths"] = {{"red", channelJson(wavelengths.red)},
+                                   {"green", {{"wavelength_nm", optics->wavelengths_nm[Channel::kGreen]}, {"fixed", true}}},
+                                   {"blue", channelJson(wavelengths.blue)}};
+    std::printf("dominant wavelengths: red %.1f +- %.1f nm (RMS %.3f px), blue %.1f +- %.1f nm (RMS %.3f px), green %.1f nm (fixed)\n",
+                wavelengths.red.wavelength_nm, wavelengths.red.sigma_nm, wavelengths.red.rms_px,
+                wavelengths.blue.wavelength_nm, wavelengths.blue.sigma_nm, wavelengths.blue.rms_px,
+                optics->wavelengths_nm[Channel::kGreen]);
+  }
   json section = loaded.calibration_json.empty() ? json::object() : json::parse(loaded.calibration_json);
   section["port"] = port_section;
   json report{{"format", "hullmap-calibration-report/1"},
@@ -305,7 +342,7 @@ void runPort(const PortOptions& options) {
                                                               foundViews(right), rig.right.imageSize(), "right",
                                                               ExistingFile::kKeep);
   writeFileAtomically((staging.path() / "report.json").string(), report.dump(2) + "\n", ExistingFile::kKeep);
-  writeRigFile(result.rig, options.output_path, loaded.optics, ExistingFile::kKeep, section.dump());
+  writeRigFile(calibrated, options.output_path, optics, ExistingFile::kKeep, section.dump());
   staging.commit();
   std::printf("%s: written; report in %s\n", options.output_path.c_str(), report_folder.c_str());
 }
@@ -356,6 +393,8 @@ void addCalibrateCommands(CLI::App& app) {
   port_command->add_option("--report", port->report_folder, "report folder (default: beside --out, NAME-report)");
   port_command->add_flag("--shared-port", port->shared_port, "both cameras behind one physical window");
   port_command->add_flag("--estimate-thickness", port->estimate_thickness, "estimate the ports' thickness too");
+  port_command->add_flag("--wavelengths", port->wavelengths,
+                         "estimate the red and blue channels' dominant wavelengths from their corners (green fixed)");
   port_command->callback([port] { runPort(*port); });
 }
 

@@ -65,9 +65,10 @@ add_library(hullmap_calibration
   calibration/air_calibration.cpp
   calibration/stereo_refinement.cpp
   calibration/port_calibration.cpp
-  calibration/perspective_comparison.cpp)
+  calibration/perspective_comparison.cpp
+  calibration/wavelength_calibration.cpp)
 target_link_libraries(hullmap_calibration
-  PUBLIC hullmap_stereo opencv_core
+  PUBLIC hullmap_rig hullmap_stereo opencv_core
   PRIVATE hullmap_dataset Ceres::ceres opencv_calib3d opencv_imgproc OpenMP::OpenMP_CXX)
 
 # The dive simulator: hull, survey and image formation, for ground truth.

@@ -39,6 +39,7 @@ hullmap_test(test_simulate libs/simulator/simulate_test.cpp hullmap_simulator op
 hullmap_test(test_checkerboard libs/calibration/checkerboard_test.cpp hullmap_calibration)
 hullmap_test(test_air_calibration libs/calibration/air_calibration_test.cpp hullmap_calibration)
 hullmap_test(test_port_calibration libs/calibration/port_calibration_test.cpp hullmap_calibration hullmap_rig)
+hullmap_test(test_wavelength_calibration libs/calibration/wavelength_calibration_test.cpp hullmap_calibration hullmap_rig)
 hullmap_test(test_calibration_board libs/simulator/calibration_board_test.cpp hullmap_simulator opencv_calib3d opencv_imgproc opencv_imgcodecs)
 hullmap_test(test_trajectory libs/dataset/trajectory_test.cpp hullmap_dataset)
 hullmap_test(test_cli cli/cli_test.cpp hullmap_commands)

@@ -11,13 +11,13 @@
 namespace hullmap {
 namespace {
 
-// The 8-bit green channel of a colour image (OpenCV's BGR order), or the
-// grey image itself, of either depth. Green: the channel the camera model
-// is referred to, free of the red and blue fringes a port adds.
-cv::Mat toGrey8(const cv::Mat& image) {
+// One 8-bit channel of a colour image (OpenCV's order: blue, green, red),
+// or the grey image itself, of either depth. Green by default: the channel
+// the camera model is referred to, free of the red and blue fringes a port adds.
+cv::Mat toGrey8(const cv::Mat& image, Channel channel) {
   cv::Mat grey;
   if (image.channels() >= 3) {
-    cv::extractChannel(image, grey, 1);
+    cv::extractChannel(image, grey, channel == Channel::kBlue ? 0 : channel == Channel::kGreen ? 1 : 2);
   } else {
     grey = image;
   }
@@ -53,7 +53,7 @@ std::optional<std::vector<Eigen::Vector2d>> findCheckerboard(const cv::Mat& grey
 }
 
 BoardDetections detectBoards(const std::string& folder, const CheckerboardGeometry& board,
-                             const std::optional<ImageSize>& expected_size) {
+                             const std::optional<ImageSize>& expected_size, Channel channel) {
   const std::vector<std::filesystem::path> images = listImageFiles(folder);
   BoardDetections detections;
   detections.views.resize(images.size());
@@ -73,7 +73,7 @@ BoardDetections detectBoards(const std::string& folder, const CheckerboardGeomet
                     std::to_string(expected_size->width) + " x " + std::to_string(expected_size->height) + " px";
       continue;
     }
-    std::optional<std::vector<Eigen::Vector2d>> corners = findCheckerboard(toGrey8(*image), board);
+    std::optional<std::vector<Eigen::Vector2d>> corners = findCheckerboard(toGrey8(*image, channel), board);
     if (!corners) {
       problems[k] = "no " + std::to_string(board.inner_columns) + " x " + std::to_string(board.inner_rows) +
                     " checkerboard found";

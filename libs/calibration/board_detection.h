@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "calibration/checkerboard.h"
+#include "camera/channel.h"
 #include "camera/lens.h"
 
 namespace hullmap {
@@ -43,9 +44,11 @@ std::optional<std::vector<Eigen::Vector2d>> findCheckerboard(const cv::Mat& grey
 // Every PNG and JPEG image of a folder, in natural order of names (in
 // parallel). Images that cannot be read, are not `expected_size` (when
 // given), or show no board are listed in `skipped` with the reason; never
-// fatal. Colour images are searched in their green channel, 16-bit ones
-// scaled to 8 bits.
+// fatal. Colour images are searched in one channel, 16-bit ones scaled to
+// 8 bits.
+// `channel`: which colour of a colour image is searched (green unless told).
 BoardDetections detectBoards(const std::string& folder, const CheckerboardGeometry& board,
-                             const std::optional<ImageSize>& expected_size = std::nullopt);
+                             const std::optional<ImageSize>& expected_size = std::nullopt,
+                             Channel channel = Channel::kGreen);
 
 }  // namespace hullmap

@@ -317,6 +317,7 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
   for (size_t p = 0; p < pairs.size(); ++p) {
     const size_t k = pairs[p];
     result.pairs.push_back({left[k] ? left[k]->image : right[k]->image, rms[p], !used[p]});
+    result.pair_index.push_back(k);
     result.left_from_board.push_back(used[p] ? transformOf(poses[p]) : RigidTransform{});
     if (!used[p]) continue;
     const int images = (left[k] ? 1 : 0) + (right[k] ? 1 : 0);

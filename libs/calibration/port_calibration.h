@@ -52,6 +52,7 @@ struct PortCalibration {
   double baseline_sigma_m = 0;
   double rms_px = 0;                 // over every corner of the pairs used
   std::vector<ViewResidual> pairs;   // every pair with a board in either image (named by an image of it)
+  std::vector<size_t> pair_index;    // the position of each entry of `pairs` among the pairs given
   std::vector<RigidTransform> left_from_board;  // per entry of `pairs` (identity for outliers)
   std::vector<CornerResidual> left_residuals, right_residuals;  // every corner of the pairs used
   // The parameters these images could not determine, in words (for
