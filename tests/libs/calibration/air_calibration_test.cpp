@@ -73,9 +73,8 @@ TEST(AirCalibration, RecoversAKnownLensWithinItsReportedUncertaintyAndRejectsABa
   std::normal_distribution<double> gross(0, 3.0);
   for (Eigen::Vector2d& corner : views[4].corners) corner += Eigen::Vector2d(gross(random), gross(random));
   const LensCalibration result = calibrateLensInAir(views, kBoard, AirCalibrationOptions{});
-  EXPECT_TRUE(result.residuals[4].outlier);
   for (size_t k = 0; k < views.size(); ++k) {
-    if (k != 4) EXPECT_FALSE(result.residuals[k].outlier) << k;
+    EXPECT_EQ(result.residuals[k].outlier, k == 4) << k;
   }
   // 0.1 px in each coordinate: sqrt(2) x 0.1 px per corner, the RMS OpenCV reports.
   EXPECT_NEAR(result.rms_px, 0.1 * std::sqrt(2.0), 0.015);
