@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -74,6 +75,20 @@ json skippedJson(const std::vector<SkippedImage>& skipped) {
   json list = json::array();
   for (const SkippedImage& image : skipped) list.push_back({{"image", image.image}, {"reason", image.reason}});
   return list;
+}
+
+// The report folder and the rig file appear together: the folder is
+// committed first, and removed again (it is ours, just made) if the rig
+// file cannot be written.
+void commitWithRig(StagingFolder& staging, const std::string& report_folder, const std::function<void()>& writeRig) {
+  staging.commit();
+  try {
+    writeRig();
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove_all(report_folder, ignored);
+    throw;
+  }
 }
 
 std::vector<BoardView> foundViews(const BoardDetections& detections) {
@@ -178,8 +193,8 @@ void runAir(const AirOptions& options) {
   }
   section["air"]["corner_coverage"] = report["corner_coverage"];
   writeFileAtomically((staging.path() / "report.json").string(), report.dump(2) + "\n", ExistingFile::kKeep);
-  writeRigFile(rig, options.output_path, template_rig.optics, ExistingFile::kKeep, section.dump());
-  staging.commit();
+  commitWithRig(staging, report_folder,
+                [&] { writeRigFile(rig, options.output_path, template_rig.optics, ExistingFile::kKeep, section.dump()); });
   std::printf("%s: written (ports and media from %s); report in %s\n", options.output_path.c_str(),
               options.template_rig.c_str(), report_folder.c_str());
 }
@@ -315,35 +330,39 @@ void runPort(const PortOptions& options) {
               outliers ? (", " + std::to_string(outliers) + " outlier pairs left out").c_str() : "");
   for (const std::string& problem : result.undetermined) std::printf("not determined by these images: %s\n", problem.c_str());
 
-  // The perspective approximation on the same images, beside the exact model.
-  const PerspectiveFit left_pinhole = fitPerspectiveToViews(foundViews(left), board);
-  const PerspectiveFit right_pinhole = fitPerspectiveToViews(foundViews(right), board);
-
   StagingFolder staging(report_folder);
-  auto residualMap = [&](const char* file, const std::vector<CornerResidual>& residuals, const std::string& title) {
-    return writeResidualMapPng((staging.path() / file).string(), residuals, rig.left.imageSize(), title,
-                               ExistingFile::kKeep);
-  };
-  const double refractive_left = residualMap("residuals_refractive_left.png", result.left_residuals, "left, refractive");
-  const double refractive_right = residualMap("residuals_refractive_right.png", result.right_residuals, "right, refractive");
-  residualMap("residuals_perspective_left.png", left_pinhole.residuals, "left, perspective approximation");
-  residualMap("residuals_perspective_right.png", right_pinhole.residuals, "right, perspective approximation");
-  report["perspective_approximation"] = {
-      {"model", "OpenCV pinhole with k1 k2 p1 p2 k3, calibrated on these underwater images"},
-      {"left_rms_px", left_pinhole.rms_px},
-      {"right_rms_px", right_pinhole.rms_px},
-      {"refractive_left_rms_px", refractive_left},
-      {"refractive_right_rms_px", refractive_right}};
-  std::printf("perspective approximation on the same images: RMS %.3f px left, %.3f px right (refractive: %.3f, %.3f)\n",
-              left_pinhole.rms_px, right_pinhole.rms_px, refractive_left, refractive_right);
+  // The perspective approximation on the same images, beside the exact
+  // model: a diagnosis, which too few views for a pinhole calibration
+  // only leave out.
+  report["perspective_approximation"]["model"] =
+      "OpenCV pinhole with k1 k2 p1 p2 k3, calibrated on these underwater images";
+  for (const bool in_right : {false, true}) {
+    const char* name = in_right ? "right" : "left";
+    const ImageSize& size = (in_right ? rig.right : rig.left).imageSize();
+    const std::string side(name);
+    const double refractive =
+        writeResidualMapPng((staging.path() / ("residuals_refractive_" + side + ".png")).string(),
+                            in_right ? result.right_residuals : result.left_residuals, size, side + ", refractive",
+                            ExistingFile::kKeep);
+    report["perspective_approximation"]["refractive_" + side + "_rms_px"] = refractive;
+    try {
+      const PerspectiveFit pinhole = fitPerspectiveToViews(foundViews(in_right ? right : left), board);
+      writeResidualMapPng((staging.path() / ("residuals_perspective_" + side + ".png")).string(), pinhole.residuals,
+                          size, side + ", perspective approximation", ExistingFile::kKeep);
+      report["perspective_approximation"][side + "_rms_px"] = pinhole.rms_px;
+      std::printf("%s: perspective approximation on the same images RMS %.3f px (refractive %.3f px)\n", name,
+                  pinhole.rms_px, refractive);
+    } catch (const InputError& error) {
+      report["perspective_approximation"][side + "_rms_px"] = std::string("not fitted: ") + error.what();
+    }
+  }
   report["corner_coverage"]["left"] = writeCornerCoveragePng(
       (staging.path() / "coverage_left.png").string(), foundViews(left), rig.left.imageSize(), "left", ExistingFile::kKeep);
   report["corner_coverage"]["right"] = writeCornerCoveragePng((staging.path() / "coverage_right.png").string(),
                                                               foundViews(right), rig.right.imageSize(), "right",
                                                               ExistingFile::kKeep);
   writeFileAtomically((staging.path() / "report.json").string(), report.dump(2) + "\n", ExistingFile::kKeep);
-  writeRigFile(calibrated, options.output_path, optics, ExistingFile::kKeep, section.dump());
-  staging.commit();
+  commitWithRig(staging, report_folder, [&] { writeRigFile(calibrated, options.output_path, optics, ExistingFile::kKeep, section.dump()); });
   std::printf("%s: written; report in %s\n", options.output_path.c_str(), report_folder.c_str());
 }
 

@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "calibration/robust_statistics.h"
 #include "calibration/stereo_refinement.h"
 #include "core/error.h"
 
@@ -23,26 +24,6 @@ std::vector<cv::Point2f> imagePoints(const std::vector<Eigen::Vector2d>& corners
   std::vector<cv::Point2f> points;
   for (const Eigen::Vector2d& corner : corners) points.emplace_back(corner.x(), corner.y());
   return points;
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-// Which of these RMS residuals are outliers: above both factor x the
-// median and the median plus three robust standard deviations (1.4826 x
-// the median absolute deviation), so that a set of uniformly good images
-// loses none of them.
-std::vector<bool> outliersAmong(const std::vector<double>& rms, double factor) {
-  const double middle = median(rms);
-  std::vector<double> deviations;
-  for (double value : rms) deviations.push_back(std::abs(value - middle));
-  const double threshold = std::max(factor * middle, middle + 3 * 1.4826 * median(deviations));
-  std::vector<bool> outliers;
-  for (double value : rms) outliers.push_back(value > threshold);
-  return outliers;
 }
 
 RigidTransform transformFrom(const cv::Mat& rotation_vector, const cv::Mat& translation) {
@@ -207,9 +188,10 @@ StereoAirCalibration calibrateStereoInAir(const std::vector<std::optional<BoardV
                      result.right.camera_from_board[r] * result.left.camera_from_board[l].inverse()});
   }
   requireViews(static_cast<int>(pairs.size()), options, "stereo pairs");
-  // A 9 x 6 board looks the same turned by 180 degrees, and a detector may
-  // number one camera's corners from the other end: such a pair's
-  // rotation is half a turn from the others'. Renumber its right corners.
+  // The grid of inner corners looks the same turned half round, and a
+  // detector that went by the grid alone would number one camera's corners
+  // from the other end: such a pair's rotation is half a turn from the
+  // others'. Renumber its right corners.
   auto angleDeg = [](const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
     return Eigen::AngleAxisd(a.inverse() * b).angle() * 180 / M_PI;
   };

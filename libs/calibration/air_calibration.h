@@ -37,7 +37,9 @@ struct LensCalibration {
   // scaled by the residuals (OpenCV's stdDeviationsIntrinsics).
   Intrinsics intrinsics_sigma;
   std::array<double, 8> distortion_sigma{};
-  double rms_px = 0;                     // over the images used
+  // Over the images used, and per view, under this lens' own calibration
+  // (which decided the outliers), even after a joint stereo refinement.
+  double rms_px = 0;
   std::vector<ViewResidual> residuals;   // every view given, in order
   // camera_from_board per view given (identity for outliers).
   std::vector<RigidTransform> camera_from_board;
@@ -57,8 +59,10 @@ struct StereoAirCalibration {
   Eigen::Vector3d translation_sigma_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_sigma_rad = Eigen::Vector3d::Zero();  // of the rotation vector
   double baseline_sigma_m = 0;
-  double rms_px = 0;                   // both cameras, over the pairs used
-  std::vector<ViewResidual> pairs;     // every pair seen by both (named by its left image)
+  double rms_px = 0;                   // both cameras, over the pairs used, after the joint refinement
+  // Every pair that both lenses' calibrations kept (named by its left
+  // image); the outlier pairs with their residual under OpenCV's stereo estimate.
+  std::vector<ViewResidual> pairs;
 };
 
 // `left` and `right` are the two cameras' views, pair by pair (an entry

@@ -28,8 +28,12 @@ CheckerboardGeometry parseBoardSpec(const std::string& spec, double square_m) {
   if (board.inner_columns < 3 || board.inner_rows < 3 || board.inner_columns > 100 || board.inner_rows > 100) {
     throw InputError("--board '" + spec + "': a checkerboard needs 3 to 100 inner corners a side");
   }
-  if (board.inner_columns == board.inner_rows) {
-    throw InputError("--board '" + spec + "': a square pattern has no orientation; its corners could be numbered from any side");
+  // With one count odd and the other even, the squares' colours tell the
+  // board's two ends apart; otherwise it looks the same turned half round
+  // and a detector could number its corners from either end.
+  if ((board.inner_columns + board.inner_rows) % 2 == 0) {
+    throw InputError("--board '" + spec + "': a board whose inner corner counts are both odd or both even looks "
+                     "the same turned half round; use one with an odd and an even count (e.g. 9x6)");
   }
   if (!(std::isfinite(square_m) && square_m > 0 && square_m < 1)) {
     throw InputError("--square-m must be a square's side in metres, more than 0 and less than 1");

@@ -10,6 +10,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "calibration/pose_block.h"
+#include "calibration/robust_statistics.h"
 #include "camera/perspective_approximation.h"
 #include "camera/refractive_camera.h"
 #include "core/error.h"
@@ -103,7 +104,9 @@ std::pair<RigidTransform, double> boardPose(const RefractiveCamera& camera, cons
   cv::Mat distortion(1, 8, CV_64F);
   for (int i = 0; i < 8; ++i) distortion.at<double>(i) = fitted_pinhole.distortion().coefficients[i];
   cv::Mat rotation_vector, translation;
-  cv::solvePnP(object, image, camera_matrix, distortion, rotation_vector, translation);
+  if (!cv::solvePnP(object, image, camera_matrix, distortion, rotation_vector, translation)) {
+    return {RigidTransform{}, INFINITY};
+  }
   std::array<double, 6> pose = {rotation_vector.at<double>(0), rotation_vector.at<double>(1),
                                 rotation_vector.at<double>(2), translation.at<double>(0),
                                 translation.at<double>(1), translation.at<double>(2)};
@@ -124,18 +127,21 @@ std::pair<RigidTransform, double> boardPose(const RefractiveCamera& camera, cons
   options.max_num_iterations = 50;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+  // A failed solve (a corner outside the aperture from the start, say)
+  // must not make its candidate look good.
+  if (!summary.IsSolutionUsable() || !(summary.final_cost >= 0)) return {transformOf(pose), INFINITY};
   return {transformOf(pose), 2 * summary.final_cost};
 }
 
 // The coarse search: the port distance (normal on the optical axis) whose
-// best board poses leave the least error, over 0.5 to 40 mm in 2.5 mm steps.
+// best board poses leave the least error, over 0.5 to 38 mm in 2.5 mm steps.
 // Returns it with the poses it gave (nullopt where the camera saw no board).
 std::pair<double, std::vector<std::optional<RigidTransform>>> searchPortDistance(
     const RefractiveCamera& camera, const std::vector<Eigen::Vector3d>& corners,
     const std::vector<std::optional<BoardView>>& views) {
   double best_distance = 0, best_error = INFINITY;
   std::vector<std::optional<RigidTransform>> best_poses;
-  for (double distance = 0.0005; distance <= 0.040 + 1e-12; distance += 0.0025) {
+  for (double distance = 0.0005; distance <= 0.038 + 1e-12; distance += 0.0025) {
     FlatPort port = camera.port();
     port.normal = Eigen::Vector3d::UnitZ();
     port.distance_m = distance;
@@ -159,12 +165,6 @@ std::pair<double, std::vector<std::optional<RigidTransform>>> searchPortDistance
     }
   }
   return {best_distance, best_poses};
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 }  // namespace
@@ -286,24 +286,29 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
     buildProblem(problem, true);
     solve(problem);
     const std::vector<double> rms = pairResiduals(nullptr);
+    std::vector<size_t> used_pairs;
     std::vector<double> used_rms;
     for (size_t p = 0; p < pairs.size(); ++p) {
-      if (used[p]) used_rms.push_back(rms[p]);
+      if (!used[p]) continue;
+      used_pairs.push_back(p);
+      used_rms.push_back(rms[p]);
     }
-    const double middle = median(used_rms);
-    std::vector<double> deviations;
-    for (double value : used_rms) deviations.push_back(std::abs(value - middle));
-    const double threshold = std::max(options.outlier_factor * middle, middle + 3 * 1.4826 * median(deviations));
-    bool rejected = false;
+    const std::vector<bool> outliers = outliersAmong(used_rms, options.outlier_factor);
+    if (std::none_of(outliers.begin(), outliers.end(), [](bool b) { return b; })) break;
+    for (size_t n = 0; n < used_pairs.size(); ++n) {
+      if (outliers[n]) used[used_pairs[n]] = false;
+    }
+    // What is left must still tie both cameras to the rig.
+    int remaining = 0, remaining_both = 0;
     for (size_t p = 0; p < pairs.size(); ++p) {
-      if (used[p] && rms[p] > threshold) {
-        used[p] = false;
-        rejected = true;
-      }
+      if (!used[p]) continue;
+      ++remaining;
+      remaining_both += left[pairs[p]] && right[pairs[p]];
     }
-    if (!rejected) break;
-    if (std::count(used.begin(), used.end(), true) < options.minimum_pairs) {
-      throw InputError("too many outlier pairs: fewer than " + std::to_string(options.minimum_pairs) + " remain");
+    if (remaining < options.minimum_pairs || remaining_both < 1) {
+      throw InputError("too many outlier pairs: " + std::to_string(remaining) + " remain (" +
+                       std::to_string(remaining_both) + " with the board in both images); at least " +
+                       std::to_string(options.minimum_pairs) + ", one in both, are needed");
     }
   }
   ceres::Problem problem;
@@ -347,7 +352,7 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
         "distance, all facing the camera, or too few");
   }
   auto block = [&](const double* parameters, int size) {
-    std::vector<double> matrix(size * size, 0);
+    std::vector<double> matrix(size * size, NAN);  // unknown, not zero, when the covariance failed
     if (covariance_ok) covariance.GetCovarianceBlock(parameters, parameters, matrix.data());
     for (double& value : matrix) value *= variance;
     return matrix;
@@ -377,9 +382,9 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
     const std::vector<double> distance = block(blocks_of_port.distance_thickness.data(), 2);
     // A unit vector's covariance lies in its tangent plane: its trace is
     // the variance of the direction's angle.
-    e.normal_sigma_deg = std::sqrt(std::max(0.0, normal[0] + normal[4] + normal[8])) * 180 / M_PI;
-    e.distance_sigma_m = std::sqrt(std::max(0.0, distance[0]));
-    e.thickness_sigma_m = options.estimate_thickness ? std::sqrt(std::max(0.0, distance[3])) : 0;
+    e.normal_sigma_deg = std::sqrt(normal[0] + normal[4] + normal[8]) * 180 / M_PI;
+    e.distance_sigma_m = std::sqrt(distance[0]);
+    e.thickness_sigma_m = options.estimate_thickness ? std::sqrt(distance[3]) : 0;
     // Thresholds far above what a usable set gives (hundredths of a degree,
     // tenths of a millimetre), far below what a degenerate one does.
     if (covariance_ok && e.distance_sigma_m > 0.002) {
@@ -408,15 +413,15 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
   }
   const std::vector<double> rig_covariance = block(rig_block.data(), 6);
   for (int i = 0; i < 3; ++i) {
-    result.rotation_sigma_rad[i] = std::sqrt(std::max(0.0, rig_covariance[i * 6 + i]));
-    result.translation_sigma_m[i] = std::sqrt(std::max(0.0, rig_covariance[(i + 3) * 6 + i + 3]));
+    result.rotation_sigma_rad[i] = std::sqrt(rig_covariance[i * 6 + i]);
+    result.translation_sigma_m[i] = std::sqrt(rig_covariance[(i + 3) * 6 + i + 3]);
   }
   const Eigen::Vector3d direction = result.rig.right_from_left.translation.normalized();
   Eigen::Matrix3d translation_covariance;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) translation_covariance(i, j) = rig_covariance[(i + 3) * 6 + j + 3];
   }
-  result.baseline_sigma_m = std::sqrt(std::max(0.0, direction.dot(translation_covariance * direction)));
+  result.baseline_sigma_m = std::sqrt(direction.dot(translation_covariance * direction));
   return result;
 }
 

@@ -27,7 +27,10 @@ struct PortCalibrationOptions {
   int minimum_pairs = 5;
 };
 
-// A port's estimate and one standard deviation of each of its parameters.
+// A port's estimate and one standard deviation of each of its parameters
+// (NaN where the covariance could not be computed). With a shared port
+// both cameras' estimates carry the window plane's standard deviations,
+// taken in the left camera's frame.
 struct PortEstimate {
   FlatPort port;
   double tilt_deg = 0;          // of the normal from the optical axis

@@ -109,7 +109,7 @@ StereoRefinement refineStereo(const std::vector<StereoCorners>& pairs, const Che
       const std::vector<Eigen::Vector2d>& observed = in_right ? pairs[p].right : pairs[p].left;
       LensBlocks& lens = in_right ? right_blocks : left_blocks;
       for (size_t c = 0; c < corners.size(); ++c) {
-        double residual[2];
+        double residual[2] = {NAN, NAN};  // stays NaN if the corner cannot be projected
         CornerError{corners[c], observed[c], in_right}(poses[p].data(), rig.data(), lens.intrinsics.data(),
                                                        lens.distortion.data(), residual);
         sum += residual[0] * residual[0] + residual[1] * residual[1];
@@ -125,8 +125,7 @@ StereoRefinement refineStereo(const std::vector<StereoCorners>& pairs, const Che
   const int free_parameters = 6 * static_cast<int>(pairs.size()) + 6 + 2 * (4 + distortion_coefficients);
   const double variance = total / std::max(1, residual_count - free_parameters);
   ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  covariance_options.null_space_rank = -1;  // report, do not fail, near-singular directions
+  covariance_options.algorithm_type = ceres::DENSE_SVD;  // fails, rather than guesses, where the set is degenerate
   ceres::Covariance covariance(covariance_options);
   std::vector<std::pair<const double*, const double*>> blocks;
   for (const double* block : {left_blocks.intrinsics.data(), left_blocks.distortion.data(),

@@ -2,6 +2,7 @@
 #include "calibration/wavelength_calibration.h"
 
 #include <cmath>
+#include <utility>
 
 #include "core/error.h"
 #include "optics/environment.h"
@@ -29,29 +30,36 @@ std::vector<double> channelResiduals(const StereoRig& rig, const RigOptics& opti
       const RigidTransform camera_from_board =
           in_right ? rig.right_from_left * *left_from_board[k] : *left_from_board[k];
       const RefractiveCamera& camera = in_right ? right : left;
+      // One entry per corner whatever the wavelength (NaN where no ray
+      // reaches it), so that the residuals of two wavelengths pair up.
       for (size_t c = 0; c < corners.size(); ++c) {
         const std::optional<Eigen::Vector2d> pixel =
             camera.projectToImagePlane(camera_from_board * corners[c], channel);
-        if (!pixel) continue;
-        residuals.push_back(pixel->x() - view->corners[c].x());
-        residuals.push_back(pixel->y() - view->corners[c].y());
+        residuals.push_back(pixel ? pixel->x() - view->corners[c].x() : NAN);
+        residuals.push_back(pixel ? pixel->y() - view->corners[c].y() : NAN);
       }
     }
   }
   return residuals;
 }
 
-double sumOfSquares(const std::vector<double>& values) {
+// The sum of squares of the finite values, and their count.
+std::pair<double, int> sumOfSquares(const std::vector<double>& values) {
   double sum = 0;
-  for (double value : values) sum += value * value;
-  return sum;
+  int count = 0;
+  for (double value : values) {
+    if (!std::isfinite(value)) continue;
+    sum += value * value;
+    ++count;
+  }
+  return {sum, count};
 }
 
 WavelengthEstimate estimateChannel(const StereoRig& rig, const RigOptics& optics, Channel channel, double low,
                                    double high, const std::vector<std::optional<RigidTransform>>& left_from_board,
                                    const ChannelViews& views, const std::vector<Eigen::Vector3d>& corners) {
   auto cost = [&](double wavelength) {
-    return sumOfSquares(channelResiduals(rig, optics, channel, wavelength, left_from_board, views, corners));
+    return sumOfSquares(channelResiduals(rig, optics, channel, wavelength, left_from_board, views, corners)).first;
   };
   // Golden-section search: the cost is smooth and has one minimum in the
   // range (the displacement grows monotonically with the dispersion).
@@ -78,9 +86,10 @@ WavelengthEstimate estimateChannel(const StereoRig& rig, const RigOptics& optics
   estimate.wavelength_nm = 0.5 * (a + b);
   const std::vector<double> residuals =
       channelResiduals(rig, optics, channel, estimate.wavelength_nm, left_from_board, views, corners);
-  estimate.corners = static_cast<int>(residuals.size() / 2);
+  const auto [squares, coordinates] = sumOfSquares(residuals);
+  estimate.corners = coordinates / 2;
   if (estimate.corners == 0) throw InputError(std::string("no corners were found in the ") + channelName(channel) + " channel");
-  estimate.rms_px = std::sqrt(sumOfSquares(residuals) / estimate.corners);
+  estimate.rms_px = std::sqrt(squares / estimate.corners);
   // sigma^2 = s^2 / (J^T J) with J = dr/dlambda by central differences and
   // s^2 the residual variance per coordinate.
   constexpr double kStep = 0.5;  // nm
@@ -89,11 +98,11 @@ WavelengthEstimate estimateChannel(const StereoRig& rig, const RigOptics& optics
   const std::vector<double> below =
       channelResiduals(rig, optics, channel, estimate.wavelength_nm - kStep, left_from_board, views, corners);
   double jtj = 0;
-  for (size_t i = 0; i < std::min({residuals.size(), above.size(), below.size()}); ++i) {
+  for (size_t i = 0; i < residuals.size(); ++i) {
     const double derivative = (above[i] - below[i]) / (2 * kStep);
-    jtj += derivative * derivative;
+    if (std::isfinite(derivative) && std::isfinite(residuals[i])) jtj += derivative * derivative;
   }
-  const double variance = sumOfSquares(residuals) / std::max<double>(1, residuals.size() - 1);
+  const double variance = squares / std::max(1, coordinates - 1);
   estimate.sigma_nm = jtj > 0 ? std::sqrt(variance / jtj) : INFINITY;
   return estimate;
 }

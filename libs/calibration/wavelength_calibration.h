@@ -31,8 +31,8 @@ struct WavelengthCalibration {
 // `left_from_board` per pair (nullopt where the pair was not used);
 // `left` and `right` per channel (red, blue): each pair's view in that
 // channel, or nothing. Searches red over 540 to 720 nm and blue over 400
-// to 520 nm. Throws InputError when the rig has no environment (its
-// indices then do not depend on a wavelength).
+// to 520 nm, with the indices from `optics` (the rig's environment).
+// Throws InputError when a channel shows no corners.
 struct ChannelViews {
   std::vector<std::optional<BoardView>> left, right;
 };
