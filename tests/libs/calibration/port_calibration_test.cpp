@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <ostream>
 #include <random>
 
 #include "core/error.h"
@@ -76,6 +77,9 @@ struct PortCase {
   bool shared;
   bool estimate_thickness;
 };
+
+// Test logs name a case, not its bytes.
+void PrintTo(const PortCase& c, std::ostream* out) { *out << c.name; }
 
 class PortRecovery : public ::testing::TestWithParam<PortCase> {};
 
