@@ -211,6 +211,11 @@ struct PortOptions {
   bool wavelengths = false;
 };
 
+json intrinsicsJson(const Intrinsics& k, const Intrinsics& sigma) {
+  return {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy},
+          {"sigma", {{"fx", sigma.fx}, {"fy", sigma.fy}, {"cx", sigma.cx}, {"cy", sigma.cy}}}};
+}
+
 json portJson(const PortEstimate& estimate, bool thickness_estimated) {
   const FlatPort& port = estimate.port;
   json result{{"normal", {port.normal.x(), port.normal.y(), port.normal.z()}},
@@ -250,6 +255,24 @@ void runPort(const PortOptions& options) {
   PortCalibrationOptions calibration;
   calibration.shared_port = options.shared_port;
   calibration.estimate_thickness = options.estimate_thickness;
+  // A rig from `calibrate air` knows how well its lenses are known: they
+  // are then refined within that, so that their uncertainty reaches the ports.
+  const json air = loaded.calibration_json.empty() ? json() : json::parse(loaded.calibration_json).value("air", json());
+  auto inAirSigma = [&](const char* camera) -> std::optional<Intrinsics> {
+    if (!air.contains(camera) || !air[camera].is_object() || !air[camera].contains("intrinsics_sigma")) return std::nullopt;
+    const json& s = air[camera]["intrinsics_sigma"];
+    const Intrinsics sigma{s.value("fx", NAN), s.value("fy", NAN), s.value("cx", NAN), s.value("cy", NAN)};
+    for (double value : sigma.asArray()) {
+      if (!(std::isfinite(value) && value > 0)) return std::nullopt;
+    }
+    return sigma;
+  };
+  calibration.left_intrinsics_sigma = inAirSigma("left");
+  calibration.right_intrinsics_sigma = inAirSigma("right");
+  const bool lens_prior = calibration.left_intrinsics_sigma && calibration.right_intrinsics_sigma;
+  std::fprintf(stderr, "calibrate port: %s\n",
+               lens_prior ? "lenses refined within their in-air standard deviations"
+                          : "lenses held fixed (the rig has no in-air standard deviations of both lenses)");
   std::fprintf(stderr, "calibrate port: searching the port distance, then refining everything\n");
   const PortCalibration result = calibratePortsUnderWater(rig, left.views, right.views, board, calibration);
 
@@ -257,7 +280,8 @@ void runPort(const PortOptions& options) {
   for (const ViewResidual& pair : result.pairs) outliers += pair.outlier;
   json port_section{{"board", options.board},
                     {"square_m", options.square_m},
-                    {"model", "exact refractive reprojection error, green channel, lenses from the air calibration fixed"},
+                    {"model", "exact refractive reprojection error, green channel"},
+                    {"lenses", lens_prior ? "refined within their in-air standard deviations" : "held fixed"},
                     {"shared_port", options.shared_port},
                     {"pairs_used", static_cast<int>(result.pairs.size()) - outliers},
                     {"rms_px", result.rms_px},
@@ -271,6 +295,8 @@ void runPort(const PortOptions& options) {
                                             result.rotation_sigma_rad.y() * 180 / M_PI,
                                             result.rotation_sigma_rad.z() * 180 / M_PI}},
                     {"undetermined", result.undetermined},
+                    {"left_intrinsics", intrinsicsJson(result.rig.left.lens().intrinsics(), result.left_intrinsics_sigma)},
+                    {"right_intrinsics", intrinsicsJson(result.rig.right.lens().intrinsics(), result.right_intrinsics_sigma)},
                     {"sigma_method", "covariance of the joint refinement, scaled by the residual variance"}};
   StereoRig calibrated = result.rig;
   std::optional<RigOptics> optics = loaded.optics;

@@ -37,7 +37,7 @@ struct RefractiveCornerError {
 
   template <typename T>
   bool operator()(const T* board_pose, const T* rig, const T* normal, const T* distance_thickness,
-                  T* residual) const {
+                  const T* intrinsics, T* residual) const {
     const T corner_t[3] = {T(corner.x()), T(corner.y()), T(corner.z())};
     T point[3];
     ceres::AngleAxisRotatePoint(board_pose, corner_t, point);
@@ -55,8 +55,7 @@ struct RefractiveCornerError {
       }
     }
     const T indices_t[3] = {T(indices[0]), T(indices[1]), T(indices[2])};
-    T intrinsics[4], distortion[8];
-    for (int i = 0; i < 4; ++i) intrinsics[i] = T(lens->intrinsicsBlock()[i]);
+    T distortion[8];
     for (int i = 0; i < 8; ++i) distortion[i] = T(lens->distortion().coefficients[i]);
     T pixel[2];
     if (!RefractiveCamera::projectGeneric(*lens, aperture, nullptr, point, port, indices_t, intrinsics, distortion,
@@ -69,7 +68,20 @@ struct RefractiveCornerError {
   }
 };
 
-using CornerCost = ceres::AutoDiffCostFunction<RefractiveCornerError, 2, 6, 6, 3, 2>;
+using CornerCost = ceres::AutoDiffCostFunction<RefractiveCornerError, 2, 6, 6, 3, 2, 4>;
+
+// The in-air calibration's knowledge of a lens' fx fy cx cy as residuals:
+// (p - p_air) / sigma_air, in units of the corners' pixel noise, so that
+// the lens may move under water as far as its in-air uncertainty allows.
+struct IntrinsicsPrior {
+  std::array<double, 4> in_air, weight;
+
+  template <typename T>
+  bool operator()(const T* intrinsics, T* residual) const {
+    for (int i = 0; i < 4; ++i) residual[i] = (intrinsics[i] - in_air[i]) * weight[i];
+    return true;
+  }
+};
 
 // A camera's port as two parameter blocks: the unit normal, then distance and thickness.
 struct PortBlocks {
@@ -112,15 +124,17 @@ std::pair<RigidTransform, double> boardPose(const RefractiveCamera& camera, cons
                                 translation.at<double>(1), translation.at<double>(2)};
   PortBlocks port(camera.port());
   std::array<double, 6> unused_rig{};
+  std::array<double, 4> intrinsics = camera.lens().intrinsics().asArray();
   ceres::Problem problem;
   for (size_t i = 0; i < corners.size(); ++i) {
     problem.AddResidualBlock(new CornerCost(new RefractiveCornerError{&camera.lens(), camera.port().diameter_m,
                                                                       camera.indicesBlock(Channel::kGreen), corners[i],
                                                                       view.corners[i], Seen::kLeft}),
                              nullptr, pose.data(), unused_rig.data(), port.normal.data(),
-                             port.distance_thickness.data());
+                             port.distance_thickness.data(), intrinsics.data());
   }
   problem.SetParameterBlockConstant(unused_rig.data());
+  problem.SetParameterBlockConstant(intrinsics.data());
   problem.SetParameterBlockConstant(port.normal.data());
   problem.SetParameterBlockConstant(port.distance_thickness.data());
   ceres::Solver::Options options;
@@ -203,6 +217,10 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
   if (options.shared_port) right_port.distance_m = left_distance;  // the plane's distance from the left camera
 
   PortBlocks left_blocks(left_port), right_blocks(right_port);
+  std::array<double, 4> left_intrinsics = rig.left.lens().intrinsics().asArray();
+  std::array<double, 4> right_intrinsics = rig.right.lens().intrinsics().asArray();
+  const bool lens_prior = options.left_intrinsics_sigma && options.right_intrinsics_sigma;
+  double pixel_sigma = 0;  // per coordinate, from the robust rounds: the priors' unit
   std::array<double, 6> rig_block = poseBlock(rig.right_from_left);
   std::vector<std::array<double, 6>> poses;
   for (size_t k : pairs) {
@@ -211,6 +229,17 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
 
   std::vector<bool> used(pairs.size(), true);
   auto buildProblem = [&](ceres::Problem& problem, bool robust) {
+    for (const bool in_right : {false, true}) {
+      std::array<double, 4>& intrinsics = in_right ? right_intrinsics : left_intrinsics;
+      if (!lens_prior || pixel_sigma <= 0) continue;
+      const Intrinsics& sigma = in_right ? *options.right_intrinsics_sigma : *options.left_intrinsics_sigma;
+      const std::array<double, 4> in_air = (in_right ? rig.right : rig.left).lens().intrinsics().asArray();
+      const std::array<double, 4> sigmas = sigma.asArray();
+      std::array<double, 4> weight{};
+      for (int i = 0; i < 4; ++i) weight[i] = pixel_sigma / sigmas[i];
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<IntrinsicsPrior, 4, 4>(new IntrinsicsPrior{in_air, weight}),
+                               nullptr, intrinsics.data());
+    }
     PortBlocks& right_port_blocks = options.shared_port ? left_blocks : right_blocks;
     for (size_t p = 0; p < pairs.size(); ++p) {
       if (!used[p]) continue;
@@ -226,7 +255,8 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
                                                        camera.indicesBlock(Channel::kGreen), corners[c],
                                                        view->corners[c], seen}),
               robust ? new ceres::HuberLoss(options.huber_px) : nullptr, poses[p].data(), rig_block.data(),
-              port.normal.data(), port.distance_thickness.data());
+              port.normal.data(), port.distance_thickness.data(),
+              in_right ? right_intrinsics.data() : left_intrinsics.data());
         }
       }
     }
@@ -234,6 +264,13 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
       if (!problem.HasParameterBlock(port->normal.data())) continue;
       problem.SetManifold(port->normal.data(), new ceres::SphereManifold<3>());
       if (!options.estimate_thickness) problem.SetManifold(port->distance_thickness.data(), new ceres::SubsetManifold(2, {1}));
+    }
+    // The lenses stay as calibrated in air unless their priors are known
+    // and the corners' noise measured (after the first robust round).
+    for (std::array<double, 4>* intrinsics : {&left_intrinsics, &right_intrinsics}) {
+      if (problem.HasParameterBlock(intrinsics->data()) && (!lens_prior || pixel_sigma <= 0)) {
+        problem.SetParameterBlockConstant(intrinsics->data());
+      }
     }
   };
   auto solve = [&](ceres::Problem& problem) {
@@ -265,7 +302,9 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
           double residual[2] = {NAN, NAN};
           RefractiveCornerError{&camera.lens(), camera.port().diameter_m, camera.indicesBlock(Channel::kGreen),
                                 corners[c], view->corners[c], seen}(poses[p].data(), rig_block.data(), port.normal.data(),
-                                                                    port.distance_thickness.data(), residual);
+                                                                    port.distance_thickness.data(),
+                                                                    in_right ? right_intrinsics.data() : left_intrinsics.data(),
+                                                                    residual);
           sum += residual[0] * residual[0] + residual[1] * residual[1];
           ++count;
           if (corners_out && used[p]) {
@@ -288,11 +327,15 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
     const std::vector<double> rms = pairResiduals(nullptr);
     std::vector<size_t> used_pairs;
     std::vector<double> used_rms;
+    double squares = 0;
     for (size_t p = 0; p < pairs.size(); ++p) {
       if (!used[p]) continue;
       used_pairs.push_back(p);
       used_rms.push_back(rms[p]);
+      squares += rms[p] * rms[p];
     }
+    // A corner's RMS error spreads over its two coordinates.
+    pixel_sigma = std::sqrt(squares / used_rms.size() / 2);
     const std::vector<bool> outliers = outliersAmong(used_rms, options.outlier_factor);
     if (std::none_of(outliers.begin(), outliers.end(), [](bool b) { return b; })) break;
     for (size_t n = 0; n < used_pairs.size(); ++n) {
@@ -334,11 +377,16 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
   // Covariance, scaled by the residual variance per coordinate.
   int free_parameters = 6 * static_cast<int>(std::count(used.begin(), used.end(), true)) + 6;
   free_parameters += (options.shared_port ? 1 : 2) * (2 + 1 + (options.estimate_thickness ? 1 : 0));
+  // Each prior adds as many residuals as its lens adds parameters.
   const double variance = sum / std::max(1, residual_count - free_parameters);
   ceres::Covariance::Options covariance_options;
   covariance_options.algorithm_type = ceres::DENSE_SVD;
   ceres::Covariance covariance(covariance_options);
   std::vector<const double*> blocks = {rig_block.data(), left_blocks.normal.data(), left_blocks.distance_thickness.data()};
+  if (lens_prior) {
+    blocks.push_back(left_intrinsics.data());
+    blocks.push_back(right_intrinsics.data());
+  }
   if (!options.shared_port) {
     blocks.push_back(right_blocks.normal.data());
     blocks.push_back(right_blocks.distance_thickness.data());
@@ -371,8 +419,19 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
   } else {
     estimated_right = right_blocks.port(rig.right.port().diameter_m);
   }
-  result.rig.left = RefractiveCamera(rig.left.lens(), estimated_left, rig.left.media());
-  result.rig.right = RefractiveCamera(rig.right.lens(), estimated_right, rig.right.media());
+  auto lensWith = [](const Lens& lens, const std::array<double, 4>& k) {
+    return Lens(lens.imageSize(), Intrinsics{k[0], k[1], k[2], k[3]}, lens.distortion());
+  };
+  result.rig.left = RefractiveCamera(lensWith(rig.left.lens(), left_intrinsics), estimated_left, rig.left.media());
+  result.rig.right = RefractiveCamera(lensWith(rig.right.lens(), right_intrinsics), estimated_right, rig.right.media());
+  if (lens_prior) {
+    auto intrinsicsSigma = [&](const std::array<double, 4>& k) {
+      const std::vector<double> c = block(k.data(), 4);
+      return Intrinsics{std::sqrt(c[0]), std::sqrt(c[5]), std::sqrt(c[10]), std::sqrt(c[15])};
+    };
+    result.left_intrinsics_sigma = intrinsicsSigma(left_intrinsics);
+    result.right_intrinsics_sigma = intrinsicsSigma(right_intrinsics);
+  }
 
   auto estimate = [&](const FlatPort& port, const PortBlocks& blocks_of_port, const char* camera) {
     PortEstimate e;

@@ -13,7 +13,7 @@
 namespace hullmap {
 
 // Calibration of the ports under water, with the lenses calibrated in air
-// held fixed: each camera's port normal and distance (and with
+// held fixed or to their in-air uncertainty: each camera's port normal and distance (and with
 // estimate_thickness its thickness), the stereo baseline and every board
 // pose, refined together with Ceres on the exact pixel error of every
 // corner through the refractive model (green channel), with a robust loss.
@@ -25,6 +25,11 @@ struct PortCalibrationOptions {
   double huber_px = 1.0;            // residuals beyond count linearly
   double outlier_factor = 2.5;      // as for the air calibration
   int minimum_pairs = 5;
+  // The in-air calibration's standard deviations of each lens' fx fy cx cy.
+  // Given (both), the intrinsics are refined too, held to their in-air
+  // values within these, so that the lenses' uncertainty reaches the
+  // ports'; otherwise the lenses are held fixed.
+  std::optional<Intrinsics> left_intrinsics_sigma, right_intrinsics_sigma;
 };
 
 // A port's estimate and one standard deviation of each of its parameters
@@ -53,6 +58,8 @@ struct PortCalibration {
   Eigen::Vector3d translation_sigma_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_sigma_rad = Eigen::Vector3d::Zero();
   double baseline_sigma_m = 0;
+  // With the lens priors: the refined intrinsics' standard deviations (zero otherwise).
+  Intrinsics left_intrinsics_sigma, right_intrinsics_sigma;
   double rms_px = 0;                 // over every corner of the pairs used
   std::vector<ViewResidual> pairs;   // every pair with a board in either image (named by an image of it)
   std::vector<size_t> pair_index;    // the position of each entry of `pairs` among the pairs given

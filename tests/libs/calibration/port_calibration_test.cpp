@@ -143,6 +143,40 @@ INSTANTIATE_TEST_SUITE_P(
                                true}),
     [](const ::testing::TestParamInfo<PortCase>& info) { return std::string(info.param.name); });
 
+// Lenses a little off after their in-air calibration (0.3 px in fx, cx):
+// held fixed, the error would land in the ports; held to their in-air
+// uncertainty, the ports' standard deviations account for it.
+TEST(PortCalibration, CarriesTheLensesInAirUncertaintyIntoThePorts) {
+  const StereoRig truth = rigWithPorts(port(3, 60, 0.007, 0.012), port(2, 250, 0.006, 0.012));
+  const Views views = simulatedViews(truth, 40, 0.3, 1.2, 0.7, 0.2, 14);
+  auto offLens = [](const Lens& lens) {
+    Intrinsics k = lens.intrinsics();
+    k.fx += 0.3;
+    k.fy += 0.3;
+    k.cx -= 0.3;
+    return Lens(lens.imageSize(), k, lens.distortion());
+  };
+  const StereoRig start{RefractiveCamera(offLens(truth.left.lens()), port(0, 0, 0.02, 0.012), truth.left.media()),
+                        RefractiveCamera(offLens(truth.right.lens()), port(0, 0, 0.02, 0.012), truth.right.media()),
+                        truth.right_from_left};
+  PortCalibrationOptions options;
+  options.left_intrinsics_sigma = options.right_intrinsics_sigma = Intrinsics{0.25, 0.25, 0.3, 0.15};
+  const PortCalibration result = calibratePortsUnderWater(start, views.left, views.right, kBoard, options);
+  for (bool right : {false, true}) {
+    const PortEstimate& estimate = right ? result.right : result.left;
+    const RefractiveCamera& true_camera = right ? truth.right : truth.left;
+    EXPECT_NEAR(estimate.port.distance_m, true_camera.port().distance_m, 3 * estimate.distance_sigma_m);
+    const double normal_error_deg =
+        std::acos(std::min(1.0, estimate.port.normal.dot(true_camera.port().normal))) * 180 / M_PI;
+    EXPECT_LT(normal_error_deg, 3 * estimate.normal_sigma_deg);
+    const Intrinsics& found = (right ? result.rig.right : result.rig.left).lens().intrinsics();
+    const Intrinsics& sigma = right ? result.right_intrinsics_sigma : result.left_intrinsics_sigma;
+    EXPECT_NEAR(found.fx, true_camera.lens().intrinsics().fx, 3 * sigma.fx);
+    EXPECT_NEAR(found.cx, true_camera.lens().intrinsics().cx, 3 * sigma.cx);
+    EXPECT_GT(sigma.fx, 0);
+  }
+}
+
 TEST(PortCalibration, ReportsWhatFrontalFarBoardsCannotDetermine) {
   const StereoRig truth = rigWithPorts(port(0, 0, 0.005, 0.012), port(0, 0, 0.005, 0.012));
   // Every board 1.4 to 1.6 m away and facing the camera within 3 degrees.
