@@ -38,7 +38,28 @@ bool exists(const std::string& path) {
   return stat(path.c_str(), &status) == 0;
 }
 
-std::string defaultReportFolder(const std::string& rig_path) {
+// Checked before any work; the writes refuse to replace as well.
+void refuseExistingOutputs(const std::string& rig_path, const std::string& report_folder) {
+  if (exists(rig_path)) throw InputError(rig_path + ": already exists; choose a new rig file");
+  if (exists(report_folder)) throw InputError(report_folder + ": already exists; choose a new report folder (--report)");
+}
+
+// The boards of one camera's folder, with every skipped image and the count
+// told on standard error.
+BoardDetections detectAndTell(const char* command, const std::string& folder, const char* camera,
+                              const CheckerboardGeometry& board, const std::optional<ImageSize>& expected_size) {
+  std::fprintf(stderr, "%s: finding the board in %s (%s)\n", command, folder.c_str(), camera);
+  BoardDetections detections = detectBoards(folder, board, expected_size);
+  for (const SkippedImage& image : detections.skipped) {
+    std::fprintf(stderr, "%s: skipped %s: %s\n", command, image.image.c_str(), image.reason.c_str());
+  }
+  std::fprintf(stderr, "%s: board found in %d of %zu images\n", command, detections.found(), detections.views.size());
+  return detections;
+}
+
+// --report, or by default NAME-report beside the rig file NAME.json.
+std::string reportFolder(const std::string& given, const std::string& rig_path) {
+  if (!given.empty()) return given;
   std::filesystem::path path(rig_path);
   return (path.parent_path() / (path.stem().string() + "-report")).string();
 }
@@ -111,27 +132,17 @@ void printLens(const char* name, const LensCalibration& lens) {
 
 void runAir(const AirOptions& options) {
   const CheckerboardGeometry board = parseBoardSpec(options.board, options.square_m);
-  const std::string report_folder = options.report_folder.empty() ? defaultReportFolder(options.output_path)
-                                                                  : options.report_folder;
-  // Checked before any work; the writes below refuse to replace as well.
-  if (exists(options.output_path)) throw InputError(options.output_path + ": already exists; choose a new rig file");
-  if (exists(report_folder)) throw InputError(report_folder + ": already exists; choose a new report folder (--report)");
+  const std::string report_folder = reportFolder(options.report_folder, options.output_path);
+  refuseExistingOutputs(options.output_path, report_folder);
   const LoadedRig template_rig = loadRigAndWarn(options.template_rig);
   AirCalibrationOptions calibration;
   calibration.rational = options.rational;
 
-  auto detect = [&](const std::string& folder, const char* camera) {
-    std::fprintf(stderr, "calibrate air: finding the board in %s (%s)\n", folder.c_str(), camera);
-    BoardDetections detections = detectBoards(folder, board);
-    for (const SkippedImage& image : detections.skipped) {
-      std::fprintf(stderr, "calibrate air: skipped %s: %s\n", image.image.c_str(), image.reason.c_str());
-    }
-    std::fprintf(stderr, "calibrate air: board found in %d of %zu images\n", detections.found(), detections.views.size());
-    return detections;
-  };
-  const BoardDetections left = detect(options.left_folder, "left");
+  const BoardDetections left = detectAndTell("calibrate air", options.left_folder, "left", board, std::nullopt);
   std::optional<BoardDetections> right;
-  if (!options.right_folder.empty()) right = detect(options.right_folder, "right");
+  if (!options.right_folder.empty()) {
+    right = detectAndTell("calibrate air", options.right_folder, "right", board, std::nullopt);
+  }
 
   StereoRig rig = template_rig.rig;
   json report{{"format", "hullmap-calibration-report/1"},
@@ -234,24 +245,15 @@ json portJson(const PortEstimate& estimate, bool thickness_estimated) {
 
 void runPort(const PortOptions& options) {
   const CheckerboardGeometry board = parseBoardSpec(options.board, options.square_m);
-  const std::string report_folder = options.report_folder.empty() ? defaultReportFolder(options.output_path)
-                                                                  : options.report_folder;
-  if (exists(options.output_path)) throw InputError(options.output_path + ": already exists; choose a new rig file");
-  if (exists(report_folder)) throw InputError(report_folder + ": already exists; choose a new report folder (--report)");
+  const std::string report_folder = reportFolder(options.report_folder, options.output_path);
+  refuseExistingOutputs(options.output_path, report_folder);
   const LoadedRig loaded = loadRigAndWarn(options.rig);
   const StereoRig& rig = loaded.rig;
 
-  auto detect = [&](const std::string& folder, const RefractiveCamera& camera, const char* name) {
-    std::fprintf(stderr, "calibrate port: finding the board in %s (%s)\n", folder.c_str(), name);
-    BoardDetections detections = detectBoards(folder, board, camera.imageSize());
-    for (const SkippedImage& image : detections.skipped) {
-      std::fprintf(stderr, "calibrate port: skipped %s: %s\n", image.image.c_str(), image.reason.c_str());
-    }
-    std::fprintf(stderr, "calibrate port: board found in %d of %zu images\n", detections.found(), detections.views.size());
-    return detections;
-  };
-  const BoardDetections left = detect(options.left_folder, rig.left, "left");
-  const BoardDetections right = detect(options.right_folder, rig.right, "right");
+  const BoardDetections left =
+      detectAndTell("calibrate port", options.left_folder, "left", board, rig.left.imageSize());
+  const BoardDetections right =
+      detectAndTell("calibrate port", options.right_folder, "right", board, rig.right.imageSize());
   PortCalibrationOptions calibration;
   calibration.shared_port = options.shared_port;
   calibration.estimate_thickness = options.estimate_thickness;

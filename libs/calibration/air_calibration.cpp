@@ -7,24 +7,13 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "calibration/opencv_conversion.h"
 #include "calibration/robust_statistics.h"
 #include "calibration/stereo_refinement.h"
 #include "core/error.h"
 
 namespace hullmap {
 namespace {
-
-std::vector<cv::Point3f> objectPoints(const CheckerboardGeometry& board) {
-  std::vector<cv::Point3f> points;
-  for (const Eigen::Vector3d& corner : checkerboardCorners(board)) points.emplace_back(corner.x(), corner.y(), corner.z());
-  return points;
-}
-
-std::vector<cv::Point2f> imagePoints(const std::vector<Eigen::Vector2d>& corners) {
-  std::vector<cv::Point2f> points;
-  for (const Eigen::Vector2d& corner : corners) points.emplace_back(corner.x(), corner.y());
-  return points;
-}
 
 RigidTransform transformFrom(const cv::Mat& rotation_vector, const cv::Mat& translation) {
   cv::Mat rotation;
@@ -35,14 +24,6 @@ RigidTransform transformFrom(const cv::Mat& rotation_vector, const cv::Mat& tran
   transform.rotation = Eigen::Quaterniond(r).normalized();
   transform.translation = Eigen::Vector3d(translation.at<double>(0), translation.at<double>(1), translation.at<double>(2));
   return transform;
-}
-
-cv::Mat cameraMatrix(const Intrinsics& k) { return (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1); }
-
-cv::Mat distortionVector(const Distortion& distortion) {
-  cv::Mat d(1, 8, CV_64F);
-  for (int i = 0; i < 8; ++i) d.at<double>(i) = distortion.coefficients[i];
-  return d;
 }
 
 double squaredError(const std::vector<cv::Point3f>& object, const std::vector<cv::Point2f>& image,
@@ -152,10 +133,7 @@ LensCalibration calibrateLensInAir(const std::vector<BoardView>& views, const Ch
 StereoAirCalibration calibrateStereoInAir(const std::vector<std::optional<BoardView>>& left,
                                           const std::vector<std::optional<BoardView>>& right,
                                           const CheckerboardGeometry& board, const AirCalibrationOptions& options) {
-  if (left.size() != right.size()) {
-    throw InputError("the left folder holds " + std::to_string(left.size()) + " images and the right " +
-                     std::to_string(right.size()) + ": pairs are matched by their order");
-  }
+  requireOnePairPerImage(left.size(), right.size());
   // Each lens on all of its views; `position` maps a pair to its view in them.
   auto viewsOf = [](const std::vector<std::optional<BoardView>>& all, std::vector<int>* position) {
     std::vector<BoardView> views;

@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.h"
 #include "dataset/image_file.h"
 
 namespace hullmap {
@@ -26,6 +27,13 @@ cv::Mat toGrey8(const cv::Mat& image, Channel channel) {
 }
 
 }  // namespace
+
+void requireOnePairPerImage(size_t left_images, size_t right_images) {
+  if (left_images != right_images) {
+    throw InputError("the left folder holds " + std::to_string(left_images) + " images and the right " +
+                     std::to_string(right_images) + ": pairs are matched by their order");
+  }
+}
 
 int BoardDetections::found() const {
   int count = 0;

@@ -46,6 +46,10 @@ std::optional<std::vector<Eigen::Vector2d>> findCheckerboard(const cv::Mat& grey
 // given), or show no board are listed in `skipped` with the reason; never
 // fatal. Colour images are searched in one channel, 16-bit ones scaled to
 // 8 bits.
+// Stereo images pair up by their order in the two folders: throws
+// InputError naming both counts when they differ.
+void requireOnePairPerImage(size_t left_images, size_t right_images);
+
 // `channel`: which colour of a colour image is searched (green unless told).
 BoardDetections detectBoards(const std::string& folder, const CheckerboardGeometry& board,
                              const std::optional<ImageSize>& expected_size = std::nullopt,

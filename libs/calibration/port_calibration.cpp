@@ -9,6 +9,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "calibration/opencv_conversion.h"
 #include "calibration/pose_block.h"
 #include "calibration/robust_statistics.h"
 #include "camera/perspective_approximation.h"
@@ -104,19 +105,11 @@ struct PortBlocks {
 // pinhole fitted to that camera under water gives a start (solvePnP), the
 // exact model the answer. Returns the pose and the sum of squared errors.
 std::pair<RigidTransform, double> boardPose(const RefractiveCamera& camera, const Lens& fitted_pinhole,
-                                            const std::vector<Eigen::Vector3d>& corners, const BoardView& view) {
-  std::vector<cv::Point3f> object;
-  std::vector<cv::Point2f> image;
-  for (size_t i = 0; i < corners.size(); ++i) {
-    object.emplace_back(corners[i].x(), corners[i].y(), corners[i].z());
-    image.emplace_back(view.corners[i].x(), view.corners[i].y());
-  }
-  const Intrinsics& k = fitted_pinhole.intrinsics();
-  const cv::Mat camera_matrix = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-  cv::Mat distortion(1, 8, CV_64F);
-  for (int i = 0; i < 8; ++i) distortion.at<double>(i) = fitted_pinhole.distortion().coefficients[i];
+                                            const CheckerboardGeometry& board, const BoardView& view) {
+  const std::vector<Eigen::Vector3d> corners = checkerboardCorners(board);
   cv::Mat rotation_vector, translation;
-  if (!cv::solvePnP(object, image, camera_matrix, distortion, rotation_vector, translation)) {
+  if (!cv::solvePnP(objectPoints(board), imagePoints(view.corners), cameraMatrix(fitted_pinhole.intrinsics()),
+                    distortionVector(fitted_pinhole.distortion()), rotation_vector, translation)) {
     return {RigidTransform{}, INFINITY};
   }
   std::array<double, 6> pose = {rotation_vector.at<double>(0), rotation_vector.at<double>(1),
@@ -151,7 +144,7 @@ std::pair<RigidTransform, double> boardPose(const RefractiveCamera& camera, cons
 // best board poses leave the least error, over 0.5 to 38 mm in 2.5 mm steps.
 // Returns it with the poses it gave (nullopt where the camera saw no board).
 std::pair<double, std::vector<std::optional<RigidTransform>>> searchPortDistance(
-    const RefractiveCamera& camera, const std::vector<Eigen::Vector3d>& corners,
+    const RefractiveCamera& camera, const CheckerboardGeometry& board,
     const std::vector<std::optional<BoardView>>& views) {
   double best_distance = 0, best_error = INFINITY;
   std::vector<std::optional<RigidTransform>> best_poses;
@@ -166,7 +159,7 @@ std::pair<double, std::vector<std::optional<RigidTransform>>> searchPortDistance
 #pragma omp parallel for schedule(dynamic, 1)
     for (size_t k = 0; k < views.size(); ++k) {
       if (!views[k]) continue;
-      const auto [pose, error] = boardPose(candidate, pinhole, corners, *views[k]);
+      const auto [pose, error] = boardPose(candidate, pinhole, board, *views[k]);
       poses[k] = pose;
       errors[k] = error;
     }
@@ -186,10 +179,7 @@ std::pair<double, std::vector<std::optional<RigidTransform>>> searchPortDistance
 PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector<std::optional<BoardView>>& left,
                                          const std::vector<std::optional<BoardView>>& right,
                                          const CheckerboardGeometry& board, const PortCalibrationOptions& options) {
-  if (left.size() != right.size()) {
-    throw InputError("the left folder holds " + std::to_string(left.size()) + " images and the right " +
-                     std::to_string(right.size()) + ": pairs are matched by their order");
-  }
+  requireOnePairPerImage(left.size(), right.size());
   const std::vector<Eigen::Vector3d> corners = checkerboardCorners(board);
   // The pairs with a board in either image.
   std::vector<size_t> pairs;
@@ -205,8 +195,8 @@ PortCalibration calibratePortsUnderWater(const StereoRig& rig, const std::vector
   }
 
   // A start that needs nothing from the user: the coarse search per camera.
-  const auto [left_distance, left_poses] = searchPortDistance(rig.left, corners, left);
-  const auto [right_distance, right_poses] = searchPortDistance(rig.right, corners, right);
+  const auto [left_distance, left_poses] = searchPortDistance(rig.left, board, left);
+  const auto [right_distance, right_poses] = searchPortDistance(rig.right, board, right);
   PortCalibration result(rig);
   result.initial_distance_left_m = left_distance;
   result.initial_distance_right_m = right_distance;

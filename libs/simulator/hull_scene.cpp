@@ -203,14 +203,15 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
   SurfaceLocation location;
   SurfaceAtlas::Sample surface;
   const SurfaceLocation start = locateOnHull(hull_, origin + t * direction);
-  if (sectionPart(hull_, start.s) != SectionPart::kBilge) {
+  const SectionPart start_part = sectionPart(hull_, start.s);
+  if (start_part != SectionPart::kBilge) {
     // The side and the bottom, where most rays land, have their own fast
     // and exact march; a ray that passes onto the bilge goes on below.
     constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
     const SurfaceRates rates = ratesAlong(hull_, start, direction);
     const FlatPartRay ray{start.x * kCellsPerMetre, start.s * kCellsPerMetre, start.height,
                           rates.x * kCellsPerMetre, rates.s * kCellsPerMetre, rates.height};
-    const bool side = sectionPart(hull_, start.s) == SectionPart::kSide;
+    const bool side = start_part == SectionPart::kSide;
     FlatPartBounds bounds;
     bounds.v_low = side ? 0 : (hull_.sideLength() + hull_.bilgeLength()) * kCellsPerMetre;
     bounds.v_high = side ? hull_.sideLength() * kCellsPerMetre : INFINITY;
