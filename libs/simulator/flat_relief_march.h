@@ -27,7 +27,7 @@ struct FlatPartCrossing {
   double t;  // the crossing (kHit), or where the ray left the flat part (kLeftPart)
   // At the crossing: its surface coordinates, and the atlas there with its albedo.
   double x = 0, s = 0;
-  SurfaceAtlas::Sample surface;
+  SurfaceAtlas::Sample surface{};
 };
 
 // The first crossing of the ray with the atlas' triangulated relief, from

@@ -77,7 +77,8 @@ HullScene::HullScene(const HullForm& hull, const HullAppearance& appearance)
     : hull_(hull),
       appearance_(appearance),
       atlas_(appearance, hull.length_m, hull.sectionLength()),
-      relief_top_(hull.offsetBy(appearance.highestRelief() + 1e-4)) {
+      relief_top_(hull.offsetBy(appearance.highestRelief() + 1e-4)),
+      relief_bottom_(hull.offsetBy(appearance.lowestRelief() - 1e-4)) {
   if (appearance.structure().bilge_keel) bilge_keel_.emplace(hull, *appearance.structure().bilge_keel);
 }
 
@@ -88,6 +89,22 @@ std::optional<SurfaceSample> HullScene::intersect(const Eigen::Vector3d& origin,
   std::optional<SurfaceSample> keel = intersectBilgeKeel(origin, direction);
   if (keel && (!relief || keel->distance < relief->distance)) return keel;
   return relief;
+}
+
+void HullScene::prepareFor(const std::vector<ProbeRay>& probes) const {
+  // A ray reads the relief between the surfaces above and below it, which
+  // lie a few millimetres apart: the tiles where it crosses the two hold
+  // all it reads but for the rare ray that crosses a tile's edge between.
+  std::vector<Eigen::Vector2d> crossings;
+  crossings.reserve(2 * probes.size());
+  for (const ProbeRay& probe : probes) {
+    for (const HullForm* surface : {&relief_top_, &relief_bottom_}) {
+      if (const std::optional<HullHit> hit = intersectHull(*surface, probe.origin, probe.direction)) {
+        crossings.emplace_back(hit->x, hit->s);
+      }
+    }
+  }
+  atlas_.prepareTilesAt(crossings);
 }
 
 std::optional<SurfaceSample> HullScene::intersectBilgeKeel(const Eigen::Vector3d& origin,

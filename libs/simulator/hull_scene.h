@@ -21,6 +21,8 @@ class HullScene : public Scene {
 
   std::optional<SurfaceSample> intersect(const Eigen::Vector3d& origin,
                                          const Eigen::Vector3d& direction) const override;
+  // Builds the atlas tiles where the probes pass through the relief.
+  void prepareFor(const std::vector<ProbeRay>& probes) const override;
 
   SurfaceAtlas& atlas() { return atlas_; }
   const SurfaceAtlas& atlas() const { return atlas_; }
@@ -37,7 +39,8 @@ class HullScene : public Scene {
   HullForm hull_;
   const HullAppearance& appearance_;
   SurfaceAtlas atlas_;
-  HullForm relief_top_;  // the surface just above the highest relief, where the search starts
+  HullForm relief_top_;     // the surface just above the highest relief, where the search starts
+  HullForm relief_bottom_;  // the surface just below the lowest relief
   std::optional<BilgeKeelGeometry> bilge_keel_;
 };
 

@@ -39,6 +39,27 @@ struct PixelSample {
   RigidTransform world_from_camera;
 };
 
+// Rays spread over the image (every kProbeSpacing pixels, green, at the
+// exposure's ends), for Scene::prepareFor.
+std::vector<Scene::ProbeRay> probeRays(const RefractiveCamera& camera, const Exposure& exposure, bool moving) {
+  constexpr int kProbeSpacing = 8;  // a few millimetres on the hull: far less than a tile of the atlas
+  const ImageSize& size = camera.imageSize();
+  std::vector<Scene::ProbeRay> probes;
+  for (int v = 0; v < size.height; v += kProbeSpacing) {
+    for (int u = 0; u < size.width; u += kProbeSpacing) {
+      const std::optional<Eigen::Vector3d> in_air = camera.lens().backprojectToDirection(Eigen::Vector2d(u, v));
+      if (!in_air) continue;
+      const std::optional<Ray> ray = camera.rayThroughPort(*in_air, Channel::kGreen);
+      if (!ray) continue;
+      for (const RigidTransform* pose : {&exposure.open, &exposure.close}) {
+        probes.push_back({*pose * ray->origin, pose->rotation * ray->direction});
+        if (!moving) break;
+      }
+    }
+  }
+  return probes;
+}
+
 }  // namespace
 
 cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const RefractiveCamera& camera,
@@ -54,6 +75,7 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
   // permutation, since the stride shares no factor with the count.
   int time_stride = 7;
   while (std::gcd(time_stride, samples) != 1) time_stride += 2;
+  scene.prepareFor(probeRays(camera, exposure, moving));
 #pragma omp parallel
   {
     std::vector<PixelSample> pixel_samples(samples);

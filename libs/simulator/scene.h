@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 namespace hullmap {
 
@@ -23,6 +24,17 @@ class Scene {
   // The first surface a ray meets, or nullopt; `direction` is a unit vector.
   virtual std::optional<SurfaceSample> intersect(const Eigen::Vector3d& origin,
                                                  const Eigen::Vector3d& direction) const = 0;
+
+  // A ray, as the renderer hands a sparse set of an image's rays to prepareFor.
+  struct ProbeRay {
+    Eigen::Vector3d origin, direction;  // world frame, unit direction
+  };
+  // Called before an image is traced, with rays spread over it. A scene that
+  // builds its data lazily builds what those rays need here, on all threads
+  // at once; otherwise threads tracing neighbouring rows would wait on each
+  // other for the same data. Only a matter of speed: intersect() builds
+  // whatever is still missing.
+  virtual void prepareFor(const std::vector<ProbeRay>& probes) const { (void)probes; }
 };
 
 }  // namespace hullmap

@@ -182,6 +182,23 @@ SurfaceAtlas::Block SurfaceAtlas::blockBelow(double x, double s, double height_m
                 fi, fj);
 }
 
+void SurfaceAtlas::prepareTilesAt(const std::vector<Eigen::Vector2d>& points) const {
+  std::vector<std::int64_t> missing;  // slots, tile_j * tiles_x_ + tile_i
+  for (const Eigen::Vector2d& point : points) {
+    if (!covers(point.x(), point.y())) continue;
+    const std::int64_t tile_i = floorDivide(gridPosition(point.x(), gridPointsX()).cell, kTileCells);
+    const std::int64_t tile_j = floorDivide(gridPosition(point.y(), gridPointsS()).cell, kTileCells);
+    const std::int64_t slot = tile_j * tiles_x_ + tile_i;
+    if (!tiles_[slot].load(std::memory_order_acquire)) missing.push_back(slot);
+  }
+  std::sort(missing.begin(), missing.end());
+  missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    tile(missing[k] % tiles_x_, missing[k] / tiles_x_);
+  }
+}
+
 void SurfaceAtlas::beginFrame() {
   for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
     Tile* resident = tiles_[k].load();

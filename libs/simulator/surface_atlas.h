@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "simulator/hull_appearance.h"
 
@@ -95,6 +96,10 @@ class SurfaceAtlas {
   // The tile of cells tile_i kTileCells to (tile_i + 1) kTileCells - 1
   // along x, and likewise along s.
   TileView tileView(std::int64_t tile_i, std::int64_t tile_j) const;
+
+  // Builds the missing tiles that hold these covered points (x, s), all
+  // threads at once, a tile per thread; points not covered are passed over.
+  void prepareTilesAt(const std::vector<Eigen::Vector2d>& points) const;
 
   // Call between frames, never while rendering: releases the tiles that no
   // ray has needed during this frame and the one before.

@@ -65,6 +65,35 @@ TEST(SurfaceAtlas, ReleasesTilesNoRayNeededForTwoFrames) {
   EXPECT_EQ(atlas.residentBytes(), one_tile);
 }
 
+TEST(SurfaceAtlas, PreparesEachTileOnceAndOnlyForCoveredPoints) {
+  const HullAppearance appearance(3, HullStructure{});
+  const SurfaceAtlas atlas(appearance, kHull.length_m, kHull.sectionLength());
+  // Two points in one tile (a tile is 0.128 m square), one in the next, two off the hull.
+  atlas.prepareTilesAt({{10.01, 2.01}, {10.02, 2.02}, {10.2, 2.01}, {-1, 2}, {10, -1}});
+  const std::size_t prepared = atlas.residentBytes();
+  atlas.height(10.2, 2.01);
+  atlas.height(10.01, 2.02);
+  EXPECT_EQ(atlas.residentBytes(), prepared);  // nothing left to build
+  atlas.height(11, 2);
+  EXPECT_EQ(atlas.residentBytes(), 3 * prepared / 2);
+}
+
+TEST(HullScene, PreparesTheTilesItsRaysReadOnTheSideAndTheBottom) {
+  const HullAppearance appearance(3, withSeaChest());
+  const HullScene scene(kHull, appearance);
+  std::vector<Scene::ProbeRay> probes;
+  for (double s0 : {2.2, 6.5}) {  // side, bottom
+    const Eigen::Vector3d normal = kHull.normalAt(s0);
+    const Eigen::Vector3d direction = (-normal + 0.3 * Eigen::Vector3d::UnitX()).normalized();
+    probes.push_back({kHull.pointAt(12.0, s0) - 0.8 * direction, direction});
+  }
+  scene.prepareFor(probes);
+  const std::size_t prepared = scene.atlas().residentBytes();
+  EXPECT_GT(prepared, 0u);
+  for (const Scene::ProbeRay& probe : probes) ASSERT_TRUE(scene.intersect(probe.origin, probe.direction));
+  EXPECT_EQ(scene.atlas().residentBytes(), prepared);
+}
+
 // The first crossing of the relief along a ray, by brute force: dense
 // sampling of the ray, then bisection.
 std::optional<double> firstCrossing(const HullForm& hull, const SurfaceAtlas& atlas, const Eigen::Vector3d& origin,
@@ -129,7 +158,9 @@ TEST(HullScene, FollowsRaysThatCrossFromAFlatPartOntoTheBilgeInsideTheRelief) {
     ASSERT_EQ(hit.has_value(), expected.has_value()) << "trial " << trial;
     // Within a micrometre: the bilge's march meets its tolerance in height,
     // which these grazing rays stretch along their length.
-    if (hit) ASSERT_NEAR(hit->distance, *expected, 1e-6) << "trial " << trial;
+    if (hit) {
+      ASSERT_NEAR(hit->distance, *expected, 1e-6) << "trial " << trial;
+    }
   }
 }
 
