@@ -135,6 +135,7 @@ void runStereoBenchmark(const BenchOptions& options) {
   const int disparities = stereo.matching().disparities;
   DepthErrors ours, sgbm_pseudo, sgbm_perspective;
   std::vector<double> ours_s, matcher_s, sgbm_s;
+  MatchingWorkspace workspace;
   Progress progress("bench stereo", frames);
   for (int k = 0; k < frames; ++k) {
     const cv::Mat left = readImageFileOrThrow((root / dive.frames[k].left).string());
@@ -144,14 +145,14 @@ void runStereoBenchmark(const BenchOptions& options) {
     if (truth.empty() || truth.type() != CV_32FC1) throw InputError(truth_path + ": no float32 ground-truth depth map");
 
     auto start = std::chrono::steady_clock::now();
-    const StereoDepth result = stereo.compute(left, right);
+    const StereoDepth result = stereo.compute(left, right, &workspace);
     ours_s.push_back(secondsSince(start));
     ours.add(result.depth, truth);
 
     const cv::Mat pseudo_left = stereo.pseudoRectified(Side::kLeft, left);
     const cv::Mat pseudo_right = stereo.pseudoRectified(Side::kRight, right);
     start = std::chrono::steady_clock::now();
-    matchSemiGlobal(pseudo_left, pseudo_right, &stereo.bends(), stereo.matching());
+    matchSemiGlobal(pseudo_left, pseudo_right, &stereo.bends(), stereo.matching(), &workspace);
     matcher_s.push_back(secondsSince(start));
     cv::Mat disparity16;
     start = std::chrono::steady_clock::now();
@@ -192,8 +193,7 @@ void runStereoBenchmark(const BenchOptions& options) {
         {"hullmap_matcher_alone", median(matcher_s)},
         {"opencv_sgbm_3way", median(sgbm_s)}}},
       {"model_bytes", stereo.modelMemoryBytes()},
-      {"matcher_bytes_per_pair", static_cast<double>(rig.left.imageSize().width) * rig.left.imageSize().height *
-                                      disparities * 5},
+      {"matcher_bytes_per_pair", static_cast<double>(workspace.bytes())},
       {"peak_resident_bytes", static_cast<double>(usage.ru_maxrss) * 1024}};
   std::cout << report.dump(2) << std::endl;
 }

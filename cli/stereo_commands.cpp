@@ -178,7 +178,8 @@ void runDive(const DiveOptions& options) {
   const int nested = omp_get_max_active_levels();
   omp_set_max_active_levels(1);  // the matcher inside each frame runs on its frame's thread
   // Two frames at a time whatever the cores: each holds its matcher's
-  // volumes, about 0.5 GB at 1024 x 768 and 128 disparities.
+  // workspace, 0.3 GB at 1024 x 768 and 128 disparities.
+  std::vector<MatchingWorkspace> workspaces(2);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(2)
   for (size_t n = 0; n < todo.size(); ++n) {
     const size_t k = todo[n];
@@ -186,7 +187,7 @@ void runDive(const DiveOptions& options) {
       const std::filesystem::path root(options.dive);
       const cv::Mat left = readImageFileOrThrow((root / dive.frames[k].left).string());
       const cv::Mat right = readImageFileOrThrow((root / dive.frames[k].right).string());
-      const StereoDepth result = stereo.compute(left, right);
+      const StereoDepth result = stereo.compute(left, right, &workspaces[omp_get_thread_num()]);
       const std::string stem = (std::filesystem::path(options.output) / ("left_" + frameFileStem(k))).string();
       // The confidence first (replacing one an interrupted run left), the
       // depth last: its existence marks the frame done.

@@ -75,7 +75,7 @@ cv::Mat RefractiveStereo::pseudoRectified(Side side, const cv::Mat& raw) const {
   return luminance;
 }
 
-StereoDepth RefractiveStereo::compute(const cv::Mat& left, const cv::Mat& right) const {
+StereoDepth RefractiveStereo::compute(const cv::Mat& left, const cv::Mat& right, MatchingWorkspace* workspace) const {
   const ImageSize& size = rectification_.imageSize();
   for (const cv::Mat* image : {&left, &right}) {
     if (image->cols != size.width || image->rows != size.height) {
@@ -85,7 +85,7 @@ StereoDepth RefractiveStereo::compute(const cv::Mat& left, const cv::Mat& right)
   }
   StereoDepth result;
   result.pseudo = matchSemiGlobal(pseudoRectified(Side::kLeft, left), pseudoRectified(Side::kRight, right), &bends_,
-                                  matching_);
+                                  matching_, workspace);
   result.depth = rawDepth(result.pseudo.disparity);
   result.confidence = cv::Mat1f(size.height, size.width, 0.0f);
   for (int v = 0; v < size.height; ++v) {

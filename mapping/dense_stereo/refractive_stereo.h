@@ -37,8 +37,10 @@ class RefractiveStereo {
   // Throws InputError for a rig that cannot be pseudo-rectified or a depth range that is not one.
   RefractiveStereo(const StereoRig& rig, const RefractiveStereoOptions& options = {});
 
-  // `left`, `right`: raw images of the rig's size, colour (BGR) or grey, 8 or 16 bit.
-  StereoDepth compute(const cv::Mat& left, const cv::Mat& right) const;
+  // `left`, `right`: raw images of the rig's size, colour (BGR) or grey,
+  // 8 or 16 bit. With a workspace the matcher reuses its memory (one per
+  // pair computed at a time).
+  StereoDepth compute(const cv::Mat& left, const cv::Mat& right, MatchingWorkspace* workspace = nullptr) const;
   // A raw image pseudo-rectified, as the matcher sees it (8-bit): each
   // colour through its own channel's map, which undoes the port's lateral
   // chromatic aberration (exactly at the reference distance), then

@@ -1,224 +1,405 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dense_stereo/semi_global_matching.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
 #include "dense_stereo/census.h"
 #include "dense_stereo/large_buffer.h"
 
+// The path sweeps are vector code: with AVX2 a vector holds 16 disparities'
+// path costs, twice SSE2's. Where the CPU has it, the clone built for it runs.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define HULLMAP_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define HULLMAP_VECTOR_CLONES
+#endif
+
 namespace hullmap {
+
+// The cost volume and the path sums, [y][x][d], left uninitialised until
+// written: zeroing them first took a sixth of a pair's time, and fresh
+// pages from the kernel (cleared by it) a fifth, hence kept between pairs.
+struct MatchingWorkspace::Buffers {
+  size_t voxels = 0;
+  std::optional<LargeBuffer<std::uint8_t>> costs;
+  std::optional<LargeBuffer<std::uint16_t>> sums;
+
+  void reserve(size_t needed) {
+    if (needed <= voxels) return;
+    costs.reset();
+    sums.reset();
+    costs.emplace(needed);
+    sums.emplace(needed);
+    voxels = needed;
+  }
+};
+
+MatchingWorkspace::MatchingWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+MatchingWorkspace::~MatchingWorkspace() = default;
+size_t MatchingWorkspace::bytes() const {
+  return buffers_->voxels * (sizeof(std::uint8_t) + sizeof(std::uint16_t));
+}
+
 namespace {
 
 // Costs are kept in quarter bits (a blend of two rows' Hamming distances
 // is fractional): a 62-bit census needs 248 of 255.
 constexpr int kCostScale = 4;
+// The blend's weight in 64ths: within two quarter bits of the exact blend
+// at the very worst (rows 62 bits apart), a fraction of that as a rule.
+constexpr int kBlendSteps = 64;
 constexpr std::int16_t kWall = 0x3fff;  // beyond the disparity range: never the minimum
 
-// The matching costs, one byte per pixel and disparity, [y][x][d]. Left
-// uninitialised until written: zeroing half a gigabyte of volumes first
-// took a sixth of the time.
-struct CostVolume {
-  int width, height, disparities;
-  LargeBuffer<std::uint8_t> values;
-  size_t size() const { return static_cast<size_t>(width) * height * disparities; }
-  const std::uint8_t* at(int x, int y) const {
-    return values.get() + (static_cast<size_t>(y) * width + x) * disparities;
-  }
-};
-
-// Disparity index i is the disparity first + i.
-CostVolume matchingCosts(const CensusImage& left, const CensusImage& right, const BendTable* bends, int first,
-                         int disparities) {
-  const int width = left.width, height = left.height;
-  CostVolume costs{width, height, disparities,
-                   LargeBuffer<std::uint8_t>(static_cast<size_t>(width) * height * disparities)};
-  const std::uint8_t outside = 62 * kCostScale;  // a match left of the right image: the worst cost
-#pragma omp parallel
-  {
-    std::vector<float> row_bends, bend(disparities, 0.0f);
-#pragma omp for schedule(dynamic, 4)
-    for (int y = 0; y < height; ++y) {
-      // This row's bends at every node column, interpolated between node rows.
-      int node_row = 0;
-      float fy = 0;
-      if (bends) {
-        node_row = std::min(y / bends->cell_px, bends->rows - 2);
-        fy = std::min(1.0f, static_cast<float>(y - node_row * bends->cell_px) / bends->cell_px);
-        row_bends.resize(static_cast<size_t>(bends->columns) * disparities);
-        for (int c = 0; c < bends->columns; ++c) {
-          const float* above = bends->at(c, node_row);
-          const float* below = bends->at(c, node_row + 1);
-          for (int d = 0; d < disparities; ++d) row_bends[c * disparities + d] = (1 - fy) * above[d] + fy * below[d];
-        }
-      }
-      const std::uint64_t* left_row = left.row(y);
-      for (int x = 0; x < width; ++x) {
-        if (bends) {
-          const int c = std::min(x / bends->cell_px, bends->columns - 2);
-          const float fx = std::min(1.0f, static_cast<float>(x - c * bends->cell_px) / bends->cell_px);
-          const float* a = &row_bends[c * disparities];
-          const float* b = a + disparities;
-          for (int d = 0; d < disparities; ++d) bend[d] = (1 - fx) * a[d] + fx * b[d];
-        }
-        std::uint8_t* out = costs.values.get() + (static_cast<size_t>(y) * width + x) * disparities;
-        const std::uint64_t centre = left_row[x];
-        for (int d = 0; d < disparities; ++d) {
-          const int xr = x - first - d;
-          if (xr < 0 || xr >= width) {
-            out[d] = outside;
-            continue;
-          }
-          const float target = y + bend[d];
-          const int y0 = static_cast<int>(std::floor(target));
-          const float f = target - y0;
-          const int ya = std::clamp(y0, 0, height - 1), yb = std::clamp(y0 + 1, 0, height - 1);
-          const int h0 = __builtin_popcountll(centre ^ right.row(ya)[xr]);
-          const int h1 = __builtin_popcountll(centre ^ right.row(yb)[xr]);
-          out[d] = static_cast<std::uint8_t>(kCostScale * ((1 - f) * h0 + f * h1) + 0.5f);
-        }
-      }
+// The right image's census with its first and last rows repeated
+// kPaddingRows times, so that the two rows a cost blends are always
+// neighbours in memory and need no clamping.
+struct PaddedCensus {
+  static constexpr int kPaddingRows = 8;
+  int width, height;
+  std::vector<std::uint64_t> bits;
+  explicit PaddedCensus(const CensusImage& census)
+      : width(census.width), height(census.height),
+        bits(static_cast<size_t>(census.height + 2 * kPaddingRows) * census.width) {
+    for (int r = 0; r < height + 2 * kPaddingRows; ++r) {
+      const std::uint64_t* source = census.row(std::clamp(r - kPaddingRows, 0, height - 1));
+      std::copy(source, source + width, bits.begin() + static_cast<std::ptrdiff_t>(r) * width);
     }
   }
-  return costs;
-}
-
-// One step along a path: L(p, d) = C(p, d) + min(L(p - r, d),
-// L(p - r, d -+ 1) + P1, min L(p - r) + P2) - min L(p - r), added to the
-// aggregate (or, for the first path of a sum, written to it).
-// `previous` has a wall at [-1] and [disparities]; returns min L(p).
-template <bool kFirstPath>
-inline std::int16_t pathStep(const std::uint8_t* cost, const std::int16_t* previous, std::int16_t previous_min, int p1,
-                             int p2, int disparities, std::int16_t* current, std::uint16_t* sum) {
-  std::int16_t smallest = kWall;
-  const std::int16_t jump = static_cast<std::int16_t>(previous_min + p2);
-  for (int d = 0; d < disparities; ++d) {
-    const std::int16_t neighbour = static_cast<std::int16_t>(std::min(previous[d - 1], previous[d + 1]) + p1);
-    const std::int16_t best = std::min(std::min(previous[d], neighbour), jump);
-    const std::int16_t value = static_cast<std::int16_t>(cost[d] + best - previous_min);
-    current[d] = value;
-    sum[d] = static_cast<std::uint16_t>(kFirstPath ? value : sum[d] + value);
-    smallest = std::min(smallest, value);
-  }
-  return smallest;
-}
-
-// The first step of a path, at the image's edge: L = C.
-template <bool kFirstPath>
-inline std::int16_t pathStart(const std::uint8_t* cost, int disparities, std::int16_t* current, std::uint16_t* sum) {
-  std::int16_t smallest = kWall;
-  for (int d = 0; d < disparities; ++d) {
-    current[d] = cost[d];
-    sum[d] = static_cast<std::uint16_t>(kFirstPath ? cost[d] : sum[d] + cost[d]);
-    smallest = std::min(smallest, current[d]);
-  }
-  return smallest;
-}
-
-// A path buffer: one disparity row with its walls.
-struct PathRow {
-  std::vector<std::int16_t> values;
-  std::int16_t minimum = 0;
-  explicit PathRow(int disparities) : values(static_cast<size_t>(disparities) + 2, kWall) {}
-  std::int16_t* data() { return values.data() + 1; }
-  const std::int16_t* data() const { return values.data() + 1; }
 };
+
+// The per-row scratch of the costs: this row's bends at every node column,
+// and per disparity the offset of the upper right row blended and the
+// lower one's weight.
+struct CostRowScratch {
+  std::vector<float> row_bends;
+  std::vector<int> upper_row, lower_weight;
+};
+
+// The costs of row y, [x][d]; disparity index d is the disparity first + d.
+HULLMAP_VECTOR_CLONES
+void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTable* bends, int first, int disparities,
+              int y, CostRowScratch& scratch, std::uint8_t* costs) {
+  const std::uint8_t outside = 62 * kCostScale;  // a match left of the right image: the worst cost
+  const int width = left.width, height = left.height;
+  constexpr int kPadding = PaddedCensus::kPaddingRows;
+  std::vector<int>& upper_row = scratch.upper_row;
+  std::vector<int>& lower_weight = scratch.lower_weight;
+  upper_row.resize(disparities);
+  lower_weight.resize(disparities);
+  if (bends) {
+    // Interpolated between node rows.
+    const int node_row = std::min(y / bends->cell_px, bends->rows - 2);
+    const float fy = std::min(1.0f, static_cast<float>(y - node_row * bends->cell_px) / bends->cell_px);
+    scratch.row_bends.resize(static_cast<size_t>(bends->columns) * disparities);
+    for (int c = 0; c < bends->columns; ++c) {
+      const float* above = bends->at(c, node_row);
+      const float* below = bends->at(c, node_row + 1);
+      float* row = &scratch.row_bends[static_cast<size_t>(c) * disparities];
+      for (int d = 0; d < disparities; ++d) row[d] = (1 - fy) * above[d] + fy * below[d];
+    }
+  } else {
+    std::fill(upper_row.begin(), upper_row.end(), (y + kPadding) * width);
+    std::fill(lower_weight.begin(), lower_weight.end(), 0);
+  }
+  const std::uint64_t* left_row = left.row(y);
+  const std::uint64_t* right_bits = right.bits.data();
+  for (int x = 0; x < width; ++x) {
+    if (bends) {
+      const int c = std::min(x / bends->cell_px, bends->columns - 2);
+      const float fx = std::min(1.0f, static_cast<float>(x - c * bends->cell_px) / bends->cell_px);
+      const float* a = &scratch.row_bends[static_cast<size_t>(c) * disparities];
+      const float* b = a + disparities;
+      int* upper = upper_row.data();
+      int* weights = lower_weight.data();
+      for (int d = 0; d < disparities; ++d) {
+        // The padded row of y + bend: positive, so truncation is the floor
+        // (a loop that vectorises), and kept inside the padding.
+        const float target = std::clamp(static_cast<float>(y + kPadding) + (1 - fx) * a[d] + fx * b[d], 0.0f,
+                                        static_cast<float>(height + 2 * kPadding - 2));
+        const int whole = static_cast<int>(target);
+        const int weight = static_cast<int>((target - whole) * kBlendSteps + 0.5f);  // 0 to kBlendSteps
+        const int carry = weight / kBlendSteps;  // a weight of one: the next row, whole
+        upper[d] = (whole + carry) * width;
+        weights[d] = weight - carry * kBlendSteps;
+      }
+    }
+    std::uint8_t* out = costs + static_cast<size_t>(x) * disparities;
+    const std::uint64_t centre = left_row[x];
+    const int searched = std::clamp(x - first + 1, 0, disparities);  // the right pixel x - first - d >= 0
+    for (int d = 0; d < searched; ++d) {
+      const std::uint64_t* upper = right_bits + upper_row[d] + (x - first - d);
+      const int h0 = __builtin_popcountll(centre ^ upper[0]);
+      const int h1 = __builtin_popcountll(centre ^ upper[width]);
+      const int w = lower_weight[d];
+      out[d] = static_cast<std::uint8_t>((h0 * (kBlendSteps - w) + h1 * w + kBlendSteps / kCostScale / 2) /
+                                         (kBlendSteps / kCostScale));
+    }
+    std::fill(out + searched, out + disparities, outside);
+  }
+}
+
+// The whole cost volume, [y][x][d]. Parallel over rows.
+void computeCosts(const CensusImage& left, const CensusImage& right, const BendTable* bends, int first,
+                  int disparities, std::uint8_t* costs) {
+  const PaddedCensus padded(right);
+  const size_t row_voxels = static_cast<size_t>(left.width) * disparities;
+#pragma omp parallel
+  {
+    CostRowScratch scratch;
+#pragma omp for schedule(dynamic, 4)
+    for (int y = 0; y < left.height; ++y) {
+      rowCosts(left, padded, bends, first, disparities, y, scratch, costs + y * row_voxels);
+    }
+  }
+}
 
 // P2 lowered across an intensity edge, never to P1 or below.
 inline int jumpPenalty(int p1, int p2, int intensity_step) {
   return std::max(p1 + kCostScale, p2 * 16 / (16 + intensity_step));
 }
 
-// The eight paths' sum, in two halves that two threads build at once
-// without waiting for each other: the four paths that run down the image
-// (left to right, and from the left above, above and the right above), and
-// the four that run up it. Each half has its own sum; at() adds them.
-class Aggregation {
+// Path costs at one pixel for every disparity, with a wall at [-1] and
+// [disparities] (never the minimum), and their minimum.
+class PathRow {
  public:
-  Aggregation(const CostVolume& costs, const cv::Mat& left, int p1, int p2)
-      : costs_(costs), left_(left), p1_(p1 * kCostScale), p2_(p2 * kCostScale),
-        sums_{LargeBuffer<std::uint16_t>(costs.size()), LargeBuffer<std::uint16_t>(costs.size())} {}
-
-  void run() {
-#pragma omp parallel sections
-    {
-#pragma omp section
-      sweep(+1, sums_[0].get());
-#pragma omp section
-      sweep(-1, sums_[1].get());
-    }
+  explicit PathRow(int disparities) : values_(static_cast<size_t>(disparities) + 2, 0) {
+    values_.front() = values_.back() = kWall;
   }
-  // The aggregated cost of every disparity at a pixel.
-  void at(int x, int y, std::uint16_t* out) const {
-    const size_t offset = (static_cast<size_t>(y) * costs_.width + x) * costs_.disparities;
-    const std::uint16_t* a = sums_[0].get() + offset;
-    const std::uint16_t* b = sums_[1].get() + offset;
-    for (int d = 0; d < costs_.disparities; ++d) out[d] = static_cast<std::uint16_t>(a[d] + b[d]);
-  }
+  std::int16_t* data() { return values_.data() + 1; }
+  const std::int16_t* data() const { return values_.data() + 1; }
+  std::int16_t minimum = 0;
 
  private:
-  int step(int x0, int y0, int x1, int y1) const {
-    return std::abs(left_.at<unsigned char>(y1, x1) - left_.at<unsigned char>(y0, x0));
-  }
+  std::vector<std::int16_t> values_;
+};
 
-  // Row after row down (down = +1) or up the image: along each row in the
-  // direction of the sweep, and from the previous row straight and along
-  // both diagonals.
-  void sweep(int down, std::uint16_t* sum) {
-    const int width = costs_.width, height = costs_.height, disparities = costs_.disparities;
-    // [path][x]: the previous row's values and the current row's.
-    std::vector<std::vector<PathRow>> previous(3, std::vector<PathRow>(width, PathRow(disparities)));
-    std::vector<std::vector<PathRow>> current = previous;
-    PathRow along(disparities), along_next(disparities);
-    const int first_row = down > 0 ? 0 : height - 1;
-    const int first_x = down > 0 ? 0 : width - 1;
-    for (int y = first_row; y >= 0 && y < height; y += down) {
-      for (int x = first_x; x >= 0 && x < width; x += down) {
-        const std::uint8_t* cost = costs_.at(x, y);
-        std::uint16_t* out = sum + (static_cast<size_t>(y) * width + x) * disparities;
-        if (x == first_x) {
-          along.minimum = pathStart<true>(cost, disparities, along.data(), out);
-        } else {
-          along_next.minimum = pathStep<true>(cost, along.data(), along.minimum, p1_,
-                                        jumpPenalty(p1_, p2_, step(x - down, y, x, y)), disparities,
-                                        along_next.data(), out);
-          std::swap(along, along_next);
-        }
-        for (int path = 0; path < 3; ++path) {
-          const int from_x = x + (path - 1);  // from the left above, straight above, the right above
-          PathRow& result = current[path][x];
-          if (y == first_row || from_x < 0 || from_x >= width) {
-            result.minimum = pathStart<false>(cost, disparities, result.data(), out);
-          } else {
-            const PathRow& in = previous[path][from_x];
-            result.minimum = pathStep<false>(cost, in.data(), in.minimum, p1_,
-                                      jumpPenalty(p1_, p2_, step(from_x, y - down, x, y)), disparities,
-                                      result.data(), out);
-          }
-        }
-      }
-      std::swap(previous, current);
+// A path sum and its disparity in one number, so that a plain minimum
+// (which vectorises) finds the smallest sum and, of equal ones, the first
+// disparity.
+inline std::uint32_t sumAndDisparity(std::uint16_t sum, int d) { return static_cast<std::uint32_t>(sum) << 16 | d; }
+constexpr std::uint32_t kNoWinner = std::numeric_limits<std::uint32_t>::max();
+
+// The smallest of sums[begin, end), or the largest int for an empty range.
+inline int smallestSum(const std::uint16_t* sums, int begin, int end) {
+  std::uint16_t smallest = std::numeric_limits<std::uint16_t>::max();
+  for (int d = begin; d < end; ++d) smallest = std::min(smallest, sums[d]);
+  return begin < end ? smallest : std::numeric_limits<int>::max();
+}
+
+// The winners of one row and their checks, from its aggregated costs
+// (`sums`, [x][d]) and its matching costs.
+struct RowOutput {
+  float* disparity;
+  float* confidence;
+  short* disparity16;
+};
+HULLMAP_VECTOR_CLONES
+void chooseRowWinners(const std::uint16_t* sums, const std::uint8_t* costs, int width, int first, int disparities,
+                      const SemiGlobalOptions& options, std::vector<std::uint32_t>& right_winner, RowOutput out) {
+  // Each right pixel's winner: left pixel x at disparity d matches right
+  // pixel x - first - d, so each left pixel updates a run of right ones.
+  std::fill(right_winner.begin(), right_winner.end(), kNoWinner);
+  for (int x = first; x < width; ++x) {
+    const std::uint16_t* sum = sums + static_cast<size_t>(x) * disparities;
+    const int searched = std::min(disparities, x - first + 1);
+    std::uint32_t* winner = right_winner.data() + (x - first);  // winner[-d]: right pixel x - first - d
+    for (int d = 0; d < searched; ++d) winner[-d] = std::min(winner[-d], sumAndDisparity(sum[d], d));
+  }
+  for (int x = 0; x < width; ++x) {
+    const std::uint16_t* sum = sums + static_cast<size_t>(x) * disparities;
+    const std::uint8_t* cost = costs + static_cast<size_t>(x) * disparities;
+    const int searched = std::min(disparities, x - first + 1);
+    if (searched < 3) continue;
+    std::uint32_t smallest = kNoWinner;
+    int cost_total = 0;
+    for (int d = 0; d < searched; ++d) {
+      smallest = std::min(smallest, sumAndDisparity(sum[d], d));
+      cost_total += cost[d];
+    }
+    const int best = static_cast<int>(smallest & 0xffff);
+    if (best == 0 || best == searched - 1) continue;  // at the end of the range: no V to fit, likely beyond it
+    const int second = std::min(smallestSum(sum, 0, best - 1), smallestSum(sum, best + 2, searched));
+    if (second == std::numeric_limits<int>::max()) continue;  // nothing to be unique against
+    if (!(sum[best] < (1 - options.uniqueness) * second)) continue;
+    if (cost_total / searched - cost[best] < options.least_cost_contrast * kCostScale) continue;
+    const int xr = x - first - best;
+    if (xr < 0 || right_winner[xr] == kNoWinner || std::abs(static_cast<int>(right_winner[xr] & 0xffff) - best) > 1) {
+      continue;
+    }
+    // The sub-disparity minimum of a V through the three costs round the
+    // best (equiangular fit): census costs grow like |d - d0|, and a
+    // parabola through them pulls the minimum to the whole disparity.
+    const double below = sum[best - 1], at = sum[best], above = sum[best + 1];
+    const double rise = std::max(below, above) - at;
+    const double offset = rise > 0 ? std::clamp(0.5 * (below - above) / rise, -0.5, 0.5) : 0.0;
+    out.disparity[x] = static_cast<float>(first + best + offset);
+    out.confidence[x] = second > 0 ? std::clamp(1.0f - static_cast<float>(at) / second, 0.0f, 1.0f) : 0.0f;
+    out.disparity16[x] = static_cast<short>(std::lround(16 * (first + best + offset)));
+  }
+}
+
+// One step of four paths at a pixel: path p from `in[p]` (its previous
+// pixel, minimum `in_min[p]`, jump `jump_to[p]` = minimum + P2) to `out[p]`:
+// L(p, d) = C(p, d) + min(L(p - r, d), L(p - r, d -+ 1) + P1, min L(p - r) + P2) - min L(p - r).
+// The four paths' sum is stored (kStore) or, added to the stored sum of
+// the other four, written to `total`. One pass over the disparities, in
+// vectors of them.
+struct FourPaths {
+  const std::int16_t* in[4];
+  std::int16_t* out[4];
+  std::int16_t in_min[4], jump_to[4];
+};
+template <bool kStore>
+inline void stepFourPaths(const std::uint8_t* __restrict cost, const FourPaths& paths, int p1, int disparities,
+                          std::uint16_t* __restrict stored, std::uint16_t* __restrict total, std::int16_t smallest[4]) {
+  const std::int16_t* __restrict in0 = paths.in[0];
+  const std::int16_t* __restrict in1 = paths.in[1];
+  const std::int16_t* __restrict in2 = paths.in[2];
+  const std::int16_t* __restrict in3 = paths.in[3];
+  std::int16_t* __restrict out0 = paths.out[0];
+  std::int16_t* __restrict out1 = paths.out[1];
+  std::int16_t* __restrict out2 = paths.out[2];
+  std::int16_t* __restrict out3 = paths.out[3];
+  const std::int16_t penalty = static_cast<std::int16_t>(p1);
+  std::int16_t s0 = kWall, s1 = kWall, s2 = kWall, s3 = kWall;
+  auto step = [&](const std::int16_t* __restrict in, int path, int d) {
+    const std::int16_t neighbour = static_cast<std::int16_t>(std::min(in[d - 1], in[d + 1]) + penalty);
+    const std::int16_t best = std::min(std::min(in[d], neighbour), paths.jump_to[path]);
+    return static_cast<std::int16_t>(cost[d] + best - paths.in_min[path]);
+  };
+  // The paths' rows, the costs and the sums never overlap.
+#pragma GCC ivdep
+  for (int d = 0; d < disparities; ++d) {
+    const std::int16_t v0 = step(in0, 0, d), v1 = step(in1, 1, d), v2 = step(in2, 2, d), v3 = step(in3, 3, d);
+    out0[d] = v0;
+    out1[d] = v1;
+    out2[d] = v2;
+    out3[d] = v3;
+    s0 = std::min(s0, v0);
+    s1 = std::min(s1, v1);
+    s2 = std::min(s2, v2);
+    s3 = std::min(s3, v3);
+    // At most 4 x (248 + P2) each: 16 bits hold them.
+    const auto sum = static_cast<std::uint16_t>(v0 + v1 + v2 + v3);
+    if constexpr (kStore) {
+      stored[d] = sum;
+    } else {
+      total[d] = static_cast<std::uint16_t>(sum + stored[d]);
     }
   }
+  smallest[0] = s0;
+  smallest[1] = s1;
+  smallest[2] = s2;
+  smallest[3] = s3;
+}
 
-  const CostVolume& costs_;
-  const cv::Mat& left_;
-  int p1_, p2_;
-  // Each sweep writes its sum with its first path: no zeroing needed.
-  LargeBuffer<std::uint16_t> sums_[2];
+// Everything a sweep reads and writes.
+struct SweepContext {
+  const std::uint8_t* costs;  // [y][x][d]
+  std::uint16_t* sums;        // [y][x][d]: one sweep's four paths, for the other to add
+  const cv::Mat& left;        // the left image, for the penalties' edges
+  int width, height, disparities, first;
+  int p1, p2;                 // in cost units
+  const SemiGlobalOptions& options;
+  cv::Mat1f& disparity;
+  cv::Mat1f& confidence;
+  cv::Mat1s& disparity16;
+  std::atomic<int> rows_done[2];  // rows each sweep has finished, down (0) and up (1)
 };
+
+// Four of the eight paths (Hirschmüller 2008), row after row down the
+// image (down = +1) or up it: along the row in the sweep's direction, and
+// from the previous row straight and along both diagonals. For each
+// disparity L(p, d) = C(p, d) + min(L(p - r, d), L(p - r, d -+ 1) + P1,
+// min L(p - r) + P2) - min L(p - r).
+//
+// The two sweeps meet: its first `stored_rows` rows the sweep writes to
+// the shared sums; on the rest, which the other sweep has already
+// passed, it adds the other's sums to its own and chooses the row's
+// winners at once, while the row is in the cache.
+HULLMAP_VECTOR_CLONES
+void sweep(SweepContext& context, int down, int stored_rows) {
+  const int width = context.width, height = context.height, disparities = context.disparities;
+  const int p1 = context.p1;
+  const int me = down > 0 ? 0 : 1;
+  auto intensity = [&](int x, int y) { return static_cast<int>(context.left.at<unsigned char>(y, x)); };
+  // [path][x]: the previous row's values and the current row's; a path that
+  // starts at a pixel (at the image's edge) comes from a row of zeros,
+  // for which the step gives L = C.
+  std::vector<std::vector<PathRow>> previous(3, std::vector<PathRow>(width, PathRow(disparities)));
+  std::vector<std::vector<PathRow>> current = previous;
+  const PathRow start(disparities);
+  PathRow along(disparities), along_next(disparities);
+  std::vector<std::uint16_t> row_sums(static_cast<size_t>(width) * disparities);
+  std::vector<std::uint32_t> right_winner(width);
+  const int first_x = down > 0 ? 0 : width - 1;
+  for (int k = 0; k < height; ++k) {
+    const int y = down > 0 ? k : height - 1 - k;
+    const bool storing = k < stored_rows;
+    if (!storing) {
+      // The other sweep's sums of this row must be written.
+      const int other_rows_needed = down > 0 ? height - y : y + 1;
+      while (context.rows_done[1 - me].load(std::memory_order_acquire) < other_rows_needed) std::this_thread::yield();
+    }
+    const size_t row_offset = static_cast<size_t>(y) * width * disparities;
+    for (int x = first_x; x >= 0 && x < width; x += down) {
+      const std::uint8_t* cost = context.costs + row_offset + static_cast<size_t>(x) * disparities;
+      const PathRow* from[4];
+      int jump[4];
+      from[0] = x == first_x ? &start : &along;
+      jump[0] = x == first_x ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(x - down, y)));
+      for (int path = 0; path < 3; ++path) {
+        const int from_x = x + (path - 1);  // from the left above, straight above, the right above
+        const bool starts = k == 0 || from_x < 0 || from_x >= width;
+        from[path + 1] = starts ? &start : &previous[path][from_x];
+        jump[path + 1] =
+            starts ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(from_x, y - down)));
+      }
+      PathRow* to[4] = {&along_next, &current[0][x], &current[1][x], &current[2][x]};
+      FourPaths paths;
+      for (int p = 0; p < 4; ++p) {
+        paths.in[p] = from[p]->data();
+        paths.out[p] = to[p]->data();
+        paths.in_min[p] = from[p]->minimum;
+        paths.jump_to[p] = static_cast<std::int16_t>(from[p]->minimum + jump[p]);
+      }
+      std::uint16_t* stored = context.sums + row_offset + static_cast<size_t>(x) * disparities;
+      std::int16_t smallest[4];
+      if (storing) {
+        stepFourPaths<true>(cost, paths, p1, disparities, stored, nullptr, smallest);
+      } else {
+        stepFourPaths<false>(cost, paths, p1, disparities, stored, row_sums.data() + static_cast<size_t>(x) * disparities,
+                             smallest);
+      }
+      for (int p = 0; p < 4; ++p) to[p]->minimum = smallest[p];
+      std::swap(along, along_next);
+    }
+    std::swap(previous, current);
+    if (!storing) {
+      chooseRowWinners(row_sums.data(), context.costs + row_offset, width, context.first, disparities, context.options,
+                       right_winner,
+                       {context.disparity.ptr<float>(y), context.confidence.ptr<float>(y), context.disparity16.ptr<short>(y)});
+    }
+    context.rows_done[me].store(k + 1, std::memory_order_release);
+  }
+}
 
 }  // namespace
 
 DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const BendTable* bends,
-                             const SemiGlobalOptions& options) {
+                             const SemiGlobalOptions& options, MatchingWorkspace* workspace) {
   if (left.type() != CV_8UC1 || right.type() != CV_8UC1 || left.size() != right.size()) {
     throw InputError("semi-global matching: two 8-bit grey images of one size are needed");
   }
@@ -229,7 +410,9 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
     throw InputError("semi-global matching: the bend table does not cover the disparities searched");
   }
   const int width = left.cols, height = left.rows, disparities = options.disparities;
-  const int first = options.min_disparity;
+  MatchingWorkspace own_workspace;
+  MatchingWorkspace::Buffers& buffers = (workspace ? *workspace : own_workspace).buffers();
+  buffers.reserve(static_cast<size_t>(width) * height * disparities);
   // Census bits of a flat, noisy patch flip with the noise; a slight blur
   // first steadies them (on the simulator's demo dive sigma 1 px doubles
   // the pixels that pass the checks, 7.7 % to 14.8 %, for a median error
@@ -239,66 +422,28 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
     cv::GaussianBlur(left, left_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
     cv::GaussianBlur(right, right_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
   }
-  const CostVolume costs =
-      matchingCosts(censusTransform(left_smooth), censusTransform(right_smooth), bends, first, disparities);
-  Aggregation aggregation(costs, left, options.p1, options.p2);
-  aggregation.run();
+  computeCosts(censusTransform(left_smooth), censusTransform(right_smooth), bends, options.min_disparity, disparities,
+               buffers.costs->get());
 
-  // The winners, left and right, and the checks, row by row: each row's
-  // aggregated costs summed once into a buffer that both winners read.
   cv::Mat1f disparity(height, width, std::numeric_limits<float>::quiet_NaN());
   cv::Mat1f confidence(height, width, 0.0f);
   cv::Mat1s disparity16(height, width, static_cast<short>(-16));
-#pragma omp parallel
+  SweepContext context{buffers.costs->get(), buffers.sums->get(), left, width, height, disparities,
+                       options.min_disparity, options.p1 * kCostScale, options.p2 * kCostScale, options,
+                       disparity, confidence, disparity16, {}};
+  context.rows_done[0] = context.rows_done[1] = 0;
+#pragma omp parallel num_threads(2)
   {
-    std::vector<std::uint16_t> row_sum(static_cast<size_t>(width) * disparities);
-    std::vector<short> right_winner(width);
-#pragma omp for schedule(dynamic, 8)
-    for (int y = 0; y < height; ++y) {
-      for (int x = 0; x < width; ++x) aggregation.at(x, y, &row_sum[static_cast<size_t>(x) * disparities]);
-      for (int xr = 0; xr < width; ++xr) {
-        int best = -1;
-        int best_sum = std::numeric_limits<int>::max();
-        for (int d = 0; d < disparities && xr + first + d < width; ++d) {
-          const int s = row_sum[static_cast<size_t>(xr + first + d) * disparities + d];
-          if (s < best_sum) {
-            best_sum = s;
-            best = d;
-          }
-        }
-        right_winner[xr] = static_cast<short>(best);
+    if (omp_get_num_threads() == 2) {
+      // They meet in the middle: each stores the half it reaches first.
+      if (omp_get_thread_num() == 0) {
+        sweep(context, +1, height / 2);
+      } else {
+        sweep(context, -1, height - height / 2);
       }
-      for (int x = 0; x < width; ++x) {
-        const std::uint16_t* sum = &row_sum[static_cast<size_t>(x) * disparities];
-        const std::uint8_t* cost = costs.at(x, y);
-        const int searched = std::min(disparities, x - first + 1);
-        if (searched < 3) continue;
-        int best = 0;
-        for (int d = 1; d < searched; ++d) {
-          if (sum[d] < sum[best]) best = d;
-        }
-        int second = std::numeric_limits<int>::max();
-        long cost_total = 0;
-        for (int d = 0; d < searched; ++d) {
-          cost_total += cost[d];
-          if (std::abs(d - best) > 1) second = std::min(second, static_cast<int>(sum[d]));
-        }
-        if (best == 0 || best == searched - 1) continue;  // at the end of the range: no V to fit, likely beyond it
-        if (second == std::numeric_limits<int>::max()) continue;  // nothing to be unique against
-        if (!(sum[best] < (1 - options.uniqueness) * second)) continue;
-        if (cost_total / searched - cost[best] < options.least_cost_contrast * kCostScale) continue;
-        const int xr = x - first - best;
-        if (xr < 0 || std::abs(right_winner[xr] - best) > 1) continue;
-        // The sub-disparity minimum of a V through the three costs round the
-        // best (equiangular fit): census costs grow like |d - d0|, and a
-        // parabola through them pulls the minimum to the whole disparity.
-        const double below = sum[best - 1], at = sum[best], above = sum[best + 1];
-        const double rise = std::max(below, above) - at;
-        const double offset = rise > 0 ? std::clamp(0.5 * (below - above) / rise, -0.5, 0.5) : 0.0;
-        disparity(y, x) = static_cast<float>(first + best + offset);
-        confidence(y, x) = second > 0 ? std::clamp(1.0f - static_cast<float>(at) / second, 0.0f, 1.0f) : 0.0f;
-        disparity16(y, x) = static_cast<short>(std::lround(16 * (first + best + offset)));
-      }
+    } else {  // one thread (inside another parallel region): all down, then all up
+      sweep(context, +1, height);
+      sweep(context, -1, 0);
     }
   }
   // Islands of disparity too small to be surfaces.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <opencv2/core.hpp>
 
 #include "stereo/epipolar_curves.h"
@@ -41,13 +43,33 @@ struct DisparityMap {
   cv::Mat1f confidence;  // 0 (ambiguous) to 1 (one clear minimum); 0 where invalid
 };
 
+// The matcher's scratch memory (a cost byte and a 16-bit path sum per
+// pixel and disparity, 300 MB at 1024 x 768 and 128 disparities), kept
+// between pairs: fresh pages cost the kernel a fifth of a pair's time to
+// clear. One per pair matched at a time; it grows to the largest pair.
+class MatchingWorkspace {
+ public:
+  MatchingWorkspace();
+  ~MatchingWorkspace();
+  MatchingWorkspace(const MatchingWorkspace&) = delete;
+  MatchingWorkspace& operator=(const MatchingWorkspace&) = delete;
+  size_t bytes() const;  // held now
+
+  struct Buffers;  // the matcher's own
+  Buffers& buffers() { return *buffers_; }
+
+ private:
+  std::unique_ptr<Buffers> buffers_;
+};
+
 // `bends`: the epipolar curves' bend table from min_disparity on (at
 // least options.disparities of them); null for images whose epipolar curves are rows
 // (a pinhole stereo pair rectified the usual way). Both images CV_8UC1 of
 // one size; at least 3 disparities from min_disparity >= 0 (InputError
-// otherwise). Parallel; the cost volume and its two path sums take
-// width x height x disparities x 5 bytes.
+// otherwise). Two threads, one sweeping down the image and one up; a
+// workspace of width x height x disparities x 3 bytes, the caller's if
+// given, else one of its own.
 DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const BendTable* bends,
-                             const SemiGlobalOptions& options = {});
+                             const SemiGlobalOptions& options = {}, MatchingWorkspace* workspace = nullptr);
 
 }  // namespace hullmap
