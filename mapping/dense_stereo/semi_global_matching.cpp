@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -135,16 +136,21 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
         weights[d] = weight - carry * kBlendSteps;
       }
     }
-    std::uint8_t* out = costs + static_cast<size_t>(x) * disparities;
+    // Restricted pointers: a byte store may alias anything, and the loop
+    // would otherwise reload every pointer after each one.
+    std::uint8_t* __restrict out = costs + static_cast<size_t>(x) * disparities;
+    const int* __restrict upper = upper_row.data();
+    const int* __restrict weights = lower_weight.data();
+    const std::uint64_t* __restrict match = right_bits + (x - first);  // match[upper[d] - d]: the upper row's pixel
     const std::uint64_t centre = left_row[x];
     const int searched = std::clamp(x - first + 1, 0, disparities);  // the right pixel x - first - d >= 0
     for (int d = 0; d < searched; ++d) {
-      const std::uint64_t* upper = right_bits + upper_row[d] + (x - first - d);
-      const int h0 = __builtin_popcountll(centre ^ upper[0]);
-      const int h1 = __builtin_popcountll(centre ^ upper[width]);
-      const int w = lower_weight[d];
-      out[d] = static_cast<std::uint8_t>((h0 * (kBlendSteps - w) + h1 * w + kBlendSteps / kCostScale / 2) /
-                                         (kBlendSteps / kCostScale));
+      const std::uint64_t* pixel = match + (upper[d] - d);
+      const int h0 = __builtin_popcountll(centre ^ pixel[0]);
+      const int h1 = __builtin_popcountll(centre ^ pixel[width]);
+      // In quarter bits: (h0 (64 - w) + h1 w) / 16, rounded; never negative.
+      const auto blend = static_cast<unsigned>(h0 * kBlendSteps + (h1 - h0) * weights[d]);
+      out[d] = static_cast<std::uint8_t>((blend + kBlendSteps / kCostScale / 2) / (kBlendSteps / kCostScale));
     }
     std::fill(out + searched, out + disparities, outside);
   }
@@ -211,11 +217,15 @@ void chooseRowWinners(const std::uint16_t* sums, const std::uint8_t* costs, int 
   // Each right pixel's winner: left pixel x at disparity d matches right
   // pixel x - first - d, so each left pixel updates a run of right ones.
   std::fill(right_winner.begin(), right_winner.end(), kNoWinner);
+  std::vector<std::uint32_t> packed(disparities);
   for (int x = first; x < width; ++x) {
     const std::uint16_t* sum = sums + static_cast<size_t>(x) * disparities;
     const int searched = std::min(disparities, x - first + 1);
-    std::uint32_t* winner = right_winner.data() + (x - first);  // winner[-d]: right pixel x - first - d
-    for (int d = 0; d < searched; ++d) winner[-d] = std::min(winner[-d], sumAndDisparity(sum[d], d));
+    std::uint32_t* __restrict candidates = packed.data();
+    for (int d = 0; d < searched; ++d) candidates[d] = sumAndDisparity(sum[d], d);
+    std::uint32_t* __restrict winner = right_winner.data() + (x - first);  // winner[-d]: right pixel x - first - d
+#pragma GCC ivdep
+    for (int d = 0; d < searched; ++d) winner[-d] = std::min(winner[-d], candidates[d]);
   }
   for (int x = 0; x < width; ++x) {
     const std::uint16_t* sum = sums + static_cast<size_t>(x) * disparities;
@@ -250,59 +260,37 @@ void chooseRowWinners(const std::uint16_t* sums, const std::uint8_t* costs, int 
   }
 }
 
-// One step of four paths at a pixel: path p from `in[p]` (its previous
-// pixel, minimum `in_min[p]`, jump `jump_to[p]` = minimum + P2) to `out[p]`:
-// L(p, d) = C(p, d) + min(L(p - r, d), L(p - r, d -+ 1) + P1, min L(p - r) + P2) - min L(p - r).
-// The four paths' sum is stored (kStore) or, added to the stored sum of
-// the other four, written to `total`. One pass over the disparities, in
-// vectors of them.
-struct FourPaths {
-  const std::int16_t* in[4];
-  std::int16_t* out[4];
-  std::int16_t in_min[4], jump_to[4];
-};
-template <bool kStore>
-inline void stepFourPaths(const std::uint8_t* __restrict cost, const FourPaths& paths, int p1, int disparities,
-                          std::uint16_t* __restrict stored, std::uint16_t* __restrict total, std::int16_t smallest[4]) {
-  const std::int16_t* __restrict in0 = paths.in[0];
-  const std::int16_t* __restrict in1 = paths.in[1];
-  const std::int16_t* __restrict in2 = paths.in[2];
-  const std::int16_t* __restrict in3 = paths.in[3];
-  std::int16_t* __restrict out0 = paths.out[0];
-  std::int16_t* __restrict out1 = paths.out[1];
-  std::int16_t* __restrict out2 = paths.out[2];
-  std::int16_t* __restrict out3 = paths.out[3];
-  const std::int16_t penalty = static_cast<std::int16_t>(p1);
-  std::int16_t s0 = kWall, s1 = kWall, s2 = kWall, s3 = kWall;
-  auto step = [&](const std::int16_t* __restrict in, int path, int d) {
-    const std::int16_t neighbour = static_cast<std::int16_t>(std::min(in[d - 1], in[d + 1]) + penalty);
-    const std::int16_t best = std::min(std::min(in[d], neighbour), paths.jump_to[path]);
-    return static_cast<std::int16_t>(cost[d] + best - paths.in_min[path]);
-  };
-  // The paths' rows, the costs and the sums never overlap.
+// One step of one path at a pixel, from `in` (its previous pixel, with a
+// wall at [-1] and [disparities]) to `out`:
+// L(p, d) = C(p, d) + min(L(p - r, d), L(p - r, d -+ 1) + P1, min L(p - r) + P2) - min L(p - r),
+// `jump` being min L(p - r) + P2. Returns min L(p). The four paths of a
+// sweep are summed as they go (a path in a pass of its own keeps the
+// vector registers for its own values): the first starts `partial`, the
+// next two add to it, and the last adds it and writes the four paths'
+// sum, to the shared sums (kStore) or, with the other sweep's four added,
+// to the row's totals (kTotal).
+enum class PathSum { kStart, kAdd, kStore, kTotal };
+template <PathSum kSum>
+inline std::int16_t stepPath(const std::uint8_t* __restrict cost, const std::int16_t* __restrict in, std::int16_t in_min,
+                             std::int16_t jump, std::int16_t p1, int disparities, std::int16_t* __restrict out,
+                             std::uint16_t* __restrict partial, std::uint16_t* __restrict stored,
+                             std::uint16_t* __restrict total) {
+  std::int16_t smallest = kWall;
 #pragma GCC ivdep
   for (int d = 0; d < disparities; ++d) {
-    const std::int16_t v0 = step(in0, 0, d), v1 = step(in1, 1, d), v2 = step(in2, 2, d), v3 = step(in3, 3, d);
-    out0[d] = v0;
-    out1[d] = v1;
-    out2[d] = v2;
-    out3[d] = v3;
-    s0 = std::min(s0, v0);
-    s1 = std::min(s1, v1);
-    s2 = std::min(s2, v2);
-    s3 = std::min(s3, v3);
-    // At most 4 x (248 + P2) each: 16 bits hold them.
-    const auto sum = static_cast<std::uint16_t>(v0 + v1 + v2 + v3);
-    if constexpr (kStore) {
-      stored[d] = sum;
-    } else {
-      total[d] = static_cast<std::uint16_t>(sum + stored[d]);
-    }
+    const std::int16_t neighbour = static_cast<std::int16_t>(std::min(in[d - 1], in[d + 1]) + p1);
+    const std::int16_t best = std::min(std::min(in[d], neighbour), jump);
+    const auto value = static_cast<std::int16_t>(cost[d] + best - in_min);
+    out[d] = value;
+    smallest = std::min(smallest, value);
+    // Each path at most 248 + P2: 16 bits hold eight.
+    const auto v = static_cast<std::uint16_t>(value);
+    if constexpr (kSum == PathSum::kStart) partial[d] = v;
+    if constexpr (kSum == PathSum::kAdd) partial[d] = static_cast<std::uint16_t>(partial[d] + v);
+    if constexpr (kSum == PathSum::kStore) stored[d] = static_cast<std::uint16_t>(partial[d] + v);
+    if constexpr (kSum == PathSum::kTotal) total[d] = static_cast<std::uint16_t>(partial[d] + v + stored[d]);
   }
-  smallest[0] = s0;
-  smallest[1] = s1;
-  smallest[2] = s2;
-  smallest[3] = s3;
+  return smallest;
 }
 
 // Everything a sweep reads and writes.
@@ -344,6 +332,7 @@ void sweep(SweepContext& context, int down, int stored_rows) {
   PathRow along(disparities), along_next(disparities);
   std::vector<std::uint16_t> row_sums(static_cast<size_t>(width) * disparities);
   std::vector<std::uint32_t> right_winner(width);
+  std::vector<std::uint16_t> partial(disparities);  // the first paths' sum at the pixel
   const int first_x = down > 0 ? 0 : width - 1;
   for (int k = 0; k < height; ++k) {
     const int y = down > 0 ? k : height - 1 - k;
@@ -368,22 +357,33 @@ void sweep(SweepContext& context, int down, int stored_rows) {
             starts ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(from_x, y - down)));
       }
       PathRow* to[4] = {&along_next, &current[0][x], &current[1][x], &current[2][x]};
-      FourPaths paths;
-      for (int p = 0; p < 4; ++p) {
-        paths.in[p] = from[p]->data();
-        paths.out[p] = to[p]->data();
-        paths.in_min[p] = from[p]->minimum;
-        paths.jump_to[p] = static_cast<std::int16_t>(from[p]->minimum + jump[p]);
-      }
       std::uint16_t* stored = context.sums + row_offset + static_cast<size_t>(x) * disparities;
-      std::int16_t smallest[4];
-      if (storing) {
-        stepFourPaths<true>(cost, paths, p1, disparities, stored, nullptr, smallest);
-      } else {
-        stepFourPaths<false>(cost, paths, p1, disparities, stored, row_sums.data() + static_cast<size_t>(x) * disparities,
-                             smallest);
+      std::uint16_t* total = row_sums.data() + static_cast<size_t>(x) * disparities;
+      if (!storing) {
+        // The other sweep wrote these sums long ago, out of the caches:
+        // asked for a few pixels ahead, they arrive in time.
+        constexpr int kPixelsAhead = 4;
+        const int ahead_x = x + kPixelsAhead * down;
+        if (ahead_x >= 0 && ahead_x < width) {
+          const char* ahead = reinterpret_cast<const char*>(context.sums + row_offset + static_cast<size_t>(ahead_x) * disparities);
+          for (size_t byte = 0; byte < disparities * sizeof(std::uint16_t); byte += 64) __builtin_prefetch(ahead + byte);
+        }
       }
-      for (int p = 0; p < 4; ++p) to[p]->minimum = smallest[p];
+      auto step = [&](auto sum_kind, int p) {
+        to[p]->minimum = stepPath<decltype(sum_kind)::value>(
+            cost, from[p]->data(), from[p]->minimum, static_cast<std::int16_t>(from[p]->minimum + jump[p]),
+            static_cast<std::int16_t>(p1), disparities, to[p]->data(), partial.data(), stored, total);
+      };
+      using Start = std::integral_constant<PathSum, PathSum::kStart>;
+      using Add = std::integral_constant<PathSum, PathSum::kAdd>;
+      step(Start{}, 0);
+      step(Add{}, 1);
+      step(Add{}, 2);
+      if (storing) {
+        step(std::integral_constant<PathSum, PathSum::kStore>{}, 3);
+      } else {
+        step(std::integral_constant<PathSum, PathSum::kTotal>{}, 3);
+      }
       std::swap(along, along_next);
     }
     std::swap(previous, current);
