@@ -214,7 +214,7 @@ void addBenchStereoCommand(CLI::App& bench) {
       ->check(CLI::ExistingDirectory)
       ->capture_default_str();
   command->add_option("--frames", options->frames, "frames to compare")->check(CLI::Range(1, 100000))->capture_default_str();
-  addStereoRangeOptions(command, &options->stereo);
+  addStereoOptions(command, &options->stereo);
   command->callback([options] { runStereoBenchmark(*options); });
 }
 

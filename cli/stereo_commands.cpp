@@ -222,7 +222,7 @@ void addStereoCommands(CLI::App& app) {
   stereo->require_subcommand(0, 1);
   stereo->add_option("dive", dive->dive, "the dive folder")->check(CLI::ExistingDirectory);
   stereo->add_option("--out", dive->output, "the folder of depth maps (made if missing; frames in it are kept)");
-  addStereoRangeOptions(stereo, &dive->stereo);
+  addStereoOptions(stereo, &dive->stereo);
   stereo->callback([stereo, dive] {
     if (!stereo->get_subcommands().empty()) return;
     if (dive->dive.empty() || dive->output.empty()) throw InputError("stereo: give a dive folder and --out, or use `stereo pair`");
@@ -244,7 +244,7 @@ void addStereoCommands(CLI::App& app) {
   pair->add_option("--right", o->right, "right image")->required();
   pair->add_option("--out", o->output, "depth map to write (TIFF; must not exist)")->required();
   pair->add_option("--ply", o->ply, "coloured point cloud to write (PLY; must not exist)");
-  addStereoRangeOptions(pair, &o->stereo);
+  addStereoOptions(pair, &o->stereo);
   pair->callback([o] { runPair(*o); });
 }
 

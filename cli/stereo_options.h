@@ -7,12 +7,29 @@
 
 namespace hullmap::cli {
 
-// The depth range and disparity levels, as every stereo command takes them.
-inline void addStereoRangeOptions(CLI::App* command, RefractiveStereoOptions* options) {
+// The depth range, disparity levels and the matcher's settings, as every stereo command takes them.
+inline void addStereoOptions(CLI::App* command, RefractiveStereoOptions* options) {
   command->add_option("--min-depth-m", options->min_depth_m, "nearest depth searched")->capture_default_str();
   command->add_option("--max-depth-m", options->max_depth_m, "farthest depth searched")->capture_default_str();
   command->add_option("--disparities", options->matching.disparities, "disparity levels searched from the far end")
       ->check(CLI::Range(16, 512))
+      ->capture_default_str();
+  SemiGlobalOptions& matching = options->matching;
+  command->add_option("--p1", matching.p1, "penalty for a change of one disparity, census bits")
+      ->check(CLI::Range(1, 60))
+      ->capture_default_str();
+  command->add_option("--p2", matching.p2, "penalty for a larger jump, census bits (lowered across intensity edges)")
+      ->check(CLI::Range(2, 255))
+      ->capture_default_str();
+  command->add_option("--uniqueness", matching.uniqueness, "the best aggregated cost at least this fraction below the next")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  command->add_option("--texture-bits", matching.least_cost_contrast,
+                      "census bits between the best and the mean matching cost, at least")
+      ->check(CLI::Range(0, 30))
+      ->capture_default_str();
+  command->add_option("--speckle-px", matching.speckle_px, "islands of consistent disparity smaller than this are dropped")
+      ->check(CLI::Range(0, 100000))
       ->capture_default_str();
 }
 

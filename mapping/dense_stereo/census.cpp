@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dense_stereo/census.h"
 
-#include <algorithm>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace hullmap {
 
@@ -11,24 +11,31 @@ CensusImage censusTransform(const cv::Mat& image) {
   CensusImage census;
   census.width = image.cols;
   census.height = image.rows;
-  census.bits.resize(image.total());
+  census.bits.assign(image.total(), 0);
   constexpr int hw = CensusImage::kHalfWidth, hh = CensusImage::kHalfHeight;
   cv::Mat padded;
   cv::copyMakeBorder(image, padded, hh, hh, hw, hw, cv::BORDER_REPLICATE);
+  // The window's sum rather than its mean: "darker than the mean" is then
+  // kBits x pixel < sum, exact in integers, and so unchanged by any gain
+  // and offset of the image.
+  cv::Mat window_sums;
+  cv::boxFilter(padded, window_sums, CV_16U, cv::Size(2 * hw + 1, 2 * hh + 1), cv::Point(-1, -1), false,
+                cv::BORDER_REPLICATE);
+  const int width = image.cols;
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < image.rows; ++y) {
-    std::uint64_t* out = census.bits.data() + static_cast<size_t>(y) * image.cols;
-    for (int x = 0; x < image.cols; ++x) {
-      const unsigned char centre = padded.at<unsigned char>(y + hh, x + hw);
-      std::uint64_t bits = 0;
-      for (int dy = -hh; dy <= hh; ++dy) {
-        const unsigned char* row = padded.ptr<unsigned char>(y + hh + dy) + x + hw;
-        for (int dx = -hw; dx <= hw; ++dx) {
-          if (dx == 0 && dy == 0) continue;
-          bits = (bits << 1) | (row[dx] < centre ? 1u : 0u);
+    std::uint64_t* __restrict out = census.bits.data() + static_cast<size_t>(y) * width;
+    const std::uint16_t* __restrict sum = window_sums.ptr<std::uint16_t>(y + hh) + hw;
+    // One pass per pixel of the window, in row order (the top-left pixel
+    // is the highest bit), over the whole row at once: a loop that vectorises.
+    for (int dy = -hh; dy <= hh; ++dy) {
+      for (int dx = -hw; dx <= hw; ++dx) {
+        const unsigned char* __restrict pixel = padded.ptr<unsigned char>(y + hh + dy) + hw + dx;
+        for (int x = 0; x < width; ++x) {
+          const bool darker = CensusImage::kBits * pixel[x] < sum[x];
+          out[x] = out[x] << 1 | static_cast<std::uint64_t>(darker);
         }
       }
-      out[x] = bits;
     }
   }
   return census;

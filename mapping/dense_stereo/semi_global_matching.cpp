@@ -56,10 +56,11 @@ size_t MatchingWorkspace::bytes() const {
 namespace {
 
 // Costs are kept in quarter bits (a blend of two rows' Hamming distances
-// is fractional): a 62-bit census needs 248 of 255.
+// is fractional): a 63-bit census needs 252 of 255.
 constexpr int kCostScale = 4;
+static_assert(CensusImage::kBits * kCostScale <= 255, "costs are bytes");
 // The blend's weight in 64ths: within two quarter bits of the exact blend
-// at the very worst (rows 62 bits apart), a fraction of that as a rule.
+// at the very worst (rows 63 bits apart), a fraction of that as a rule.
 constexpr int kBlendSteps = 64;
 constexpr std::int16_t kWall = 0x3fff;  // beyond the disparity range: never the minimum
 
@@ -92,7 +93,7 @@ struct CostRowScratch {
 HULLMAP_VECTOR_CLONES
 void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTable* bends, int first, int disparities,
               int y, CostRowScratch& scratch, std::uint8_t* costs) {
-  const std::uint8_t outside = 62 * kCostScale;  // a match left of the right image: the worst cost
+  const std::uint8_t outside = CensusImage::kBits * kCostScale;  // a match left of the right image: the worst cost
   const int width = left.width, height = left.height;
   constexpr int kPadding = PaddedCensus::kPaddingRows;
   std::vector<int>& upper_row = scratch.upper_row;
@@ -283,7 +284,7 @@ inline std::int16_t stepPath(const std::uint8_t* __restrict cost, const std::int
     const auto value = static_cast<std::int16_t>(cost[d] + best - in_min);
     out[d] = value;
     smallest = std::min(smallest, value);
-    // Each path at most 248 + P2: 16 bits hold eight.
+    // Each path at most 252 + P2: 16 bits hold eight.
     const auto v = static_cast<std::uint16_t>(value);
     if constexpr (kSum == PathSum::kStart) partial[d] = v;
     if constexpr (kSum == PathSum::kAdd) partial[d] = static_cast<std::uint16_t>(partial[d] + v);
@@ -417,10 +418,15 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
   // first steadies them (on the simulator's demo dive sigma 1 px doubles
   // the pixels that pass the checks, 7.7 % to 14.8 %, for a median error
   // of 2.1 mm instead of 1.7 mm at 0.6 m).
-  cv::Mat left_smooth = left, right_smooth = right;
+  // (Into images of their own: blurred into a header of the input, OpenCV
+  // would write over the caller's pixels.)
+  cv::Mat left_smooth, right_smooth;
   if (options.prefilter_sigma_px > 0) {
     cv::GaussianBlur(left, left_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
     cv::GaussianBlur(right, right_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
+  } else {
+    left_smooth = left;
+    right_smooth = right;
   }
   computeCosts(censusTransform(left_smooth), censusTransform(right_smooth), bends, options.min_disparity, disparities,
                buffers.costs->get());

@@ -12,7 +12,7 @@ namespace hullmap {
 // Semi-global matching (Hirschmüller 2008) of two pseudo-rectified grey
 // images, along the epipolar curves rather than the rows:
 // - the matching cost of left pixel (x, y) at disparity d is the Hamming
-//   distance of its 9 x 7 census (on the images slightly blurred) to the right image's at
+//   distance of its 9 x 7 modified census (census.h; on the images slightly blurred) to the right image's at
 //   (x - d, y + bend(x, y, d)), the bend's fraction blending the two
 //   rows around it;
 // - eight paths aggregate the costs with penalties P1 for a change of one
@@ -26,15 +26,19 @@ namespace hullmap {
 //   varies over the disparities by `least_cost_contrast` bits at least),
 //   and belongs to a region of consistent disparity larger than
 //   `speckle_px` pixels.
+// The defaults were chosen on the simulator's demo dive (3 frames, `hullmap
+// bench stereo`): with P2 = 84, 200 px speckles and 3 bits of texture, 45 %
+// of the pixels had depth and 18.5 % of those were more than 1 % off; with
+// these, 50 % and 22 %.
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;
   double prefilter_sigma_px = 1.0;  // a Gaussian blur before the census (0: none)
   int p1 = 7;                     // penalties, in census bits
-  int p2 = 84;
+  int p2 = 120;
   double uniqueness = 0.05;       // the best at least this fraction below the next best
-  int least_cost_contrast = 3;    // bits between the best and the mean cost
-  int speckle_px = 200;           // smaller islands of disparity are dropped
+  int least_cost_contrast = 2;    // bits between the best and the mean cost
+  int speckle_px = 100;           // smaller islands of disparity are dropped
   double speckle_step = 1.5;      // disparities differing by more start another island
 };
 

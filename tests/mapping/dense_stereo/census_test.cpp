@@ -6,19 +6,21 @@
 namespace hullmap {
 namespace {
 
-TEST(Census, SetsABitForEveryDarkerNeighbourInRowOrder) {
+TEST(Census, SetsABitForEveryPixelDarkerThanTheWindowMeanInRowOrder) {
   cv::Mat1b image(9, 11, static_cast<unsigned char>(100));
-  image(4, 5) = 50;   // the centre of the middle window, darker than all
-  image(1, 1) = 10;   // the first neighbour of the window at (5, 4): darker than the centre 50
+  image(4, 5) = 50;  // the centre of the window at (5, 4)
+  image(1, 1) = 10;  // that window's top-left pixel
   const CensusImage census = censusTransform(image);
   ASSERT_EQ(census.width, 11);
   ASSERT_EQ(census.height, 9);
-  // At (5, 4) only the top-left neighbour is darker: the first bit of 62.
-  EXPECT_EQ(census.row(4)[5], std::uint64_t{1} << 61);
-  // A uniform patch has no darker neighbour; the lone dark pixel at
-  // (5, 4) makes one bit of its neighbours' censuses.
+  // The window at (5, 4) has a mean of 6160 / 63 = 97.8: its two dark pixels
+  // are below it, the top-left one the highest of 63 bits, the centre the
+  // 32nd (row 3 of 7, column 4 of 9).
+  EXPECT_EQ(census.row(4)[5], std::uint64_t{1} << 62 | std::uint64_t{1} << 31);
+  // A uniform window has no pixel below its mean; a window holding the
+  // dark centre has only that one below (its mean is 99.2).
   EXPECT_EQ(census.row(8)[0], 0u);
-  EXPECT_EQ(__builtin_popcountll(census.row(4)[6]), 1);
+  EXPECT_EQ(census.row(7)[9], std::uint64_t{1} << (62 - 0 * 9 - 0));  // (5, 4) is its top-left pixel
 }
 
 TEST(Census, IgnoresAnyChangeOfBrightnessThatKeepsTheOrder) {

@@ -2,9 +2,11 @@
 #include "dense_stereo/semi_global_matching.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -107,6 +109,29 @@ TEST(SemiGlobalMatching, FollowsTheEpipolarCurvesOffTheRows) {
   EXPECT_LT(along.median_error, 0.2);
   EXPECT_GT(along.within_half_px, 0.98);
   EXPECT_GT(along.completeness * along.within_half_px, rows.completeness * rows.within_half_px);
+}
+
+// On one thread (inside another parallel region) the two sweeps run one
+// after the other instead of meeting in the middle; a reused workspace
+// holds the last pair's sums. Neither changes a single disparity, and the
+// images given stay as they were.
+TEST(SemiGlobalMatching, GivesTheSameDisparitiesOnOneThreadAndWithAReusedWorkspace) {
+  const auto [left, right] = shiftedPair(23.3, 0);
+  const auto [other_left, other_right] = shiftedPair(17.6, 0);
+  const cv::Mat1b left_before = left.clone();
+  const DisparityMap two_threads = matchSemiGlobal(left, right, nullptr, smallRange());
+  EXPECT_EQ(cv::norm(left, left_before, cv::NORM_INF), 0.0);  // the input left as it was
+  MatchingWorkspace workspace;
+  matchSemiGlobal(other_left, other_right, nullptr, smallRange(), &workspace);
+  EXPECT_EQ(workspace.bytes(), static_cast<size_t>(320 * 240 * 48 * 3));
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(0);  // every parallel region on one thread
+  const DisparityMap one_thread = matchSemiGlobal(left, right, nullptr, smallRange(), &workspace);
+  omp_set_max_active_levels(levels);
+  // NaN compares unequal to itself: compare the bytes.
+  ASSERT_EQ(one_thread.disparity.size(), two_threads.disparity.size());
+  EXPECT_EQ(std::memcmp(one_thread.disparity.data, two_threads.disparity.data, two_threads.disparity.total() * sizeof(float)), 0);
+  EXPECT_EQ(cv::norm(one_thread.confidence, two_threads.confidence, cv::NORM_INF), 0.0);
 }
 
 TEST(SemiGlobalMatching, LeavesATexturelessImageUnmatched) {
