@@ -6,12 +6,11 @@
 
 namespace hullmap {
 
-CensusImage censusTransform(const cv::Mat& image) {
+void censusTransform(const cv::Mat& image, CensusImage& census) {
   CV_Assert(image.type() == CV_8UC1);
-  CensusImage census;
   census.width = image.cols;
   census.height = image.rows;
-  census.bits.assign(image.total(), 0);
+  census.bits.resize(image.total());  // every bit written below
   constexpr int hw = CensusImage::kHalfWidth, hh = CensusImage::kHalfHeight;
   cv::Mat padded;
   cv::copyMakeBorder(image, padded, hh, hh, hw, hw, cv::BORDER_REPLICATE);
@@ -31,14 +30,15 @@ CensusImage censusTransform(const cv::Mat& image) {
     for (int dy = -hh; dy <= hh; ++dy) {
       for (int dx = -hw; dx <= hw; ++dx) {
         const unsigned char* __restrict pixel = padded.ptr<unsigned char>(y + hh + dy) + hw + dx;
+        // The first pass starts the bits afresh (the row holds the last image's).
+        const std::uint64_t keep = dy == -hh && dx == -hw ? 0 : ~std::uint64_t{0};
         for (int x = 0; x < width; ++x) {
           const bool darker = CensusImage::kBits * pixel[x] < sum[x];
-          out[x] = out[x] << 1 | static_cast<std::uint64_t>(darker);
+          out[x] = (out[x] & keep) << 1 | static_cast<std::uint64_t>(darker);
         }
       }
     }
   }
-  return census;
 }
 
 }  // namespace hullmap

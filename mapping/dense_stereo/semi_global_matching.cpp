@@ -21,10 +21,17 @@
 
 // The path sweeps are vector code: with AVX2 a vector holds 16 disparities'
 // path costs, twice SSE2's. Where the CPU has it, the clone built for it runs.
+// The costs have a version written for AVX2 beside the plain one
+// (function multiversioning: the loader picks the version the CPU runs).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
 #define HULLMAP_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define HULLMAP_X86_VERSIONS 1
+#define HULLMAP_DEFAULT_VERSION __attribute__((target("default")))
 #else
 #define HULLMAP_VECTOR_CLONES
+#define HULLMAP_X86_VERSIONS 0
+#define HULLMAP_DEFAULT_VERSION
 #endif
 
 namespace hullmap {
@@ -33,6 +40,8 @@ namespace hullmap {
 // written: zeroing them first took a sixth of a pair's time, and fresh
 // pages from the kernel (cleared by it) a fifth, hence kept between pairs.
 struct MatchingWorkspace::Buffers {
+  CensusImage left_census, right_census;
+  std::vector<std::uint64_t> padded_right_census;  // see PaddedCensus
   size_t voxels = 0;
   std::optional<LargeBuffer<std::uint8_t>> costs;
   std::optional<LargeBuffer<std::uint16_t>> sums;
@@ -70,14 +79,17 @@ constexpr std::int16_t kWall = 0x3fff;  // beyond the disparity range: never the
 struct PaddedCensus {
   static constexpr int kPaddingRows = 8;
   int width, height;
-  std::vector<std::uint64_t> bits;
-  explicit PaddedCensus(const CensusImage& census)
-      : width(census.width), height(census.height),
-        bits(static_cast<size_t>(census.height + 2 * kPaddingRows) * census.width) {
+  const std::uint64_t* bits;  // from the first padding row
+
+  // In `storage`, which it resizes.
+  PaddedCensus(const CensusImage& census, std::vector<std::uint64_t>& storage)
+      : width(census.width), height(census.height) {
+    storage.resize(static_cast<size_t>(census.height + 2 * kPaddingRows) * census.width);
     for (int r = 0; r < height + 2 * kPaddingRows; ++r) {
       const std::uint64_t* source = census.row(std::clamp(r - kPaddingRows, 0, height - 1));
-      std::copy(source, source + width, bits.begin() + static_cast<std::ptrdiff_t>(r) * width);
+      std::copy(source, source + width, storage.begin() + static_cast<std::ptrdiff_t>(r) * width);
     }
+    bits = storage.data();
   }
 };
 
@@ -88,6 +100,78 @@ struct CostRowScratch {
   std::vector<float> row_bends;
   std::vector<int> upper_row, lower_weight;
 };
+
+// The costs of one left pixel (census `centre`) at disparities 0 to
+// searched - 1: the Hamming distances to the right pixels match[upper[d] - d]
+// and the one below it (width further on), blended with the lower one's
+// weight weights[d] (in 64ths), in quarter bits.
+HULLMAP_DEFAULT_VERSION
+void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, const int* __restrict upper,
+                  const int* __restrict weights, int width, int searched, std::uint8_t* __restrict out) {
+  for (int d = 0; d < searched; ++d) {
+    const std::uint64_t* pixel = match + (upper[d] - d);
+    const int h0 = __builtin_popcountll(centre ^ pixel[0]);
+    const int h1 = __builtin_popcountll(centre ^ pixel[width]);
+    // (h0 (64 - w) + h1 w) / 16, rounded; never negative.
+    const auto blend = static_cast<unsigned>(h0 * kBlendSteps + (h1 - h0) * weights[d]);
+    out[d] = static_cast<std::uint8_t>((blend + kBlendSteps / kCostScale / 2) / (kBlendSteps / kCostScale));
+  }
+}
+
+#if HULLMAP_X86_VERSIONS
+// The Hamming distances of four 64-bit lanes to `centres`: a popcount is
+// the sum of the nibbles' counts, looked up in a table of 16 (a byte shuffle).
+__attribute__((target("avx2"))) inline __m256i hammingDistances(__m256i pixels, __m256i centres) {
+  const __m256i nibble_counts = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4,  //
+                                                 0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
+  const __m256i low_nibbles = _mm256_set1_epi8(0x0f);
+  const __m256i differ = _mm256_xor_si256(pixels, centres);
+  const __m256i low = _mm256_and_si256(differ, low_nibbles);
+  const __m256i high = _mm256_and_si256(_mm256_srli_epi16(differ, 4), low_nibbles);
+  const __m256i byte_counts =
+      _mm256_add_epi8(_mm256_shuffle_epi8(nibble_counts, low), _mm256_shuffle_epi8(nibble_counts, high));
+  return _mm256_sad_epu8(byte_counts, _mm256_setzero_si256());
+}
+
+// The same, four disparities at a time with AVX2: the right pixels of four
+// disparities on one row lie side by side (in reverse order), one load;
+// where the row changes among them, a gather.
+__attribute__((target("avx2")))
+void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, const int* __restrict upper,
+                  const int* __restrict weights, int width, int searched, std::uint8_t* __restrict out) {
+  const __m256i centres = _mm256_set1_epi64x(static_cast<long long>(centre));
+  const __m128i lane_steps = _mm_setr_epi32(0, 1, 2, 3);
+  int d = 0;
+  for (; d + 4 <= searched; d += 4) {
+    const __m128i rows = _mm_loadu_si128(reinterpret_cast<const __m128i*>(upper + d));
+    __m256i above, below;
+    if (_mm_movemask_epi8(_mm_cmpeq_epi32(rows, _mm_shuffle_epi32(rows, 0))) == 0xffff) {
+      const std::uint64_t* last = match + (upper[d] - d - 3);  // disparity d + 3's pixel
+      above = _mm256_permute4x64_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(last)), 0x1b);
+      below = _mm256_permute4x64_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(last + width)), 0x1b);
+    } else {
+      const __m128i offsets = _mm_sub_epi32(rows, _mm_add_epi32(_mm_set1_epi32(d), lane_steps));
+      above = _mm256_i32gather_epi64(reinterpret_cast<const long long*>(match), offsets, 8);
+      below = _mm256_i32gather_epi64(reinterpret_cast<const long long*>(match + width), offsets, 8);
+    }
+    const __m256i h0 = hammingDistances(above, centres), h1 = hammingDistances(below, centres);
+    const __m256i w = _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(weights + d)));
+    const __m256i blend = _mm256_add_epi64(_mm256_slli_epi64(h0, 6), _mm256_mul_epi32(_mm256_sub_epi64(h1, h0), w));
+    static_assert(kBlendSteps == 64 && kCostScale == 4, "the shifts below");
+    const __m256i quarter_bits = _mm256_srli_epi64(_mm256_add_epi64(blend, _mm256_set1_epi64x(8)), 4);
+    alignas(32) std::uint64_t lanes[4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), quarter_bits);
+    for (int lane = 0; lane < 4; ++lane) out[d + lane] = static_cast<std::uint8_t>(lanes[lane]);
+  }
+  for (; d < searched; ++d) {  // the last few, one by one
+    const std::uint64_t* pixel = match + (upper[d] - d);
+    const int h0 = __builtin_popcountll(centre ^ pixel[0]);
+    const int h1 = __builtin_popcountll(centre ^ pixel[width]);
+    const auto blend = static_cast<unsigned>(h0 * kBlendSteps + (h1 - h0) * weights[d]);
+    out[d] = static_cast<std::uint8_t>((blend + kBlendSteps / kCostScale / 2) / (kBlendSteps / kCostScale));
+  }
+}
+#endif
 
 // The costs of row y, [x][d]; disparity index d is the disparity first + d.
 HULLMAP_VECTOR_CLONES
@@ -116,7 +200,7 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
     std::fill(lower_weight.begin(), lower_weight.end(), 0);
   }
   const std::uint64_t* left_row = left.row(y);
-  const std::uint64_t* right_bits = right.bits.data();
+  const std::uint64_t* right_bits = right.bits;
   for (int x = 0; x < width; ++x) {
     if (bends) {
       const int c = std::min(x / bends->cell_px, bends->columns - 2);
@@ -143,32 +227,9 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
     const int* __restrict upper = upper_row.data();
     const int* __restrict weights = lower_weight.data();
     const std::uint64_t* __restrict match = right_bits + (x - first);  // match[upper[d] - d]: the upper row's pixel
-    const std::uint64_t centre = left_row[x];
     const int searched = std::clamp(x - first + 1, 0, disparities);  // the right pixel x - first - d >= 0
-    for (int d = 0; d < searched; ++d) {
-      const std::uint64_t* pixel = match + (upper[d] - d);
-      const int h0 = __builtin_popcountll(centre ^ pixel[0]);
-      const int h1 = __builtin_popcountll(centre ^ pixel[width]);
-      // In quarter bits: (h0 (64 - w) + h1 w) / 16, rounded; never negative.
-      const auto blend = static_cast<unsigned>(h0 * kBlendSteps + (h1 - h0) * weights[d]);
-      out[d] = static_cast<std::uint8_t>((blend + kBlendSteps / kCostScale / 2) / (kBlendSteps / kCostScale));
-    }
+    blendedCosts(left_row[x], match, upper, weights, width, searched, out);
     std::fill(out + searched, out + disparities, outside);
-  }
-}
-
-// The whole cost volume, [y][x][d]. Parallel over rows.
-void computeCosts(const CensusImage& left, const CensusImage& right, const BendTable* bends, int first,
-                  int disparities, std::uint8_t* costs) {
-  const PaddedCensus padded(right);
-  const size_t row_voxels = static_cast<size_t>(left.width) * disparities;
-#pragma omp parallel
-  {
-    CostRowScratch scratch;
-#pragma omp for schedule(dynamic, 4)
-    for (int y = 0; y < left.height; ++y) {
-      rowCosts(left, padded, bends, first, disparities, y, scratch, costs + y * row_voxels);
-    }
   }
 }
 
@@ -177,19 +238,23 @@ inline int jumpPenalty(int p1, int p2, int intensity_step) {
   return std::max(p1 + kCostScale, p2 * 16 / (16 + intensity_step));
 }
 
-// Path costs at one pixel for every disparity, with a wall at [-1] and
-// [disparities] (never the minimum), and their minimum.
-class PathRow {
+// Path costs of a row of pixels (or of one), every disparity with a wall
+// at [-1] and [disparities] (never the minimum), and each pixel's minimum;
+// in one block of memory, zero to begin with.
+class PathRows {
  public:
-  explicit PathRow(int disparities) : values_(static_cast<size_t>(disparities) + 2, 0) {
-    values_.front() = values_.back() = kWall;
+  PathRows(int pixels, int disparities)
+      : stride_(disparities + 2), values_(static_cast<size_t>(pixels) * stride_, 0), minima_(pixels, 0) {
+    for (int x = 0; x < pixels; ++x) values_[static_cast<size_t>(x) * stride_] = values_[static_cast<size_t>(x + 1) * stride_ - 1] = kWall;
   }
-  std::int16_t* data() { return values_.data() + 1; }
-  const std::int16_t* data() const { return values_.data() + 1; }
-  std::int16_t minimum = 0;
+  std::int16_t* values(int x) { return values_.data() + static_cast<size_t>(x) * stride_ + 1; }
+  const std::int16_t* values(int x) const { return values_.data() + static_cast<size_t>(x) * stride_ + 1; }
+  std::int16_t& minimum(int x) { return minima_[x]; }
+  std::int16_t minimum(int x) const { return minima_[x]; }
 
  private:
-  std::vector<std::int16_t> values_;
+  int stride_;
+  std::vector<std::int16_t> values_, minima_;
 };
 
 // A path sum and its disparity in one number, so that a plain minimum
@@ -296,7 +361,10 @@ inline std::int16_t stepPath(const std::uint8_t* __restrict cost, const std::int
 
 // Everything a sweep reads and writes.
 struct SweepContext {
-  const std::uint8_t* costs;  // [y][x][d]
+  const CensusImage& left_census;
+  const PaddedCensus& right_census;
+  const BendTable* bends;
+  std::uint8_t* costs;        // [y][x][d]: each sweep's for the rows it stores, read by both
   std::uint16_t* sums;        // [y][x][d]: one sweep's four paths, for the other to add
   const cv::Mat& left;        // the left image, for the penalties' edges
   int width, height, disparities, first;
@@ -314,10 +382,11 @@ struct SweepContext {
 // disparity L(p, d) = C(p, d) + min(L(p - r, d), L(p - r, d -+ 1) + P1,
 // min L(p - r) + P2) - min L(p - r).
 //
-// The two sweeps meet: its first `stored_rows` rows the sweep writes to
-// the shared sums; on the rest, which the other sweep has already
-// passed, it adds the other's sums to its own and chooses the row's
-// winners at once, while the row is in the cache.
+// The two sweeps meet: for its first `stored_rows` rows the sweep works
+// out the matching costs and writes its paths' sums to the shared volume;
+// on the rest, which the other sweep has already passed, it adds the
+// other's sums to its own and chooses the row's winners at once, while
+// the row is in the cache.
 HULLMAP_VECTOR_CLONES
 void sweep(SweepContext& context, int down, int stored_rows) {
   const int width = context.width, height = context.height, disparities = context.disparities;
@@ -327,13 +396,13 @@ void sweep(SweepContext& context, int down, int stored_rows) {
   // [path][x]: the previous row's values and the current row's; a path that
   // starts at a pixel (at the image's edge) comes from a row of zeros,
   // for which the step gives L = C.
-  std::vector<std::vector<PathRow>> previous(3, std::vector<PathRow>(width, PathRow(disparities)));
-  std::vector<std::vector<PathRow>> current = previous;
-  const PathRow start(disparities);
-  PathRow along(disparities), along_next(disparities);
+  std::vector<PathRows> previous(3, PathRows(width, disparities)), current = previous;
+  const PathRows start(1, disparities);
+  PathRows along(1, disparities), along_next(1, disparities);
   std::vector<std::uint16_t> row_sums(static_cast<size_t>(width) * disparities);
   std::vector<std::uint32_t> right_winner(width);
   std::vector<std::uint16_t> partial(disparities);  // the first paths' sum at the pixel
+  CostRowScratch cost_scratch;
   const int first_x = down > 0 ? 0 : width - 1;
   for (int k = 0; k < height; ++k) {
     const int y = down > 0 ? k : height - 1 - k;
@@ -344,20 +413,32 @@ void sweep(SweepContext& context, int down, int stored_rows) {
       while (context.rows_done[1 - me].load(std::memory_order_acquire) < other_rows_needed) std::this_thread::yield();
     }
     const size_t row_offset = static_cast<size_t>(y) * width * disparities;
+    if (storing) {
+      // The row's costs are this sweep's to work out, and still in the
+      // cache when its paths read them; the other sweep reads them later.
+      rowCosts(context.left_census, context.right_census, context.bends, context.first, disparities, y, cost_scratch,
+               context.costs + row_offset);
+    }
     for (int x = first_x; x >= 0 && x < width; x += down) {
       const std::uint8_t* cost = context.costs + row_offset + static_cast<size_t>(x) * disparities;
-      const PathRow* from[4];
+      // Where each path comes from (its values and minimum) and goes to.
+      const std::int16_t* from[4];
+      std::int16_t from_minimum[4];
       int jump[4];
-      from[0] = x == first_x ? &start : &along;
+      from[0] = x == first_x ? start.values(0) : along.values(0);
+      from_minimum[0] = x == first_x ? start.minimum(0) : along.minimum(0);
       jump[0] = x == first_x ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(x - down, y)));
       for (int path = 0; path < 3; ++path) {
         const int from_x = x + (path - 1);  // from the left above, straight above, the right above
         const bool starts = k == 0 || from_x < 0 || from_x >= width;
-        from[path + 1] = starts ? &start : &previous[path][from_x];
+        from[path + 1] = starts ? start.values(0) : previous[path].values(from_x);
+        from_minimum[path + 1] = starts ? start.minimum(0) : previous[path].minimum(from_x);
         jump[path + 1] =
             starts ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(from_x, y - down)));
       }
-      PathRow* to[4] = {&along_next, &current[0][x], &current[1][x], &current[2][x]};
+      std::int16_t* to[4] = {along_next.values(0), current[0].values(x), current[1].values(x), current[2].values(x)};
+      std::int16_t* to_minimum[4] = {&along_next.minimum(0), &current[0].minimum(x), &current[1].minimum(x),
+                                     &current[2].minimum(x)};
       std::uint16_t* stored = context.sums + row_offset + static_cast<size_t>(x) * disparities;
       std::uint16_t* total = row_sums.data() + static_cast<size_t>(x) * disparities;
       if (!storing) {
@@ -371,9 +452,9 @@ void sweep(SweepContext& context, int down, int stored_rows) {
         }
       }
       auto step = [&](auto sum_kind, int p) {
-        to[p]->minimum = stepPath<decltype(sum_kind)::value>(
-            cost, from[p]->data(), from[p]->minimum, static_cast<std::int16_t>(from[p]->minimum + jump[p]),
-            static_cast<std::int16_t>(p1), disparities, to[p]->data(), partial.data(), stored, total);
+        *to_minimum[p] = stepPath<decltype(sum_kind)::value>(
+            cost, from[p], from_minimum[p], static_cast<std::int16_t>(from_minimum[p] + jump[p]),
+            static_cast<std::int16_t>(p1), disparities, to[p], partial.data(), stored, total);
       };
       using Start = std::integral_constant<PathSum, PathSum::kStart>;
       using Add = std::integral_constant<PathSum, PathSum::kAdd>;
@@ -428,13 +509,14 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
     left_smooth = left;
     right_smooth = right;
   }
-  computeCosts(censusTransform(left_smooth), censusTransform(right_smooth), bends, options.min_disparity, disparities,
-               buffers.costs->get());
+  censusTransform(left_smooth, buffers.left_census);
+  censusTransform(right_smooth, buffers.right_census);
+  const PaddedCensus right_census(buffers.right_census, buffers.padded_right_census);
 
   cv::Mat1f disparity(height, width, std::numeric_limits<float>::quiet_NaN());
   cv::Mat1f confidence(height, width, 0.0f);
   cv::Mat1s disparity16(height, width, static_cast<short>(-16));
-  SweepContext context{buffers.costs->get(), buffers.sums->get(), left, width, height, disparities,
+  SweepContext context{buffers.left_census, right_census, bends, buffers.costs->get(), buffers.sums->get(), left, width, height, disparities,
                        options.min_disparity, options.p1 * kCostScale, options.p2 * kCostScale, options,
                        disparity, confidence, disparity16, {}};
   context.rows_done[0] = context.rows_done[1] = 0;
