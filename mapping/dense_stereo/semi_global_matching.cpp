@@ -20,12 +20,13 @@
 #include "dense_stereo/large_buffer.h"
 
 // The path sweeps are vector code: with AVX2 a vector holds 16 disparities'
-// path costs, twice SSE2's. Where the CPU has it, the clone built for it runs.
+// path costs, twice SSE2's, with AVX-512 32. Where the CPU has them, the
+// clone built for them runs.
 // The costs have a version written for AVX2 beside the plain one
 // (function multiversioning: the loader picks the version the CPU runs).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #include <immintrin.h>
-#define HULLMAP_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define HULLMAP_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #define HULLMAP_X86_VERSIONS 1
 #define HULLMAP_DEFAULT_VERSION __attribute__((target("default")))
 #else
@@ -85,6 +86,7 @@ struct PaddedCensus {
   PaddedCensus(const CensusImage& census, std::vector<std::uint64_t>& storage)
       : width(census.width), height(census.height) {
     storage.resize(static_cast<size_t>(census.height + 2 * kPaddingRows) * census.width);
+#pragma omp parallel for schedule(static)
     for (int r = 0; r < height + 2 * kPaddingRows; ++r) {
       const std::uint64_t* source = census.row(std::clamp(r - kPaddingRows, 0, height - 1));
       std::copy(source, source + width, storage.begin() + static_cast<std::ptrdiff_t>(r) * width);
@@ -536,6 +538,7 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
   }
   // Islands of disparity too small to be surfaces.
   cv::filterSpeckles(disparity16, -16, options.speckle_px, options.speckle_step * 16);
+#pragma omp parallel for schedule(static)
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       if (disparity16(y, x) < 0) {
