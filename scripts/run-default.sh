@@ -12,11 +12,20 @@ fi
 ./build/hullmap dive check "$dive"
 mkdir -p "$dive/report"
 ./build/hullmap camera report --rig "$dive/rig.json" --json "$dive/report/camera.json" --heat-maps "$dive/report"
-# Dense stereo of the first frame (once): depth map, confidence, heat map, point cloud.
-mkdir -p "$dive/stereo"
+# Dense stereo: every frame's depth map (resumable: frames done are
+# skipped), their errors against the ground truth, and the first frame's
+# point cloud with its heat map.
+./build/hullmap stereo "$dive" --out "$dive/stereo/depth"
+if [ ! -e "$dive/report/depth_errors.json" ]; then
+  rm -f "$dive/report/depth_error_map.png"  # left by a run stopped between the two
+  ./build/hullmap eval depth --gt "$dive/ground_truth/depth" --est "$dive/stereo/depth" \
+    --error-map "$dive/report/depth_error_map.png" > "$dive/report/depth_errors.json.partial"
+  mv "$dive/report/depth_errors.json.partial" "$dive/report/depth_errors.json"
+fi
 if [ ! -e "$dive/stereo/000000.tiff" ]; then
   ./build/hullmap stereo pair --rig "$dive/rig.json" --left "$dive/left/000000.png" --right "$dive/right/000000.png" \
     --out "$dive/stereo/000000.tiff" --ply "$dive/stereo/000000.ply"
 fi
-echo "outputs: $dive (images, ground_truth/), $dive/report (camera report JSON and heat maps)," \
+echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth errors JSON, heat maps)," \
+  "$dive/stereo/depth (every frame's depth and confidence TIFFs)," \
   "$dive/stereo (frame 000000: depth TIFF, confidence, heat map PNG, point cloud PLY)"

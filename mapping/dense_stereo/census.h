@@ -14,10 +14,10 @@ namespace hullmap {
 // lighting of an underwater scene (a lamp's falloff, the water's veil)
 // changes no bit unless it reverses an order; and against the mean rather
 // than the centre pixel, sensor noise in that one pixel no longer flips
-// every bit at once (on the simulator's demo dive: depth for 45 % of the
-// pixels instead of 34 %, and fewer of them more than 1 % off, 18.5 %
-// instead of 19.1 %). Pixels whose window leaves the image see the border
-// pixel repeated.
+// every bit at once (on 3 frames of the simulator's demo dive, with the
+// matcher's defaults: depth for 46 % of the pixels instead of 37 %, and
+// fewer of them more than 1 % off, 20.1 % instead of 21.3 %). Pixels
+// whose window leaves the image see the border pixel repeated.
 struct CensusImage {
   static constexpr int kHalfWidth = 4, kHalfHeight = 3;
   static constexpr int kBits = (2 * kHalfWidth + 1) * (2 * kHalfHeight + 1);  // 63

@@ -27,9 +27,9 @@ namespace hullmap {
 //   and belongs to a region of consistent disparity larger than
 //   `speckle_px` pixels.
 // The defaults were chosen on the simulator's demo dive (3 frames, `hullmap
-// bench stereo`): with P2 = 84, 200 px speckles and 3 bits of texture, 45 %
-// of the pixels had depth and 18.5 % of those were more than 1 % off; with
-// these, 50 % and 22 %.
+// bench stereo`): with P2 = 84, 200 px speckles and 3 bits of texture, 39 %
+// of the pixels had depth and 14 % of those were more than 1 % off; with
+// these, 46 % and 20 % (SGBM: 41 to 42 %, 72 %).
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;
