@@ -103,21 +103,23 @@ struct CostRowScratch {
   std::vector<int> upper_row, lower_weight;
 };
 
-// The costs of one left pixel (census `centre`) at disparities 0 to
-// searched - 1: the Hamming distances to the right pixels match[upper[d] - d]
+// One cost: the Hamming distances of `centre` to the right pixel `upper`
 // and the one below it (width further on), blended with the lower one's
-// weight weights[d] (in 64ths), in quarter bits.
+// weight (in 64ths), in quarter bits: (h0 (64 - w) + h1 w) / 16, rounded.
+inline std::uint8_t blendedCost(std::uint64_t centre, const std::uint64_t* upper, int width, int weight) {
+  const int h0 = __builtin_popcountll(centre ^ upper[0]);
+  const int h1 = __builtin_popcountll(centre ^ upper[width]);
+  const auto blend = static_cast<unsigned>(h0 * kBlendSteps + (h1 - h0) * weight);  // never negative
+  return static_cast<std::uint8_t>((blend + kBlendSteps / kCostScale / 2) / (kBlendSteps / kCostScale));
+}
+
+// The costs of one left pixel (census `centre`) at disparities 0 to
+// searched - 1: blendedCost of the right pixel match[upper[d] - d] with
+// weight weights[d].
 HULLMAP_DEFAULT_VERSION
 void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, const int* __restrict upper,
                   const int* __restrict weights, int width, int searched, std::uint8_t* __restrict out) {
-  for (int d = 0; d < searched; ++d) {
-    const std::uint64_t* pixel = match + (upper[d] - d);
-    const int h0 = __builtin_popcountll(centre ^ pixel[0]);
-    const int h1 = __builtin_popcountll(centre ^ pixel[width]);
-    // (h0 (64 - w) + h1 w) / 16, rounded; never negative.
-    const auto blend = static_cast<unsigned>(h0 * kBlendSteps + (h1 - h0) * weights[d]);
-    out[d] = static_cast<std::uint8_t>((blend + kBlendSteps / kCostScale / 2) / (kBlendSteps / kCostScale));
-  }
+  for (int d = 0; d < searched; ++d) out[d] = blendedCost(centre, match + (upper[d] - d), width, weights[d]);
 }
 
 #if HULLMAP_X86_VERSIONS
@@ -165,13 +167,7 @@ void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, c
     _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), quarter_bits);
     for (int lane = 0; lane < 4; ++lane) out[d + lane] = static_cast<std::uint8_t>(lanes[lane]);
   }
-  for (; d < searched; ++d) {  // the last few, one by one
-    const std::uint64_t* pixel = match + (upper[d] - d);
-    const int h0 = __builtin_popcountll(centre ^ pixel[0]);
-    const int h1 = __builtin_popcountll(centre ^ pixel[width]);
-    const auto blend = static_cast<unsigned>(h0 * kBlendSteps + (h1 - h0) * weights[d]);
-    out[d] = static_cast<std::uint8_t>((blend + kBlendSteps / kCostScale / 2) / (kBlendSteps / kCostScale));
-  }
+  for (; d < searched; ++d) out[d] = blendedCost(centre, match + (upper[d] - d), width, weights[d]);  // the last few
 }
 #endif
 
