@@ -12,7 +12,6 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <thread>
-#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -324,37 +323,54 @@ void chooseRowWinners(const std::uint16_t* sums, const std::uint8_t* costs, int 
   }
 }
 
-// One step of one path at a pixel, from `in` (its previous pixel, with a
-// wall at [-1] and [disparities]) to `out`:
+// One step of two paths at a pixel, path p from `in[p]` (its previous
+// pixel, with a wall at [-1] and [disparities]) to `out[p]`:
 // L(p, d) = C(p, d) + min(L(p - r, d), L(p - r, d -+ 1) + P1, min L(p - r) + P2) - min L(p - r),
-// `jump` being min L(p - r) + P2. Returns min L(p). The four paths of a
-// sweep are summed as they go (a path in a pass of its own keeps the
-// vector registers for its own values): the first starts `partial`, the
-// next two add to it, and the last adds it and writes the four paths'
-// sum, to the shared sums (kStore) or, with the other sweep's four added,
-// to the row's totals (kTotal).
-enum class PathSum { kStart, kAdd, kStore, kTotal };
+// `jump[p]` being min L(p - r) + P2; `smallest[p]` gets min L(p). Two
+// paths a pass: the costs are read once for both, and the vector
+// registers still hold all their values (with four a pass they spilled,
+// with one a pass the costs were read four times). The four paths of
+// a sweep are summed as they go: the first pair starts `partial`; the
+// second adds it and writes the four paths' sum to the shared sums
+// (kStore) or, with the other sweep's four `stored` added, the eight paths'
+// sum to the row's totals (kTotal).
+enum class PathSum { kStart, kStore, kTotal };
+struct TwoPaths {
+  const std::int16_t* in[2];
+  std::int16_t in_min[2], jump[2];
+  std::int16_t* out[2];
+  std::int16_t smallest[2];
+};
 template <PathSum kSum>
-inline std::int16_t stepPath(const std::uint8_t* __restrict cost, const std::int16_t* __restrict in, std::int16_t in_min,
-                             std::int16_t jump, std::int16_t p1, int disparities, std::int16_t* __restrict out,
-                             std::uint16_t* __restrict partial, std::uint16_t* __restrict stored,
-                             std::uint16_t* __restrict total) {
-  std::int16_t smallest = kWall;
+inline void stepTwoPaths(const std::uint8_t* __restrict cost, TwoPaths& paths, std::int16_t p1, int disparities,
+                         std::uint16_t* __restrict partial, std::uint16_t* __restrict stored,
+                         std::uint16_t* __restrict total) {
+  const std::int16_t* __restrict in0 = paths.in[0];
+  const std::int16_t* __restrict in1 = paths.in[1];
+  std::int16_t* __restrict out0 = paths.out[0];
+  std::int16_t* __restrict out1 = paths.out[1];
+  const std::int16_t min0 = paths.in_min[0], min1 = paths.in_min[1];
+  const std::int16_t jump0 = paths.jump[0], jump1 = paths.jump[1];
+  std::int16_t smallest0 = kWall, smallest1 = kWall;
 #pragma GCC ivdep
   for (int d = 0; d < disparities; ++d) {
-    const std::int16_t neighbour = static_cast<std::int16_t>(std::min(in[d - 1], in[d + 1]) + p1);
-    const std::int16_t best = std::min(std::min(in[d], neighbour), jump);
-    const auto value = static_cast<std::int16_t>(cost[d] + best - in_min);
-    out[d] = value;
-    smallest = std::min(smallest, value);
+    const std::int16_t c = cost[d];
+    const auto v0 = static_cast<std::int16_t>(
+        c + std::min(std::min(in0[d], static_cast<std::int16_t>(std::min(in0[d - 1], in0[d + 1]) + p1)), jump0) - min0);
+    const auto v1 = static_cast<std::int16_t>(
+        c + std::min(std::min(in1[d], static_cast<std::int16_t>(std::min(in1[d - 1], in1[d + 1]) + p1)), jump1) - min1);
+    out0[d] = v0;
+    out1[d] = v1;
+    smallest0 = std::min(smallest0, v0);
+    smallest1 = std::min(smallest1, v1);
     // Each path at most 252 + P2: 16 bits hold eight.
-    const auto v = static_cast<std::uint16_t>(value);
-    if constexpr (kSum == PathSum::kStart) partial[d] = v;
-    if constexpr (kSum == PathSum::kAdd) partial[d] = static_cast<std::uint16_t>(partial[d] + v);
-    if constexpr (kSum == PathSum::kStore) stored[d] = static_cast<std::uint16_t>(partial[d] + v);
-    if constexpr (kSum == PathSum::kTotal) total[d] = static_cast<std::uint16_t>(partial[d] + v + stored[d]);
+    const auto pair = static_cast<std::uint16_t>(v0 + v1);
+    if constexpr (kSum == PathSum::kStart) partial[d] = pair;
+    if constexpr (kSum == PathSum::kStore) stored[d] = static_cast<std::uint16_t>(partial[d] + pair);
+    if constexpr (kSum == PathSum::kTotal) total[d] = static_cast<std::uint16_t>(partial[d] + pair + stored[d]);
   }
-  return smallest;
+  paths.smallest[0] = smallest0;
+  paths.smallest[1] = smallest1;
 }
 
 // Everything a sweep reads and writes.
@@ -449,20 +465,27 @@ void sweep(SweepContext& context, int down, int stored_rows) {
           for (size_t byte = 0; byte < disparities * sizeof(std::uint16_t); byte += 64) __builtin_prefetch(ahead + byte);
         }
       }
-      auto step = [&](auto sum_kind, int p) {
-        *to_minimum[p] = stepPath<decltype(sum_kind)::value>(
-            cost, from[p], from_minimum[p], static_cast<std::int16_t>(from_minimum[p] + jump[p]),
-            static_cast<std::int16_t>(p1), disparities, to[p], partial.data(), stored, total);
+      auto pathsOf = [&](int p) {
+        TwoPaths paths{};
+        for (int k = 0; k < 2; ++k) {
+          paths.in[k] = from[p + k];
+          paths.in_min[k] = from_minimum[p + k];
+          paths.jump[k] = static_cast<std::int16_t>(from_minimum[p + k] + jump[p + k]);
+          paths.out[k] = to[p + k];
+        }
+        return paths;
       };
-      using Start = std::integral_constant<PathSum, PathSum::kStart>;
-      using Add = std::integral_constant<PathSum, PathSum::kAdd>;
-      step(Start{}, 0);
-      step(Add{}, 1);
-      step(Add{}, 2);
+      TwoPaths first_pair = pathsOf(0), second_pair = pathsOf(2);
+      const auto penalty = static_cast<std::int16_t>(p1);
+      stepTwoPaths<PathSum::kStart>(cost, first_pair, penalty, disparities, partial.data(), stored, total);
       if (storing) {
-        step(std::integral_constant<PathSum, PathSum::kStore>{}, 3);
+        stepTwoPaths<PathSum::kStore>(cost, second_pair, penalty, disparities, partial.data(), stored, total);
       } else {
-        step(std::integral_constant<PathSum, PathSum::kTotal>{}, 3);
+        stepTwoPaths<PathSum::kTotal>(cost, second_pair, penalty, disparities, partial.data(), stored, total);
+      }
+      for (int k = 0; k < 2; ++k) {
+        *to_minimum[k] = first_pair.smallest[k];
+        *to_minimum[2 + k] = second_pair.smallest[k];
       }
       std::swap(along, along_next);
     }
