@@ -40,11 +40,13 @@ namespace hullmap {
 // written: zeroing them first took a sixth of a pair's time, and fresh
 // pages from the kernel (cleared by it) a fifth, hence kept between pairs.
 struct MatchingWorkspace::Buffers {
+  cv::Mat left_smooth, right_smooth;  // the images blurred, written by GaussianBlur only
   CensusImage left_census, right_census;
   std::vector<std::uint64_t> padded_right_census;  // see PaddedCensus
   size_t voxels = 0;
   std::optional<LargeBuffer<std::uint8_t>> costs;
   std::optional<LargeBuffer<std::uint16_t>> sums;
+  cv::Mat1s disparity16;  // the winners in 16ths, for the speckle filter
 
   void reserve(size_t needed) {
     if (needed <= voxels) return;
@@ -520,23 +522,25 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
   // first steadies them (on the simulator's demo dive sigma 1 px doubles
   // the pixels that pass the checks, 7.7 % to 14.8 %, for a median error
   // of 2.1 mm instead of 1.7 mm at 0.6 m).
-  // (Into images of their own: blurred into a header of the input, OpenCV
-  // would write over the caller's pixels.)
-  cv::Mat left_smooth, right_smooth;
+  // (Into the workspace's own images: blurred into a header of the input,
+  // OpenCV would write over the caller's pixels.)
+  const cv::Mat* left_census_input = &left;
+  const cv::Mat* right_census_input = &right;
   if (options.prefilter_sigma_px > 0) {
-    cv::GaussianBlur(left, left_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
-    cv::GaussianBlur(right, right_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
-  } else {
-    left_smooth = left;
-    right_smooth = right;
+    cv::GaussianBlur(left, buffers.left_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
+    cv::GaussianBlur(right, buffers.right_smooth, cv::Size(0, 0), options.prefilter_sigma_px);
+    left_census_input = &buffers.left_smooth;
+    right_census_input = &buffers.right_smooth;
   }
-  censusTransform(left_smooth, buffers.left_census);
-  censusTransform(right_smooth, buffers.right_census);
+  censusTransform(*left_census_input, buffers.left_census);
+  censusTransform(*right_census_input, buffers.right_census);
   const PaddedCensus right_census(buffers.right_census, buffers.padded_right_census);
 
   cv::Mat1f disparity(height, width, std::numeric_limits<float>::quiet_NaN());
   cv::Mat1f confidence(height, width, 0.0f);
-  cv::Mat1s disparity16(height, width, static_cast<short>(-16));
+  cv::Mat1s& disparity16 = buffers.disparity16;
+  disparity16.create(height, width);
+  disparity16.setTo(-16);
   SweepContext context{buffers.left_census, right_census, bends, buffers.costs->get(), buffers.sums->get(), left, width, height, disparities,
                        options.min_disparity, options.p1 * kCostScale, options.p2 * kCostScale, options,
                        disparity, confidence, disparity16, {}};

@@ -57,7 +57,7 @@ class MatchingWorkspace {
   ~MatchingWorkspace();
   MatchingWorkspace(const MatchingWorkspace&) = delete;
   MatchingWorkspace& operator=(const MatchingWorkspace&) = delete;
-  size_t bytes() const;  // held now
+  size_t bytes() const;  // its two volumes (the census images and blurred images besides are a few MB)
 
   struct Buffers;  // the matcher's own
   Buffers& buffers() { return *buffers_; }
