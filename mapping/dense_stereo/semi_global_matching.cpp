@@ -21,8 +21,9 @@
 // The path sweeps are vector code: with AVX2 a vector holds 16 disparities'
 // path costs, twice SSE2's, with AVX-512 32. Where the CPU has them, the
 // clone built for them runs.
-// The costs have a version written for AVX2 beside the plain one
-// (function multiversioning: the loader picks the version the CPU runs).
+// The costs have versions written for AVX-512 (with its popcount) and AVX2
+// beside the plain one (function multiversioning: the loader picks the
+// version the CPU runs).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #include <immintrin.h>
 #define HULLMAP_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
@@ -170,6 +171,42 @@ void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, c
   }
   for (; d < searched; ++d) out[d] = blendedCost(centre, match + (upper[d] - d), width, weights[d]);  // the last few
 }
+
+// The same, eight disparities at a time with AVX-512, whose popcount is
+// one instruction per eight pixels. (GCC 12's AVX-512 intrinsics start
+// from an undefined vector, and it warns about it: a known false alarm.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f,avx512vpopcntdq")))
+void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, const int* __restrict upper,
+                  const int* __restrict weights, int width, int searched, std::uint8_t* __restrict out) {
+  const __m512i centres = _mm512_set1_epi64(static_cast<long long>(centre));
+  const __m512i reverse = _mm512_setr_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+  const __m256i lane_steps = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  int d = 0;
+  for (; d + 8 <= searched; d += 8) {
+    const __m256i rows = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(upper + d));
+    __m512i above, below;
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(rows, _mm256_set1_epi32(upper[d]))) == -1) {
+      const std::uint64_t* last = match + (upper[d] - d - 7);  // disparity d + 7's pixel
+      above = _mm512_permutexvar_epi64(reverse, _mm512_loadu_si512(last));
+      below = _mm512_permutexvar_epi64(reverse, _mm512_loadu_si512(last + width));
+    } else {
+      const __m256i offsets = _mm256_sub_epi32(rows, _mm256_add_epi32(_mm256_set1_epi32(d), lane_steps));
+      above = _mm512_i32gather_epi64(offsets, match, 8);
+      below = _mm512_i32gather_epi64(offsets, match + width, 8);
+    }
+    const __m512i h0 = _mm512_popcnt_epi64(_mm512_xor_si512(above, centres));
+    const __m512i h1 = _mm512_popcnt_epi64(_mm512_xor_si512(below, centres));
+    const __m512i w = _mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(weights + d)));
+    const __m512i blend = _mm512_add_epi64(_mm512_slli_epi64(h0, 6), _mm512_mul_epi32(_mm512_sub_epi64(h1, h0), w));
+    static_assert(kBlendSteps == 64 && kCostScale == 4, "the shifts below");
+    const __m512i quarter_bits = _mm512_srli_epi64(_mm512_add_epi64(blend, _mm512_set1_epi64(8)), 4);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + d), _mm512_cvtepi64_epi8(quarter_bits));
+  }
+  for (; d < searched; ++d) out[d] = blendedCost(centre, match + (upper[d] - d), width, weights[d]);  // the last few
+}
+#pragma GCC diagnostic pop
 #endif
 
 // The costs of row y, [x][d]; disparity index d is the disparity first + d.
