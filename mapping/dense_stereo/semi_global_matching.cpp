@@ -461,7 +461,7 @@ void sweep(SweepContext& context, int down, int stored_rows) {
     const int y = down > 0 ? k : height - 1 - k;
     const bool storing = k < stored_rows;
     if (!storing) {
-      // The other sweep's sums of this row must be written.
+      // The other sweep must have written this row's costs and its sums.
       const int other_rows_needed = down > 0 ? height - y : y + 1;
       while (context.rows_done[1 - me].load(std::memory_order_acquire) < other_rows_needed) std::this_thread::yield();
     }
@@ -482,7 +482,8 @@ void sweep(SweepContext& context, int down, int stored_rows) {
       from_minimum[0] = x == first_x ? start.minimum(0) : along.minimum(0);
       jump[0] = x == first_x ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(x - down, y)));
       for (int path = 0; path < 3; ++path) {
-        const int from_x = x + (path - 1);  // from the left above, straight above, the right above
+        // From the previous row (above going down, below going up): left of x, at x, right of it.
+        const int from_x = x + (path - 1);
         const bool starts = k == 0 || from_x < 0 || from_x >= width;
         from[path + 1] = starts ? start.values(0) : previous[path].values(from_x);
         from_minimum[path + 1] = starts ? start.minimum(0) : previous[path].minimum(from_x);
@@ -504,13 +505,14 @@ void sweep(SweepContext& context, int down, int stored_rows) {
           for (size_t byte = 0; byte < disparities * sizeof(std::uint16_t); byte += 64) __builtin_prefetch(ahead + byte);
         }
       }
-      auto pathsOf = [&](int p) {
+      auto pathsOf = [&](int first_path) {
         TwoPaths paths{};
-        for (int k = 0; k < 2; ++k) {
-          paths.in[k] = from[p + k];
-          paths.in_min[k] = from_minimum[p + k];
-          paths.jump[k] = static_cast<std::int16_t>(from_minimum[p + k] + jump[p + k]);
-          paths.out[k] = to[p + k];
+        for (int i = 0; i < 2; ++i) {
+          const int p = first_path + i;
+          paths.in[i] = from[p];
+          paths.in_min[i] = from_minimum[p];
+          paths.jump[i] = static_cast<std::int16_t>(from_minimum[p] + jump[p]);
+          paths.out[i] = to[p];
         }
         return paths;
       };
@@ -522,9 +524,9 @@ void sweep(SweepContext& context, int down, int stored_rows) {
       } else {
         stepTwoPaths<PathSum::kTotal>(cost, second_pair, penalty, disparities, partial.data(), stored, total);
       }
-      for (int k = 0; k < 2; ++k) {
-        *to_minimum[k] = first_pair.smallest[k];
-        *to_minimum[2 + k] = second_pair.smallest[k];
+      for (int i = 0; i < 2; ++i) {
+        *to_minimum[i] = first_pair.smallest[i];
+        *to_minimum[2 + i] = second_pair.smallest[i];
       }
       std::swap(along, along_next);
     }
