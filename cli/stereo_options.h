@@ -21,14 +21,16 @@ inline void addStereoOptions(CLI::App* command, RefractiveStereoOptions* options
   command->add_option("--p2", matching.p2, "penalty for a larger jump, census bits (lowered across intensity edges)")
       ->check(CLI::Range(2, 255))
       ->capture_default_str();
-  command->add_option("--uniqueness", matching.uniqueness, "the best aggregated cost at least this fraction below the next")
+  command->add_option("--uniqueness", matching.uniqueness,
+                      "the best aggregated cost at least this fraction below the next")
       ->check(CLI::Range(0.0, 0.5))
       ->capture_default_str();
   command->add_option("--texture-bits", matching.least_cost_contrast,
                       "census bits between the best and the mean matching cost, at least")
       ->check(CLI::Range(0, 30))
       ->capture_default_str();
-  command->add_option("--speckle-px", matching.speckle_px, "islands of consistent disparity smaller than this are dropped")
+  command->add_option("--speckle-px", matching.speckle_px,
+                      "islands of consistent disparity smaller than this are dropped")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
 }

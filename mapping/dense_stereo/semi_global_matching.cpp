@@ -125,6 +125,9 @@ void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, c
 }
 
 #if HULLMAP_X86_VERSIONS
+// The vector versions blend with shifts: by 6 for the 64ths, by 4 for quarter bits.
+static_assert(kBlendSteps == 64 && kCostScale == 4, "the vector versions' shifts");
+
 // The Hamming distances of four 64-bit lanes to `centres`: a popcount is
 // the sum of the nibbles' counts, looked up in a table of 16 (a byte shuffle).
 __attribute__((target("avx2"))) inline __m256i hammingDistances(__m256i pixels, __m256i centres) {
@@ -163,7 +166,6 @@ void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, c
     const __m256i h0 = hammingDistances(above, centres), h1 = hammingDistances(below, centres);
     const __m256i w = _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(weights + d)));
     const __m256i blend = _mm256_add_epi64(_mm256_slli_epi64(h0, 6), _mm256_mul_epi32(_mm256_sub_epi64(h1, h0), w));
-    static_assert(kBlendSteps == 64 && kCostScale == 4, "the shifts below");
     const __m256i quarter_bits = _mm256_srli_epi64(_mm256_add_epi64(blend, _mm256_set1_epi64x(8)), 4);
     alignas(32) std::uint64_t lanes[4];
     _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), quarter_bits);
@@ -200,7 +202,6 @@ void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, c
     const __m512i h1 = _mm512_popcnt_epi64(_mm512_xor_si512(below, centres));
     const __m512i w = _mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(weights + d)));
     const __m512i blend = _mm512_add_epi64(_mm512_slli_epi64(h0, 6), _mm512_mul_epi32(_mm512_sub_epi64(h1, h0), w));
-    static_assert(kBlendSteps == 64 && kCostScale == 4, "the shifts below");
     const __m512i quarter_bits = _mm512_srli_epi64(_mm512_add_epi64(blend, _mm512_set1_epi64(8)), 4);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(out + d), _mm512_cvtepi64_epi8(quarter_bits));
   }
@@ -281,7 +282,10 @@ class PathRows {
  public:
   PathRows(int pixels, int disparities)
       : stride_(disparities + 2), values_(static_cast<size_t>(pixels) * stride_, 0), minima_(pixels, 0) {
-    for (int x = 0; x < pixels; ++x) values_[static_cast<size_t>(x) * stride_] = values_[static_cast<size_t>(x + 1) * stride_ - 1] = kWall;
+    for (int x = 0; x < pixels; ++x) {
+      values_[static_cast<size_t>(x) * stride_] = kWall;
+      values_[static_cast<size_t>(x + 1) * stride_ - 1] = kWall;
+    }
   }
   std::int16_t* values(int x) { return values_.data() + static_cast<size_t>(x) * stride_ + 1; }
   const std::int16_t* values(int x) const { return values_.data() + static_cast<size_t>(x) * stride_ + 1; }
@@ -307,7 +311,11 @@ inline int smallestSum(const std::uint16_t* sums, int begin, int end) {
 }
 
 // The winners of one row and their checks, from its aggregated costs
-// (`sums`, [x][d]) and its matching costs.
+// (`sums`, [x][d]) and its matching costs, with the sweep's scratch.
+struct WinnerScratch {
+  std::vector<std::uint32_t> right_winner;  // per right pixel
+  std::vector<std::uint32_t> candidates;    // per disparity of one left pixel
+};
 struct RowOutput {
   float* disparity;
   float* confidence;
@@ -315,15 +323,16 @@ struct RowOutput {
 };
 HULLMAP_VECTOR_CLONES
 void chooseRowWinners(const std::uint16_t* sums, const std::uint8_t* costs, int width, int first, int disparities,
-                      const SemiGlobalOptions& options, std::vector<std::uint32_t>& right_winner, RowOutput out) {
+                      const SemiGlobalOptions& options, WinnerScratch& scratch, RowOutput out) {
   // Each right pixel's winner: left pixel x at disparity d matches right
   // pixel x - first - d, so each left pixel updates a run of right ones.
-  std::fill(right_winner.begin(), right_winner.end(), kNoWinner);
-  std::vector<std::uint32_t> packed(disparities);
+  std::vector<std::uint32_t>& right_winner = scratch.right_winner;
+  right_winner.assign(width, kNoWinner);
+  scratch.candidates.resize(disparities);
   for (int x = first; x < width; ++x) {
     const std::uint16_t* sum = sums + static_cast<size_t>(x) * disparities;
     const int searched = std::min(disparities, x - first + 1);
-    std::uint32_t* __restrict candidates = packed.data();
+    std::uint32_t* __restrict candidates = scratch.candidates.data();
     for (int d = 0; d < searched; ++d) candidates[d] = sumAndDisparity(sum[d], d);
     std::uint32_t* __restrict winner = right_winner.data() + (x - first);  // winner[-d]: right pixel x - first - d
 #pragma GCC ivdep
@@ -453,7 +462,7 @@ void sweep(SweepContext& context, int down, int stored_rows) {
   const PathRows start(1, disparities);
   PathRows along(1, disparities), along_next(1, disparities);
   std::vector<std::uint16_t> row_sums(static_cast<size_t>(width) * disparities);
-  std::vector<std::uint32_t> right_winner(width);
+  WinnerScratch winner_scratch;
   std::vector<std::uint16_t> partial(disparities);  // the first paths' sum at the pixel
   CostRowScratch cost_scratch;
   const int first_x = down > 0 ? 0 : width - 1;
@@ -501,8 +510,11 @@ void sweep(SweepContext& context, int down, int stored_rows) {
         constexpr int kPixelsAhead = 4;
         const int ahead_x = x + kPixelsAhead * down;
         if (ahead_x >= 0 && ahead_x < width) {
-          const char* ahead = reinterpret_cast<const char*>(context.sums + row_offset + static_cast<size_t>(ahead_x) * disparities);
-          for (size_t byte = 0; byte < disparities * sizeof(std::uint16_t); byte += 64) __builtin_prefetch(ahead + byte);
+          const char* ahead =
+              reinterpret_cast<const char*>(context.sums + row_offset + static_cast<size_t>(ahead_x) * disparities);
+          for (size_t byte = 0; byte < disparities * sizeof(std::uint16_t); byte += 64) {
+            __builtin_prefetch(ahead + byte);
+          }
         }
       }
       auto pathsOf = [&](int first_path) {
@@ -533,8 +545,9 @@ void sweep(SweepContext& context, int down, int stored_rows) {
     std::swap(previous, current);
     if (!storing) {
       chooseRowWinners(row_sums.data(), context.costs + row_offset, width, context.first, disparities, context.options,
-                       right_winner,
-                       {context.disparity.ptr<float>(y), context.confidence.ptr<float>(y), context.disparity16.ptr<short>(y)});
+                       winner_scratch,
+                       {context.disparity.ptr<float>(y), context.confidence.ptr<float>(y),
+                        context.disparity16.ptr<short>(y)});
     }
     context.rows_done[me].store(k + 1, std::memory_order_release);
   }
@@ -580,8 +593,9 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
   cv::Mat1s& disparity16 = buffers.disparity16;
   disparity16.create(height, width);
   disparity16.setTo(-16);
-  SweepContext context{buffers.left_census, right_census, bends, buffers.costs->get(), buffers.sums->get(), left, width, height, disparities,
-                       options.min_disparity, options.p1 * kCostScale, options.p2 * kCostScale, options,
+  SweepContext context{buffers.left_census, right_census, bends, buffers.costs->get(), buffers.sums->get(),
+                       left, width, height, disparities, options.min_disparity,
+                       options.p1 * kCostScale, options.p2 * kCostScale, options,
                        disparity, confidence, disparity16, {}};
   context.rows_done[0] = context.rows_done[1] = 0;
 #pragma omp parallel num_threads(2)
