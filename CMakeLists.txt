@@ -26,6 +26,36 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # The model never reads errno after a maths call; without this flag every
 # sqrt carries an errno branch and cannot be combined or scheduled freely.
 add_compile_options(-fno-math-errno)
+# The renderer traces rays several at a time in vectors of doubles
+# (core/lanes.h), as wide as the target's SIMD registers: the project is
+# built for the vector unit of the machine that builds it (the one the
+# README's commands run on), x86-64-v4 where it has AVX-512 and x86-64-v3
+# where it has AVX2 and FMA. Every translation unit is built for the same
+# target, so GCC's warning that such vectors pass differently on other
+# targets does not apply. Contraction into fused multiply-adds stays off,
+# so that results are the same bytes on every target.
+include(CheckCXXSourceRuns)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  check_cxx_source_runs("
+    int main() {
+      return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512bw\") &&
+             __builtin_cpu_supports(\"avx512cd\") && __builtin_cpu_supports(\"avx512dq\") &&
+             __builtin_cpu_supports(\"avx512vl\") ? 0 : 1;
+    }" HULLMAP_BUILD_MACHINE_HAS_AVX512)
+  check_cxx_source_runs("
+    int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+    HULLMAP_BUILD_MACHINE_HAS_AVX2)
+  if(HULLMAP_BUILD_MACHINE_HAS_AVX512)
+    add_compile_options(-march=x86-64-v4)
+  elseif(HULLMAP_BUILD_MACHINE_HAS_AVX2)
+    add_compile_options(-march=x86-64-v3)
+  endif()
+endif()
+# Eigen aligns its fixed-size types to the widest vector the target has,
+# which would change the layout of the structs that Debian's Ceres, built
+# for plain x86-64, shares with hullmap: keep its alignment at 16 bytes.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+add_compile_options(-ffp-contract=off -Wno-psabi)
 
 add_subdirectory(libs)
 add_subdirectory(mapping)

@@ -83,9 +83,11 @@ add_library(hullmap_simulator
   simulator/hull_structure.cpp
   simulator/fouling.cpp
   simulator/hull_appearance.cpp
+  simulator/scene.cpp
   simulator/surface_atlas.cpp
   simulator/bilge_keel.cpp
   simulator/flat_relief_march.cpp
+  simulator/flat_relief_march_lanes.cpp
   simulator/hull_scene.cpp
   simulator/survey.cpp
   simulator/depth_render.cpp

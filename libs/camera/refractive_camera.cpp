@@ -104,4 +104,32 @@ std::optional<Ray> RefractiveCamera::rayThroughPort(const Eigen::Vector3d& in_ai
   return Ray{outer_hit, in_water->normalized()};
 }
 
+LaneMask RefractiveCamera::raysThroughPort(const LaneVector3& in_air, Channel channel, LaneVector3& origin,
+                                           LaneVector3& direction) const {
+  const LaneVector3 n{broadcast(port_.normal.x()), broadcast(port_.normal.y()), broadcast(port_.normal.z())};
+  // Snell's law as in snell.h, lane by lane; a lane with no real root is
+  // dropped from the mask (its square root is of zero, not of a negative).
+  LaneMask valid{};
+  auto refract = [&](const LaneVector3& incident, double ratio) {
+    const Lanes c = n.dot(incident);
+    const Lanes radicand = 1.0 - ratio * ratio * (1.0 - c * c);
+    valid &= radicand >= 0;
+    const Lanes root = eachLane(lanesMax(radicand, broadcast(0)), [](double r) { return std::sqrt(r); });
+    return incident * broadcast(ratio) + n * (root - ratio * c);
+  };
+  const RefractiveIndices& index = media_[channel];
+  const Lanes cos_air = n.dot(in_air);
+  valid = cos_air > 0;  // the rays that reach the port
+  const LaneVector3 inner_hit = in_air * (port_.distance_m / cos_air);
+  const LaneVector3 in_port = refract(in_air, index.air / index.port);
+  const LaneVector3 outer_hit = inner_hit + in_port * (port_.thickness_m / n.dot(in_port));
+  const LaneVector3 in_water = refract(in_port, index.port / index.water);
+  const LaneVector3 off_axis = outer_hit - n * n.dot(outer_hit);
+  const Lanes exit_radius = eachLane(off_axis.dot(off_axis), [](double r) { return std::sqrt(r); });
+  valid &= exit_radius <= 0.5 * port_.diameter_m;
+  origin = outer_hit;
+  direction = in_water * (1.0 / eachLane(in_water.dot(in_water), [](double r) { return std::sqrt(r); }));
+  return valid;
+}
+
 }  // namespace hullmap

@@ -7,6 +7,7 @@
 #include "camera/flat_port.h"
 #include "camera/lens.h"
 #include "camera/plane_of_incidence.h"
+#include "core/lanes.h"
 
 namespace hullmap {
 
@@ -42,6 +43,12 @@ class RefractiveCamera : public CameraModel {
   // second half of backproject, for callers that trace one pixel's air ray
   // at several wavelengths and undistort it only once.
   std::optional<Ray> rayThroughPort(const Eigen::Vector3d& in_air, Channel channel) const;
+  // rayThroughPort for several air directions at once, one per lane
+  // (core/lanes.h), for a renderer that traces rays side by side: the lanes
+  // where a ray exists,
+  // and each one's origin and unit direction, as rayThroughPort gives them.
+  LaneMask raysThroughPort(const LaneVector3& in_air, Channel channel, LaneVector3& origin,
+                           LaneVector3& direction) const;
 
   // Parameter blocks, as projectGeneric takes them.
   // port: normal x y z, distance, thickness; indices: air, port, water;

@@ -50,6 +50,30 @@ std::optional<KeelHit> BilgeKeelGeometry::intersect(const Eigen::Vector3d& origi
   return KeelHit{enter, entry_sign * axes[entry_axis], on_bar.x(), up_.dot(on_bar), across_.dot(on_bar)};
 }
 
+LaneMask BilgeKeelGeometry::mayHit(const LaneVector3& origin, const LaneVector3& direction) const {
+  // The slab method, as in intersect(), on the box grown by a margin that
+  // covers any difference in rounding between the two.
+  constexpr double kMarginM = 1e-6;
+  const LaneVector3 offset = origin - LaneVector3{broadcast(root_.x()), broadcast(root_.y()), broadcast(root_.z())};
+  const std::array<Eigen::Vector3d, 3> axes = {Eigen::Vector3d::UnitX(), up_, across_};
+  const std::array<double, 3> low = {keel_.x_start_m, -embedded_m_, -0.5 * keel_.thickness_m};
+  const std::array<double, 3> high = {keel_.x_end_m, keel_.height_m, 0.5 * keel_.thickness_m};
+  Lanes enter = broadcast(-INFINITY), leave = broadcast(INFINITY);
+  for (int k = 0; k < 3; ++k) {
+    const LaneVector3 axis{broadcast(axes[k].x()), broadcast(axes[k].y()), broadcast(axes[k].z())};
+    const Lanes position = axis.dot(offset), rate = axis.dot(direction);
+    const Lanes t_low = (low[k] - kMarginM - position) / rate, t_high = (high[k] + kMarginM - position) / rate;
+    // A ray parallel to the slab is inside it throughout, or never.
+    const LaneMask parallel = rate == 0;
+    const LaneMask inside = (position >= low[k] - kMarginM) & (position <= high[k] + kMarginM);
+    const Lanes nearer = parallel ? broadcast(-INFINITY) : lanesMin(t_low, t_high);
+    const Lanes farther = parallel ? (inside ? broadcast(INFINITY) : broadcast(-INFINITY)) : lanesMax(t_low, t_high);
+    enter = lanesMax(enter, nearer);
+    leave = lanesMin(leave, farther);
+  }
+  return (enter <= leave) & (leave > 0);
+}
+
 std::array<Eigen::Vector3d, 8> BilgeKeelGeometry::corners() const {
   std::array<Eigen::Vector3d, 8> corners;
   for (int k = 0; k < 8; ++k) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 
+#include "core/lanes.h"
 #include "simulator/hull_form.h"
 #include "simulator/hull_structure.h"
 
@@ -29,6 +30,9 @@ class BilgeKeelGeometry {
   // The surface coordinate of the keel's root.
   double rootS() const { return root_s_; }
   std::optional<KeelHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  // The lanes (core/lanes.h) whose rays may meet the keel: all those that
+  // intersect() finds a hit for, and a few that pass within a micrometre.
+  LaneMask mayHit(const LaneVector3& origin, const LaneVector3& direction) const;
   // The eight corners: bit 0 the end (x start, x end), bit 1 the side
   // (-across, +across), bit 2 root or top.
   std::array<Eigen::Vector3d, 8> corners() const;

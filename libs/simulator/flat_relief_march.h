@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <array>
+
+#include "core/lanes.h"
 #include "simulator/surface_atlas.h"
 
 namespace hullmap {
@@ -37,5 +40,36 @@ struct FlatPartCrossing {
 // edge to edge, and one division gives the crossing exactly. Blocks whose
 // highest relief the ray clears are skipped without reading the relief.
 FlatPartCrossing marchOverFlatPart(const SurfaceAtlas& atlas, const FlatPartRay& ray, const FlatPartBounds& bounds);
+
+// Rays over flat parts, one per lane (core/lanes.h), each on its own part:
+// the side or the bottom.
+struct FlatPartRayLanes {
+  Lanes u, v, height;
+  Lanes u_rate, v_rate, height_rate;
+};
+struct FlatPartBoundsLanes {
+  Lanes v_low, v_high;
+  double u_end, v_end;
+  double highest_m, lowest_m;
+  Lanes give_up;
+};
+// The lanes' outcomes: hit, left the part, or (the other lanes marched)
+// missed. At a hit, its s and the atlas there, as TileView::sample gives
+// them: the slopes of the relief and the albedo, red, green and blue.
+struct FlatPartCrossingLanes {
+  LaneMask hit, left_part;
+  Lanes t, s;
+  Lanes slope_x, slope_s;
+  std::array<Lanes, 3> albedo;
+};
+
+// marchOverFlatPart for the lanes of `active`, side by side: each lane
+// takes the steps its ray would take alone, with the same arithmetic, so
+// that it comes to the same crossing; a lane that is done waits for the
+// others. Rays that leave through different sides of a block or a cell
+// cost no mispredicted branches, which is where a single ray's march
+// spends most of its time.
+FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const FlatPartRayLanes& ray,
+                                             const FlatPartBoundsLanes& bounds, LaneMask active);
 
 }  // namespace hullmap

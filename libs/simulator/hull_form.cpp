@@ -143,4 +143,45 @@ std::optional<HullHit> intersectHull(const HullForm& hull, const Eigen::Vector3d
   return HullHit{best->distance, point, best->normal, point.x(), s};
 }
 
+HullHitLanes intersectHullLanes(const HullForm& hull, const LaneVector3& origin, const LaneVector3& direction) {
+  // intersectHull's candidates, lane by lane, in the same order.
+  const double beam = hull.half_beam_m, draft = hull.draft_m, radius = hull.bilge_radius_m;
+  const Eigen::Vector2d centre = bilgeCentre(hull);
+  Lanes best = broadcast(INFINITY);
+  LaneMask found{}, on_bilge{};
+  // Where a candidate `hits` (facing the ray: normal . direction < 0), keep
+  // it if it is the nearest so far.
+  auto consider = [&](Lanes distance, LaneMask hits, Lanes facing, bool bilge) {
+    const Lanes x = origin.x + distance * direction.x;
+    hits &= (distance > 1e-12) & (distance < best) & (x >= 0) & (x <= hull.length_m) & (facing < 0);
+    best = hits ? distance : best;
+    found |= hits;
+    on_bilge = hits ? maskOf(bilge) : on_bilge;
+  };
+  {  // the side
+    const Lanes distance = (beam - origin.y) / direction.y;
+    const Lanes z = origin.z + distance * direction.z;
+    consider(distance, (direction.y != 0) & (z <= 0) & (z >= centre.y()), direction.y, false);
+  }
+  {  // the bottom
+    const Lanes distance = (-draft - origin.z) / direction.z;
+    const Lanes y = origin.y + distance * direction.y;
+    consider(distance, (direction.z != 0) & (y >= 0) & (y <= centre.x()), -direction.z, false);
+  }
+  // The bilge quadrant.
+  const Lanes oy = origin.y - centre.x(), oz = origin.z - centre.y();
+  const Lanes a = direction.y * direction.y + direction.z * direction.z;
+  const Lanes b = oy * direction.y + oz * direction.z, c = oy * oy + oz * oz - radius * radius;
+  const Lanes discriminant = b * b - a * c;
+  const Lanes root = eachLane(lanesMax(discriminant, broadcast(0)), [](double d) { return std::sqrt(d); });
+  const Lanes q = -(b + eachLane(root, b, [](double r, double sign) { return std::copysign(r, sign); }));
+  for (const Lanes distance : {q / a, c / q}) {
+    const Lanes offset_y = oy + distance * direction.y, offset_z = oz + distance * direction.z;
+    const Lanes facing = offset_y / radius * direction.y + offset_z / radius * direction.z;
+    consider(distance, (a > 0) & (discriminant >= 0) & (distance - distance == 0) & (offset_y >= 0) & (offset_z <= 0),
+             facing, true);
+  }
+  return {found, on_bilge, best};
+}
+
 }  // namespace hullmap

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "core/lanes.h"
+
 namespace hullmap {
 
 // The parametric midship section of a ship's hull, swept along its length:
@@ -62,5 +64,13 @@ struct HullHit {
 // starts inside it. `direction` must be a unit vector.
 std::optional<HullHit> intersectHull(const HullForm& hull, const Eigen::Vector3d& origin,
                                      const Eigen::Vector3d& direction);
+
+// intersectHull for rays side by side (core/lanes.h): the lanes with a hit,
+// its distance, and whether it is on the bilge rather than a flat part.
+struct HullHitLanes {
+  LaneMask found, on_bilge;
+  Lanes distance;
+};
+HullHitLanes intersectHullLanes(const HullForm& hull, const LaneVector3& origin, const LaneVector3& direction);
 
 }  // namespace hullmap

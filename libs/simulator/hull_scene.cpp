@@ -2,6 +2,9 @@
 #include "simulator/hull_scene.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 
 #include "simulator/flat_relief_march.h"
@@ -252,18 +255,93 @@ std::optional<SurfaceSample> HullScene::intersectRelief(const Eigen::Vector3d& o
     location = locateOnHull(hull_, origin + *hit * direction);
     surface = atlas_.sample(location.x, location.s, true);
   }
+  return reliefSample(origin, direction, *hit, location.s, surface);
+}
+
+SurfaceSample HullScene::reliefSample(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t,
+                                      double s, const SurfaceAtlas::Sample& surface) const {
   const SurfaceAtlas::HeightSample& relief = surface.relief;
   // The normal of a height field h(x, s) over a surface with unit tangents
   // e_x, e_s and normal n: n - h_x e_x - h_s e_s, normalised.
-  const Eigen::Vector3d normal = (hull_.normalAt(location.s) - relief.slope_x * Eigen::Vector3d::UnitX() -
-                                  relief.slope_s * hull_.sectionTangentAt(location.s))
-                                     .normalized();
+  const Eigen::Vector3d normal =
+      (hull_.normalAt(s) - relief.slope_x * Eigen::Vector3d::UnitX() - relief.slope_s * hull_.sectionTangentAt(s))
+          .normalized();
   SurfaceSample sample;
-  sample.distance = *hit;
-  sample.point = origin + *hit * direction;
+  sample.distance = t;
+  sample.point = origin + t * direction;
   sample.normal = normal.dot(direction) <= 0 ? normal : -normal;
   sample.albedo = surface.albedo;
   return sample;
+}
+
+Scene::LaneHits HullScene::intersectLanes(const LaneVector3& origin, const LaneVector3& direction,
+                                          LaneMask active) const {
+  // intersectRelief's steps, lane by lane.
+  LaneMask one_by_one = bilge_keel_ ? active & bilge_keel_->mayHit(origin, direction) : LaneMask{};
+  const HullHitLanes entry = intersectHullLanes(relief_top_, origin, direction);
+  LaneMask lanes = active & ~one_by_one & entry.found;
+  one_by_one |= lanes & entry.on_bilge;
+  lanes &= ~entry.on_bilge;
+  // Where each ray enters the relief, on the side or the bottom (locateOnHull).
+  const Lanes t = entry.distance;
+  const LaneVector3 start = origin + direction * t;
+  const double bilge_centre_y = hull_.half_beam_m - hull_.bilge_radius_m;
+  const double bilge_centre_z = -hull_.draft_m + hull_.bilge_radius_m;
+  const LaneMask side = start.z >= bilge_centre_z;
+  one_by_one |= lanes & ~side & (start.y > bilge_centre_y);  // on the bilge after all
+  lanes &= side | (start.y <= bilge_centre_y);
+  const double bottom_s = hull_.sideLength() + hull_.bilgeLength();
+  constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
+  FlatPartRayLanes ray;
+  ray.u = start.x * kCellsPerMetre;
+  ray.v = (side ? -start.z : bottom_s + (bilge_centre_y - start.y)) * kCellsPerMetre;
+  ray.height = side ? start.y - hull_.half_beam_m : -hull_.draft_m - start.z;
+  // ratesAlong on the flat parts: the side's normal is y and its section
+  // tangent -z, the bottom's -z and -y.
+  ray.u_rate = direction.x * kCellsPerMetre;
+  ray.v_rate = (side ? -direction.z : -direction.y) * kCellsPerMetre;
+  ray.height_rate = side ? direction.y : -direction.z;
+  FlatPartBoundsLanes bounds;
+  bounds.v_low = side ? Lanes{} : broadcast(bottom_s * kCellsPerMetre);
+  bounds.v_high = side ? broadcast(hull_.sideLength() * kCellsPerMetre) : broadcast(INFINITY);
+  bounds.u_end = hull_.length_m * kCellsPerMetre;
+  bounds.v_end = hull_.sectionLength() * kCellsPerMetre;
+  bounds.highest_m = appearance_.highestRelief() + 1e-4;
+  bounds.lowest_m = appearance_.lowestRelief() - 1e-4;
+  bounds.give_up = (t + kMaxPathInReliefM) - t;
+  const FlatPartCrossingLanes crossing = marchOverFlatPartLanes(atlas_, ray, bounds, lanes);
+  one_by_one |= crossing.left_part;  // on into the bilge's relief
+
+  // reliefSample, lane by lane, where the crossing lies on a flat part
+  // (not always so: the last triangle may reach a little past its edge).
+  LaneHits hits{};
+  const LaneMask on_side = crossing.s <= hull_.sideLength(), on_bottom = crossing.s > bottom_s;
+  hits.hit = crossing.hit & (on_side | on_bottom);
+  hits.distance = t + crossing.t;
+  hits.point = origin + direction * hits.distance;
+  // The side's normal is y and its section tangent -z, the bottom's -z and -y.
+  const LaneVector3 normal{-crossing.slope_x, on_side ? broadcast(1) : crossing.slope_s,
+                           on_side ? crossing.slope_s : broadcast(-1)};
+  const Lanes length = eachLane(normal.dot(normal), [](double squared) { return std::sqrt(squared); });
+  const LaneVector3 unit{normal.x / length, normal.y / length, normal.z / length};
+  const LaneMask facing = unit.dot(direction) <= 0;
+  hits.normal = {facing ? unit.x : -unit.x, facing ? unit.y : -unit.y, facing ? unit.z : -unit.z};
+  hits.albedo = crossing.albedo;
+  for (int k = 0; k < kLanes; ++k) {
+    if (!one_by_one[k] && !(crossing.hit[k] && !hits.hit[k])) continue;
+    const Eigen::Vector3d lane_origin(origin.x[k], origin.y[k], origin.z[k]);
+    const Eigen::Vector3d lane_direction(direction.x[k], direction.y[k], direction.z[k]);
+    if (one_by_one[k]) {
+      writeLane(k, intersect(lane_origin, lane_direction), hits);
+      continue;
+    }
+    SurfaceAtlas::Sample surface;
+    surface.relief.slope_x = crossing.slope_x[k];
+    surface.relief.slope_s = crossing.slope_s[k];
+    for (int c = 0; c < 3; ++c) surface.albedo[c] = static_cast<float>(crossing.albedo[c][k]);
+    writeLane(k, reliefSample(lane_origin, lane_direction, hits.distance[k], crossing.s[k], surface), hits);
+  }
+  return hits;
 }
 
 }  // namespace hullmap

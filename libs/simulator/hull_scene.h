@@ -21,6 +21,10 @@ class HullScene : public Scene {
 
   std::optional<SurfaceSample> intersect(const Eigen::Vector3d& origin,
                                          const Eigen::Vector3d& direction) const override;
+  // The rays on the flat side and bottom, the most of them, side by side;
+  // the others (near the bilge keel, onto the bilge, or off a flat part
+  // into the relief of the bilge) one by one.
+  LaneHits intersectLanes(const LaneVector3& origin, const LaneVector3& direction, LaneMask active) const override;
   // Builds the atlas tiles where the probes pass through the relief.
   void prepareFor(const std::vector<ProbeRay>& probes) const override;
 
@@ -34,6 +38,9 @@ class HullScene : public Scene {
   // above it, on any part of the hull, the curved bilge too.
   std::optional<double> marchOverRelief(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t,
                                         double give_up) const;
+  // What the ray sees where it meets the relief at parameter t, at s along the section.
+  SurfaceSample reliefSample(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t, double s,
+                             const SurfaceAtlas::Sample& surface) const;
   std::optional<SurfaceSample> intersectBilgeKeel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
 
   HullForm hull_;

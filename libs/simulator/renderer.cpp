@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include "simulator/procedural_noise.h"
@@ -31,13 +32,51 @@ RigidTransform poseDuringExposure(const Exposure& exposure, double time) {
   return pose;
 }
 
-// One sample of a pixel: its position on the image, its direction in air
-// behind the port (undistorted once, shared by the three channels), and
-// the camera pose at its moment of the exposure.
-struct PixelSample {
-  std::optional<Eigen::Vector3d> in_air;
-  RigidTransform world_from_camera;
+// The camera's pose at each lane's moment of the exposure, as the rows of
+// its rotation matrix and its translation, to move rays into the world
+// side by side.
+struct PoseLanes {
+  LaneVector3 rows[3], translation;
+
+  void setLane(int lane, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) {
+    for (int r = 0; r < 3; ++r) {
+      rows[r].x[lane] = rotation(r, 0);
+      rows[r].y[lane] = rotation(r, 1);
+      rows[r].z[lane] = rotation(r, 2);
+    }
+    translation.x[lane] = position.x();
+    translation.y[lane] = position.y();
+    translation.z[lane] = position.z();
+  }
+  LaneVector3 rotate(const LaneVector3& v) const { return {rows[0].dot(v), rows[1].dot(v), rows[2].dot(v)}; }
+  LaneVector3 operator*(const LaneVector3& point) const { return rotate(point) + translation; }
+  LaneVector3 opticalAxis() const { return {rows[0].z, rows[1].z, rows[2].z}; }
 };
+
+// What the lanes' rays bring to the pixel in one channel: the light the
+// surface reflects and the water's veil, before vignetting.
+Lanes shade(const Scene::LaneHits& hits, const PoseLanes& pose, Channel channel, const WaterOptics& water,
+            const RenderSettings& settings) {
+  auto exp = [](double x) { return std::exp(x); };
+  // Backscatter builds up along the line of sight; a ray that meets
+  // nothing sees the whole veiling light, or none in clear air.
+  const double backscatter = water.backscatter_per_m[channel];
+  const Lanes veiled = hits.hit ? 1 - eachLane(-backscatter * hits.distance, exp) : broadcast(backscatter > 0 ? 1 : 0);
+  const Lanes veil = water.veiling_light[channel] * veiled;
+  if (!any(hits.hit)) return veil;
+  // Lights beside the lens, their beam centred on the optical axis.
+  const LaneVector3 to_light = pose.translation - hits.point;
+  const Lanes light_distance = eachLane(to_light.dot(to_light), [](double d) { return std::sqrt(d); });
+  const Lanes off_axis = lanesMax(Lanes{}, -pose.opticalAxis().dot(to_light) / light_distance);
+  const Lanes incidence = lanesMax(Lanes{}, hits.normal.dot(to_light) / light_distance);
+  Lanes beam = broadcast(1);
+  for (int k = 0; k < settings.beam_exponent; ++k) beam *= off_axis;
+  const Lanes reflected =
+      hits.albedo[static_cast<int>(channel)] * settings.light_power * beam * incidence /
+      (light_distance * light_distance) *
+      eachLane(-water.direct_attenuation_per_m[channel] * (hits.distance + light_distance), exp);
+  return hits.hit ? veil + reflected : veil;
+}
 
 // Rays spread over the image (every kProbeSpacing pixels, green, at the
 // exposure's ends), for Scene::prepareFor.
@@ -75,64 +114,70 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
   // permutation, since the stride shares no factor with the count.
   int time_stride = 7;
   while (std::gcd(time_stride, samples) != 1) time_stride += 2;
+  // The samples' moments are `samples` strata of the exposure: the pose at each.
+  std::vector<Eigen::Matrix3d> rotations;
+  std::vector<Eigen::Vector3d> positions;
+  for (int stratum = 0; stratum < (moving ? samples : 1); ++stratum) {
+    const RigidTransform pose = moving ? poseDuringExposure(exposure, (stratum + 0.5) / samples) : exposure.open;
+    rotations.push_back(pose.rotation.toRotationMatrix());
+    positions.push_back(pose.translation);
+  }
   scene.prepareFor(probeRays(camera, exposure, moving));
 #pragma omp parallel
   {
-    std::vector<PixelSample> pixel_samples(samples);
+    std::vector<double> sums;  // the row's pixels, three channels each
 #pragma omp for schedule(dynamic, 4)
     for (int v = 0; v < size.height; ++v) {
-      for (int u = 0; u < size.width; ++u) {
-        const std::uint64_t pixel_key = seed ^ (static_cast<std::uint64_t>(v) << 32 | static_cast<std::uint64_t>(u));
-        // Stratified positions inside the pixel, centred on (u, v); the
-        // moments of the exposure are the same strata, shuffled per pixel
-        // so that position and time do not correlate.
-        const int time_shift = static_cast<int>(mix64(pixel_key) % samples);
-        for (int k = 0; k < samples; ++k) {
+      sums.assign(3 * static_cast<size_t>(size.width), 0.0);
+      auto pixelKey = [&](int u) {
+        return seed ^ (static_cast<std::uint64_t>(v) << 32 | static_cast<std::uint64_t>(u));
+      };
+      // The row's samples, pixel by pixel, a lane each: the direction in air
+      // behind the port (undistorted once, shared by the three channels)
+      // and the camera's pose at the sample's moment.
+      const int row_samples = size.width * samples;
+      for (int first = 0; first < row_samples; first += kLanes) {
+        LaneVector3 in_air{};
+        LaneMask in_view{};
+        PoseLanes pose{};
+        int pixel_of[kLanes] = {};
+        for (int lane = 0; lane < kLanes && first + lane < row_samples; ++lane) {
+          const int u = (first + lane) / samples, k = (first + lane) % samples;
+          pixel_of[lane] = u;
+          // Stratified positions inside the pixel, centred on (u, v); the
+          // moments of the exposure are the same strata, shuffled per pixel
+          // so that position and time do not correlate.
           const Eigen::Vector2d position(u - 0.5 + (k % n + 0.5) / n, v - 0.5 + (k / n + 0.5) / n);
-          PixelSample& sample = pixel_samples[k];
-          sample.in_air = size.contains(position.x(), position.y())
-                              ? camera.lens().backprojectToDirection(position)
-                              : std::nullopt;
-          sample.world_from_camera =
-              moving ? poseDuringExposure(exposure, ((k * time_stride + time_shift) % samples + 0.5) / samples)
-                     : exposure.open;
+          if (!size.contains(position.x(), position.y())) continue;
+          const std::optional<Eigen::Vector3d> direction = camera.lens().backprojectToDirection(position);
+          if (!direction) continue;
+          in_view[lane] = -1;
+          in_air.x[lane] = direction->x();
+          in_air.y[lane] = direction->y();
+          in_air.z[lane] = direction->z();
+          const int time_shift = static_cast<int>(mix64(pixelKey(u)) % samples);
+          const int stratum = moving ? (k * time_stride + time_shift) % samples : 0;
+          pose.setLane(lane, rotations[stratum], positions[stratum]);
         }
-        cv::Vec3f& pixel = image(v, u);
+        if (!any(in_view)) continue;
         for (Channel channel : kAllChannels) {
-          const int c = static_cast<int>(channel);
-          double sum = 0;
-          for (const PixelSample& sample : pixel_samples) {
-            if (!sample.in_air) continue;
-            const std::optional<Ray> ray = camera.rayThroughPort(*sample.in_air, channel);
-            if (!ray) continue;  // the port's rim or total internal reflection: dark
-            const RigidTransform& pose = sample.world_from_camera;
-            const Eigen::Vector3d origin = pose * ray->origin;
-            const Eigen::Vector3d direction = pose.rotation * ray->direction;
-            const std::optional<SurfaceSample> hit = scene.intersect(origin, direction);
-            // Backscatter builds up along the line of sight; a ray that meets
-            // nothing sees the whole veiling light, or none in clear air.
-            const double backscatter = water.backscatter_per_m[channel];
-            const double veiled = hit ? 1 - std::exp(-backscatter * hit->distance) : (backscatter > 0 ? 1.0 : 0.0);
-            double value = water.veiling_light[channel] * veiled;
-            if (hit) {
-              // Lights beside the lens, their beam centred on the optical axis.
-              const Eigen::Vector3d to_light = pose.translation - hit->point;
-              const double light_distance = to_light.norm();
-              const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
-              const double off_axis = std::max(0.0, -axis.dot(to_light) / light_distance);
-              const double incidence = std::max(0.0, hit->normal.dot(to_light) / light_distance);
-              double beam = 1;
-              for (int k = 0; k < settings.beam_exponent; ++k) beam *= off_axis;
-              value += hit->albedo[c] * settings.light_power * beam * incidence /
-                       (light_distance * light_distance) *
-                       std::exp(-water.direct_attenuation_per_m[channel] * (hit->distance + light_distance));
-            }
-            // The lens' natural vignetting, cos^4 of the angle off its axis.
-            const double cos_air = sample.in_air->z();
-            sum += value * cos_air * cos_air * cos_air * cos_air;
+          LaneVector3 origin, direction;
+          // No ray past the port's rim or on total internal reflection: dark.
+          const LaneMask traced = in_view & camera.raysThroughPort(in_air, channel, origin, direction);
+          if (!any(traced)) continue;
+          const Scene::LaneHits hits = scene.intersectLanes(pose * origin, pose.rotate(direction), traced);
+          // The lens' natural vignetting, cos^4 of the angle off its axis.
+          const Lanes values = shade(hits, pose, channel, water, settings) * in_air.z * in_air.z * in_air.z * in_air.z;
+          for (int lane = 0; lane < kLanes; ++lane) {
+            if (traced[lane]) sums[3 * pixel_of[lane] + static_cast<int>(channel)] += values[lane];
           }
-          const double noise = settings.noise_sigma * gaussianFromHash(pixel_key * 3 + c);
-          pixel[c] = static_cast<float>(sum / samples + noise);
+        }
+      }
+      for (int u = 0; u < size.width; ++u) {
+        cv::Vec3f& pixel = image(v, u);
+        for (int c = 0; c < 3; ++c) {
+          const double noise = settings.noise_sigma * gaussianFromHash(pixelKey(u) * 3 + c);
+          pixel[c] = static_cast<float>(sums[3 * u + c] / samples + noise);
         }
       }
     }

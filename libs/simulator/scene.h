@@ -2,8 +2,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <vector>
+
+#include "core/lanes.h"
 
 namespace hullmap {
 
@@ -25,6 +28,19 @@ class Scene {
   virtual std::optional<SurfaceSample> intersect(const Eigen::Vector3d& origin,
                                                  const Eigen::Vector3d& direction) const = 0;
 
+  // What rays side by side see (core/lanes.h): each lane as intersect() gives it
+  // for that lane's ray, in `hit` where it met a surface.
+  struct LaneHits {
+    LaneMask hit;
+    Lanes distance;
+    LaneVector3 point, normal;
+    std::array<Lanes, 3> albedo;  // red, green, blue
+  };
+  // intersect() for the lanes of `active`, side by side, for the
+  // renderer. This default traces the lanes one by one; a scene that can
+  // trace them together does so, with the same results.
+  virtual LaneHits intersectLanes(const LaneVector3& origin, const LaneVector3& direction, LaneMask active) const;
+
   // A ray, as the renderer hands a sparse set of an image's rays to prepareFor.
   struct ProbeRay {
     Eigen::Vector3d origin, direction;  // world frame, unit direction
@@ -35,6 +51,10 @@ class Scene {
   // other for the same data. Only a matter of speed: intersect() builds
   // whatever is still missing.
   virtual void prepareFor(const std::vector<ProbeRay>& probes) const { (void)probes; }
+
+ protected:
+  // Puts one lane's result into `hits`.
+  static void writeLane(int lane, const std::optional<SurfaceSample>& sample, LaneHits& hits);
 };
 
 }  // namespace hullmap

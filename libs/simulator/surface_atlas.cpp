@@ -154,13 +154,15 @@ SurfaceAtlas::Sample SurfaceAtlas::TileView::sample(int a, int b, double fu, dou
   }
   relief.height_m = h00 + (fu * relief.slope_x + fv * relief.slope_s) * kSpacingM;
   if (with_albedo) {
-    auto at = [&](int da, int db) {
-      const auto& v = albedo[static_cast<size_t>(b + db) * kTilePoints + a + da];
-      return Eigen::Vector3f(v[0], v[1], v[2]);
-    };
-    const auto u = static_cast<float>(fu), v = static_cast<float>(fv);
-    result.albedo =
-        ((1 - v) * ((1 - u) * at(0, 0) + u * at(1, 0)) + v * ((1 - u) * at(0, 1) + u * at(1, 1))) * (1 / 65535.0f);
+    // Bilinear between the cell's corners, in the arithmetic that the
+    // renderer's lanes repeat (flat_relief_march_lanes.cpp).
+    const std::array<std::uint16_t, 3>* corners = albedo + static_cast<size_t>(b) * kTilePoints + a;
+    const double w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
+    for (int c = 0; c < 3; ++c) {
+      result.albedo[c] = static_cast<float>((w00 * corners[0][c] + w10 * corners[1][c] + w01 * corners[kTilePoints][c] +
+                                             w11 * corners[kTilePoints + 1][c]) *
+                                            (1 / 65535.0));
+    }
   }
   return result;
 }

@@ -81,6 +81,7 @@ class SurfaceAtlas {
     float highest;
 
     float height(int a, int b) const { return heights[b * (kTileCells + 1) + a]; }
+    const std::array<std::uint16_t, 3>& albedoAt(int a, int b) const { return albedo[b * (kTileCells + 1) + a]; }
     // The highest relief of the coarse and of the fine block holding cell (a, b).
     float coarseHighest(int a, int b) const {
       constexpr int kPerRow = kTileCells / kCoarseBlockCells;

@@ -216,6 +216,49 @@ TEST(RefractiveCamera, TotalInternalReflectionLeavesNoRay) {
   ASSERT_TRUE(ray);
 }
 
+TEST(RefractiveCamera, RefractsRaysSideBySideAsItRefractsEachAlone) {
+  // A tilted port with a small aperture (rays past its rim) and an oil-filled
+  // housing (total internal reflection), so that every way to lose a ray occurs.
+  FlatPort port = testing::makePort(4.0);
+  port.diameter_m = 0.06;
+  const RefractiveCamera camera(testing::makeLens(LensKind::kFisheye), port,
+                                Media::uniform(RefractiveIndices{1.47, 1.49, 1.333}));
+  std::mt19937_64 random(8);
+  std::uniform_real_distribution<double> u(-50, 1074), v(-50, 818);
+  int kept = 0, lost = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    LaneVector3 in_air{};
+    std::optional<Eigen::Vector3d> directions[kLanes];
+    for (int lane = 0; lane < kLanes; ++lane) {
+      directions[lane] = camera.lens().backprojectToDirection({u(random), v(random)});
+      // A lane without a direction holds the zero vector, as the renderer's do.
+      const Eigen::Vector3d direction = directions[lane].value_or(Eigen::Vector3d::Zero());
+      in_air.x[lane] = direction.x();
+      in_air.y[lane] = direction.y();
+      in_air.z[lane] = direction.z();
+    }
+    for (Channel channel : kAllChannels) {
+      LaneVector3 origin, direction;
+      const LaneMask valid = camera.raysThroughPort(in_air, channel, origin, direction);
+      for (int lane = 0; lane < kLanes; ++lane) {
+        const std::optional<Ray> alone =
+            directions[lane] ? camera.rayThroughPort(*directions[lane], channel) : std::nullopt;
+        ASSERT_EQ(valid[lane] != 0, alone.has_value()) << "trial " << trial << " lane " << lane;
+        if (!alone) {
+          ++lost;
+          continue;
+        }
+        ++kept;
+        EXPECT_NEAR((Eigen::Vector3d(origin.x[lane], origin.y[lane], origin.z[lane]) - alone->origin).norm(), 0, 1e-15);
+        EXPECT_NEAR((Eigen::Vector3d(direction.x[lane], direction.y[lane], direction.z[lane]) - alone->direction).norm(),
+                    0, 1e-15);
+      }
+    }
+  }
+  EXPECT_GT(kept, 250 * kLanes);
+  EXPECT_GT(lost, 250 * kLanes);
+}
+
 TEST(RefractiveCamera, RejectsImpossiblePortsAndMedia) {
   const Lens lens = testing::makeLens(LensKind::kPinhole);
   FlatPort backwards = testing::makePort(0.0);

@@ -180,6 +180,69 @@ TEST(HullScene, HitsTheReliefHeadOnAlongTheNormal) {
   }
 }
 
+TEST(HullScene, TracesRaysSideBySideAsItTracesEachAlone) {
+  HullStructure structure = withSeaChest();
+  structure.bilge_keel = BilgeKeel{};
+  const HullAppearance appearance(3, structure);
+  const HullScene scene(kHull, appearance);
+  std::mt19937_64 random(5);
+  // Cameras off the side, the sea chest, the seam of the side and the bilge
+  // (rays running from one onto the other), the bilge keel, the bottom and
+  // the hull's end (rays that pass it), each with its cone of rays.
+  struct Placement {
+    double x, s, standoff, tilt;
+  };
+  const double seam = kHull.sideLength(), keel = seam + 0.5 * kHull.bilgeLength();
+  const std::vector<Placement> placements = {{11.0, 2.2, 0.3, 0.6},  {11.0, 2.9, 0.3, 0.6},  {11.0, seam, 0.05, 2.5},
+                                             {11.0, keel + 0.15, 0.4, 0.6}, {11.0, 6.5, 0.3, 0.6}, {0.05, 2.2, 0.1, 1.5}};
+  std::uniform_real_distribution<double> spread(-1.0, 1.0);
+  std::bernoulli_distribution in_packet(0.8);
+  int hits = 0, misses = 0;
+  for (int trial = 0; trial < 2400; ++trial) {
+    const Placement& placement = placements[trial % placements.size()];
+    const double x0 = placement.x + 0.01 * spread(random), s0 = placement.s + 0.01 * spread(random);
+    const Eigen::Vector3d normal = kHull.normalAt(s0), tangent = kHull.sectionTangentAt(s0);
+    const Eigen::Vector3d camera = kHull.pointAt(x0, s0) + placement.standoff * normal;
+    auto tilt = [&] { return placement.tilt * spread(random); };
+    LaneVector3 origin{}, direction{};
+    LaneMask active{};
+    Eigen::Vector3d origins[kLanes], directions[kLanes];
+    for (int lane = 0; lane < kLanes; ++lane) {
+      origins[lane] = camera;
+      directions[lane] = (-normal + tilt() * Eigen::Vector3d::UnitX() + tilt() * tangent).normalized();
+      active[lane] = in_packet(random) ? -1 : 0;
+      origin.x[lane] = camera.x();
+      origin.y[lane] = camera.y();
+      origin.z[lane] = camera.z();
+      direction.x[lane] = directions[lane].x();
+      direction.y[lane] = directions[lane].y();
+      direction.z[lane] = directions[lane].z();
+    }
+    const Scene::LaneHits together = scene.intersectLanes(origin, direction, active);
+    for (int lane = 0; lane < kLanes; ++lane) {
+      if (!active[lane]) {
+        ASSERT_EQ(together.hit[lane], 0);
+        continue;
+      }
+      const std::optional<SurfaceSample> alone = scene.intersect(origins[lane], directions[lane]);
+      ASSERT_EQ(together.hit[lane] != 0, alone.has_value()) << "trial " << trial << " lane " << lane;
+      if (!alone) {
+        ++misses;
+        continue;
+      }
+      ++hits;
+      ASSERT_NEAR(together.distance[lane], alone->distance, 1e-12) << "trial " << trial << " lane " << lane;
+      const Eigen::Vector3d point(together.point.x[lane], together.point.y[lane], together.point.z[lane]);
+      const Eigen::Vector3d normal_together(together.normal.x[lane], together.normal.y[lane], together.normal.z[lane]);
+      ASSERT_NEAR((point - alone->point).norm(), 0, 1e-12);
+      ASSERT_NEAR((normal_together - alone->normal).norm(), 0, 1e-12);
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(together.albedo[c][lane], alone->albedo[c]);
+    }
+  }
+  EXPECT_GT(hits, 1000 * kLanes);
+  EXPECT_GT(misses, 50 * kLanes);
+}
+
 TEST(HullScene, MissesWhatLiesOffTheHull) {
   const HullAppearance appearance(3, HullStructure{});
   const HullScene scene(kHull, appearance);

@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// marchOverFlatPart (flat_relief_march.cpp) for four rays at once. The
+// single ray's march is read first: this file takes the same steps, lane by
+// lane, with a mask in place of each branch.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "simulator/flat_relief_march.h"
+
+namespace hullmap {
+namespace {
+
+// floor() lane by lane, through a conversion to 32-bit integers (enough for
+// the atlas' cells) that plain x86-64 does four at a time; the cells are
+// kept as whole doubles, since it has no such conversions for 64 bits.
+Lanes floorLanes(Lanes w) {
+  using Int32Lanes = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
+  const Lanes truncated = __builtin_convertvector(__builtin_convertvector(w, Int32Lanes), Lanes);
+  return truncated > w ? truncated - 1 : truncated;
+}
+
+// Each lane's crossings of one family of parallel edges, as EdgeCrossings.
+struct EdgeCrossingLanes {
+  Lanes next_t, interval, step;
+};
+EdgeCrossingLanes edgeCrossings(Lanes w, Lanes rate, Lanes inverse_rate, Lanes t) {
+  const Lanes cell = floorLanes(w);
+  const Lanes infinite = broadcast(INFINITY);
+  const LaneMask rising = rate > 0, falling = rate < 0;
+  EdgeCrossingLanes crossings;
+  crossings.next_t = rising ? t + (cell + 1 - w) * inverse_rate : falling ? t + (cell - w) * inverse_rate : infinite;
+  crossings.interval = rising ? inverse_rate : falling ? -inverse_rate : infinite;
+  crossings.step = rising ? broadcast(1) : falling ? broadcast(-1) : Lanes{};
+  return crossings;
+}
+void assignWhere(LaneMask lanes, const EdgeCrossingLanes& from, EdgeCrossingLanes& to) {
+  to.next_t = lanes ? from.next_t : to.next_t;
+  to.interval = lanes ? from.interval : to.interval;
+  to.step = lanes ? from.step : to.step;
+}
+// Passes the next crossing in the lanes given.
+void advanceWhere(LaneMask lanes, EdgeCrossingLanes& crossings) {
+  crossings.next_t = lanes ? crossings.next_t + crossings.interval : crossings.next_t;
+}
+
+Lanes timeToLeave(Lanes from, Lanes rate, Lanes inverse_rate, Lanes low, Lanes high) {
+  return rate > 0 ? (high - from) * inverse_rate : rate < 0 ? (low - from) * inverse_rate : broadcast(INFINITY);
+}
+
+constexpr std::int64_t kTileCells = SurfaceAtlas::kTileCells;
+
+}  // namespace
+
+FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const FlatPartRayLanes& ray,
+                                             const FlatPartBoundsLanes& bounds, LaneMask active) {
+  auto uAt = [&](Lanes t) { return ray.u + t * ray.u_rate; };
+  auto vAt = [&](Lanes t) { return ray.v + t * ray.v_rate; };
+  auto heightAt = [&](Lanes t) { return ray.height + t * ray.height_rate; };
+  const Lanes diagonal_rate = ray.u_rate - ray.v_rate;
+  const Lanes inverse_u_rate = 1 / ray.u_rate, inverse_v_rate = 1 / ray.v_rate;
+  const Lanes inverse_diagonal_rate = 1 / diagonal_rate, inverse_height_rate = 1 / ray.height_rate;
+  const Lanes bottom_t =
+      ray.height_rate < 0 ? (bounds.lowest_m - ray.height) * inverse_height_rate : broadcast(INFINITY);
+
+  FlatPartCrossingLanes result{};
+  LaneMask marching = active;  // the lanes not yet done
+  LaneMask walking{};          // the lanes walking cell by cell, the others between blocks
+  Lanes t{};
+  // Each lane's cell (whole numbers), its tile and the cell within the tile.
+  Lanes i{}, j{};
+  int a[kLanes] = {}, b[kLanes] = {};
+  std::int64_t tile_i[kLanes], tile_j[kLanes];
+  std::fill_n(tile_i, kLanes, -1);
+  std::fill_n(tile_j, kLanes, -1);
+  SurfaceAtlas::TileView view[kLanes]{};
+  // The walking lanes' diagonal, edge crossings and cell corners' heights.
+  Lanes diagonal{};
+  EdgeCrossingLanes along_u{}, along_v{}, across{};
+  Lanes h00{}, h10{}, h01{}, h11{};
+
+  // positionAt: of `lanes`, those on the atlas at (u, v) in cell (i, j),
+  // with their tiles at hand.
+  auto onAtlas = [&](LaneMask lanes, Lanes u, Lanes v) {
+    lanes &= (u >= 0) & (u < bounds.u_end) & (v >= 0) & (v < bounds.v_end) & (i >= 0) & (j >= 0);
+    for (int k = 0; k < kLanes; ++k) {
+      if (!lanes[k]) continue;
+      const auto cell_i = static_cast<std::int64_t>(i[k]), cell_j = static_cast<std::int64_t>(j[k]);
+      if (cell_i / kTileCells != tile_i[k] || cell_j / kTileCells != tile_j[k]) {
+        tile_i[k] = cell_i / kTileCells;
+        tile_j[k] = cell_j / kTileCells;
+        view[k] = atlas.tileView(tile_i[k], tile_j[k]);
+      }
+      a[k] = static_cast<int>(cell_i - tile_i[k] * kTileCells);
+      b[k] = static_cast<int>(cell_j - tile_j[k] * kTileCells);
+    }
+    return lanes;
+  };
+  // safeStep, for `lanes` at (u, v, height); zero in the others.
+  auto safeStep = [&](LaneMask lanes, Lanes u, Lanes v, Lanes height) {
+    Lanes tile_top{}, coarse_top{}, fine_top{};
+    for (int k = 0; k < kLanes; ++k) {
+      if (!lanes[k]) continue;
+      tile_top[k] = view[k].highest;
+      coarse_top[k] = view[k].coarseHighest(a[k], b[k]);
+      fine_top[k] = view[k].fineHighest(a[k], b[k]);
+    }
+    Lanes step{};
+    auto consider = [&](Lanes top, double cells) {
+      // The block's first cell (blocks are a power of two cells wide, so this is exact).
+      const Lanes i0 = floorLanes(i * (1 / cells)) * cells, j0 = floorLanes(j * (1 / cells)) * cells;
+      const Lanes leave = lanesMin(timeToLeave(u, ray.u_rate, inverse_u_rate, i0, i0 + cells),
+                                   timeToLeave(v, ray.v_rate, inverse_v_rate, j0, j0 + cells)) + 1e-9;
+      const Lanes sink = ray.height_rate < 0 ? (top - height) * inverse_height_rate : broadcast(INFINITY);
+      const Lanes longest = lanesMax(lanesMax(step, lanesMin(leave, sink)), broadcast(1e-9));
+      step = (lanes & (height > top)) ? longest : step;
+    };
+    consider(tile_top, kTileCells);
+    consider(coarse_top, SurfaceAtlas::kCoarseBlockCells);
+    consider(fine_top, SurfaceAtlas::kFineBlockCells);
+    return step;
+  };
+  auto readCorners = [&](LaneMask lanes) {
+    for (int k = 0; k < kLanes; ++k) {
+      if (!lanes[k]) continue;
+      h00[k] = view[k].height(a[k], b[k]);
+      h10[k] = view[k].height(a[k] + 1, b[k]);
+      h01[k] = view[k].height(a[k], b[k] + 1);
+      h11[k] = view[k].height(a[k] + 1, b[k] + 1);
+    }
+  };
+  // Of `lanes` at t, those still on the atlas and on their part; the
+  // others are done, missed or having left the part.
+  auto stillOnPart = [&](LaneMask lanes, Lanes u, Lanes v) {
+    const LaneMask on_atlas = onAtlas(lanes, u, v);
+    marching &= ~(lanes & ~on_atlas);
+    const LaneMask left = on_atlas & ((v < bounds.v_low) | (v > bounds.v_high));
+    result.left_part |= left;
+    result.t = left ? t : result.t;
+    marching &= ~left;
+    return on_atlas & ~left;
+  };
+
+  while (any(marching)) {
+    // Between blocks: where each lane is, whether it may skip ahead, or
+    // else where its walk starts.
+    if (LaneMask lanes = marching & ~walking; any(lanes)) {
+      marching &= ~(lanes & (t > bounds.give_up));
+      lanes &= marching;
+      const Lanes u = uAt(t), v = vAt(t), height = heightAt(t);
+      i = lanes ? floorLanes(u) : i;
+      j = lanes ? floorLanes(v) : j;
+      lanes = stillOnPart(lanes, u, v);
+      const LaneMask rising = lanes & (ray.height_rate >= 0) & (height > bounds.highest_m);
+      marching &= ~rising;
+      lanes &= ~rising;
+      const Lanes step = safeStep(lanes, u, v, height);
+      const LaneMask skipping = lanes & (step > 0);
+      t = skipping ? t + step : t;
+      const LaneMask starting = lanes & ~skipping;
+      if (any(starting)) {
+        diagonal = starting ? floorLanes(u - v) : diagonal;
+        assignWhere(starting, edgeCrossings(u, ray.u_rate, inverse_u_rate, t), along_u);
+        assignWhere(starting, edgeCrossings(v, ray.v_rate, inverse_v_rate, t), along_v);
+        assignWhere(starting, edgeCrossings(u - v, diagonal_rate, inverse_diagonal_rate, t), across);
+        readCorners(starting);
+        walking |= starting;
+      }
+    }
+    LaneMask lanes = marching & walking;
+    if (!any(lanes)) continue;
+    // One triangle per walking lane.
+    const LaneMask lower_triangle = diagonal >= i - j;
+    const Lanes slope_u = lower_triangle ? h10 - h00 : h11 - h01;
+    const Lanes slope_v = lower_triangle ? h11 - h10 : h01 - h00;
+    auto aboveRelief = [&](Lanes at) {
+      return heightAt(at) - (h00 + (uAt(at) - i) * slope_u + (vAt(at) - j) * slope_v);
+    };
+    const Lanes end = lanesMin(lanesMin(lanesMin(along_u.next_t, along_v.next_t), across.next_t), bottom_t);
+    marching &= ~(lanes & ~(end - end == 0));  // an infinite end: rising along the normal
+    lanes &= marching;
+    const Lanes above_start = aboveRelief(t), above_end = aboveRelief(end);
+    if (const LaneMask hitting = lanes & (above_end <= 0); any(hitting)) {
+      const Lanes fraction = above_start <= 0 ? Lanes{} : above_start / (above_start - above_end);
+      const Lanes hit = t + (end - t) * fraction, hit_u = uAt(hit), hit_v = vAt(hit);
+      // The atlas at the crossing, as TileView::sample works it out.
+      const Lanes fu = hit_u - i, fv = hit_v - j;
+      const LaneMask lower = fu >= fv;
+      constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
+      result.slope_x = hitting ? (lower ? h10 - h00 : h11 - h01) * kCellsPerMetre : result.slope_x;
+      result.slope_s = hitting ? (lower ? h11 - h10 : h01 - h00) * kCellsPerMetre : result.slope_s;
+      const Lanes w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
+      for (int c = 0; c < 3; ++c) {
+        Lanes a00{}, a10{}, a01{}, a11{};
+        for (int k = 0; k < kLanes; ++k) {
+          if (!hitting[k]) continue;
+          a00[k] = view[k].albedoAt(a[k], b[k])[c];
+          a10[k] = view[k].albedoAt(a[k] + 1, b[k])[c];
+          a01[k] = view[k].albedoAt(a[k], b[k] + 1)[c];
+          a11[k] = view[k].albedoAt(a[k] + 1, b[k] + 1)[c];
+        }
+        const Lanes albedo = (w00 * a00 + w10 * a10 + w01 * a01 + w11 * a11) * (1 / 65535.0);
+        using FloatLanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+        const Lanes rounded = __builtin_convertvector(__builtin_convertvector(albedo, FloatLanes), Lanes);
+        result.albedo[c] = hitting ? rounded : result.albedo[c];
+      }
+      result.t = hitting ? hit : result.t;
+      result.s = hitting ? hit_v * SurfaceAtlas::kSpacingM : result.s;
+      result.hit |= hitting;
+      marching &= ~hitting;
+      lanes &= ~hitting;
+    }
+    t = lanes ? end : t;
+    // Over the cell's diagonal into its other triangle, or into the next cell.
+    const LaneMask diagonal_crossed = lanes & (end == across.next_t);
+    diagonal = diagonal_crossed ? diagonal + across.step : diagonal;
+    advanceWhere(diagonal_crossed, across);
+    lanes &= ~diagonal_crossed;
+    if (!any(lanes)) continue;
+    const LaneMask along_u_crossed = lanes & (t == along_u.next_t), along_v_crossed = lanes & ~along_u_crossed;
+    i = along_u_crossed ? i + along_u.step : i;
+    advanceWhere(along_u_crossed, along_u);
+    j = along_v_crossed ? j + along_v.step : j;
+    advanceWhere(along_v_crossed, along_v);
+    marching &= ~(lanes & (t > bounds.give_up));
+    lanes &= marching;
+    lanes = stillOnPart(lanes, uAt(t), vAt(t));
+    // A block the lane clears: skip it from here, where its cell is known exactly.
+    const Lanes step = safeStep(lanes, uAt(t), vAt(t), heightAt(t));
+    const LaneMask skipping = lanes & (step > 0);
+    t = skipping ? t + step : t;
+    walking &= ~skipping;
+    readCorners(lanes & ~skipping);
+  }
+  return result;
+}
+
+}  // namespace hullmap
