@@ -2,6 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace hullmap {
 
@@ -47,6 +50,24 @@ template <typename Function>
 Lanes eachLane(Lanes first, Lanes second, Function function) {
   for (int k = 0; k < kLanes; ++k) first[k] = function(first[k], second[k]);
   return first;
+}
+
+// The float at each lane's address (an integer), widened to double, in the
+// lanes of `mask`; zero in the others, whose addresses are not read. One
+// gather instruction with AVX-512, a load per lane otherwise.
+inline Lanes gatherFloats(LaneIntegers addresses, LaneMask mask) {
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+  const __mmask8 lanes = _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+  const __m256 floats = _mm512_mask_i64gather_ps(_mm256_setzero_ps(), lanes, reinterpret_cast<__m512i>(addresses),
+                                                 nullptr, 1);
+  return reinterpret_cast<Lanes>(_mm512_cvtps_pd(floats));
+#else
+  Lanes values{};
+  for (int k = 0; k < kLanes; ++k) {
+    if (mask[k]) values[k] = *reinterpret_cast<const float*>(addresses[k]);
+  }
+  return values;
+#endif
 }
 
 // A vector per lane.

@@ -48,7 +48,7 @@ Lanes timeToLeave(Lanes from, Lanes rate, Lanes inverse_rate, Lanes low, Lanes h
   return rate > 0 ? (high - from) * inverse_rate : rate < 0 ? (low - from) * inverse_rate : broadcast(INFINITY);
 }
 
-constexpr std::int64_t kTileCells = SurfaceAtlas::kTileCells;
+constexpr double kTileCells = SurfaceAtlas::kTileCells;
 
 }  // namespace
 
@@ -67,44 +67,51 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
   LaneMask marching = active;  // the lanes not yet done
   LaneMask walking{};          // the lanes walking cell by cell, the others between blocks
   Lanes t{};
-  // Each lane's cell (whole numbers), its tile and the cell within the tile.
-  Lanes i{}, j{};
-  int a[kLanes] = {}, b[kLanes] = {};
-  std::int64_t tile_i[kLanes], tile_j[kLanes];
-  std::fill_n(tile_i, kLanes, -1);
-  std::fill_n(tile_j, kLanes, -1);
+  // Each lane's cell (whole numbers), its tile (kTileCells wide) and the
+  // cell within the tile; the tile's data, and the addresses of its heights
+  // and its blocks' highest relief, for gathers.
+  Lanes i{}, j{}, a{}, b{};
+  Lanes tile_i = broadcast(-1), tile_j = broadcast(-1), tile_top{};
   SurfaceAtlas::TileView view[kLanes]{};
+  LaneIntegers heights_at{}, coarse_at{}, fine_at{};
   // The walking lanes' diagonal, edge crossings and cell corners' heights.
   Lanes diagonal{};
   EdgeCrossingLanes along_u{}, along_v{}, across{};
   Lanes h00{}, h10{}, h01{}, h11{};
 
+  auto addresses = [](LaneIntegers base, Lanes index) {
+    return base + __builtin_convertvector(index, LaneIntegers) * static_cast<std::int64_t>(sizeof(float));
+  };
   // positionAt: of `lanes`, those on the atlas at (u, v) in cell (i, j),
   // with their tiles at hand.
-  auto onAtlas = [&](LaneMask lanes, Lanes u, Lanes v) {
+  auto onAtlas = [&](LaneMask lanes, Lanes u, Lanes v) __attribute__((always_inline)) {
     lanes &= (u >= 0) & (u < bounds.u_end) & (v >= 0) & (v < bounds.v_end) & (i >= 0) & (j >= 0);
-    for (int k = 0; k < kLanes; ++k) {
-      if (!lanes[k]) continue;
-      const auto cell_i = static_cast<std::int64_t>(i[k]), cell_j = static_cast<std::int64_t>(j[k]);
-      if (cell_i / kTileCells != tile_i[k] || cell_j / kTileCells != tile_j[k]) {
-        tile_i[k] = cell_i / kTileCells;
-        tile_j[k] = cell_j / kTileCells;
-        view[k] = atlas.tileView(tile_i[k], tile_j[k]);
+    const Lanes in_tile_i = floorLanes(i * (1.0 / kTileCells)), in_tile_j = floorLanes(j * (1.0 / kTileCells));
+    const LaneMask moved = lanes & ((in_tile_i != tile_i) | (in_tile_j != tile_j));
+    if (any(moved)) {
+      for (int k = 0; k < kLanes; ++k) {
+        if (!moved[k]) continue;
+        view[k] = atlas.tileView(static_cast<std::int64_t>(in_tile_i[k]), static_cast<std::int64_t>(in_tile_j[k]));
+        heights_at[k] = reinterpret_cast<std::intptr_t>(view[k].heights);
+        coarse_at[k] = reinterpret_cast<std::intptr_t>(view[k].coarse_highest);
+        fine_at[k] = reinterpret_cast<std::intptr_t>(view[k].fine_highest);
+        tile_top[k] = view[k].highest;
       }
-      a[k] = static_cast<int>(cell_i - tile_i[k] * kTileCells);
-      b[k] = static_cast<int>(cell_j - tile_j[k] * kTileCells);
+      tile_i = moved ? in_tile_i : tile_i;
+      tile_j = moved ? in_tile_j : tile_j;
     }
+    a = lanes ? i - tile_i * kTileCells : a;
+    b = lanes ? j - tile_j * kTileCells : b;
     return lanes;
   };
   // safeStep, for `lanes` at (u, v, height); zero in the others.
-  auto safeStep = [&](LaneMask lanes, Lanes u, Lanes v, Lanes height) {
-    Lanes tile_top{}, coarse_top{}, fine_top{};
-    for (int k = 0; k < kLanes; ++k) {
-      if (!lanes[k]) continue;
-      tile_top[k] = view[k].highest;
-      coarse_top[k] = view[k].coarseHighest(a[k], b[k]);
-      fine_top[k] = view[k].fineHighest(a[k], b[k]);
-    }
+  auto safeStep = [&](LaneMask lanes, Lanes u, Lanes v, Lanes height) __attribute__((always_inline)) {
+    // TileView::coarseHighest and fineHighest, gathered.
+    auto blockIndex = [&](double cells) {
+      return floorLanes(b * (1 / cells)) * (kTileCells / cells) + floorLanes(a * (1 / cells));
+    };
+    const Lanes coarse_top = gatherFloats(addresses(coarse_at, blockIndex(SurfaceAtlas::kCoarseBlockCells)), lanes);
+    const Lanes fine_top = gatherFloats(addresses(fine_at, blockIndex(SurfaceAtlas::kFineBlockCells)), lanes);
     Lanes step{};
     auto consider = [&](Lanes top, double cells) {
       // The block's first cell (blocks are a power of two cells wide, so this is exact).
@@ -120,14 +127,14 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
     consider(fine_top, SurfaceAtlas::kFineBlockCells);
     return step;
   };
-  auto readCorners = [&](LaneMask lanes) {
-    for (int k = 0; k < kLanes; ++k) {
-      if (!lanes[k]) continue;
-      h00[k] = view[k].height(a[k], b[k]);
-      h10[k] = view[k].height(a[k] + 1, b[k]);
-      h01[k] = view[k].height(a[k], b[k] + 1);
-      h11[k] = view[k].height(a[k] + 1, b[k] + 1);
-    }
+  auto readCorners = [&](LaneMask lanes) __attribute__((always_inline)) {
+    constexpr double kRow = SurfaceAtlas::kTileCells + 1;  // grid points per row of a tile
+    const LaneIntegers corner = addresses(heights_at, b * kRow + a);
+    constexpr auto kStep = static_cast<std::int64_t>(sizeof(float));
+    h00 = lanes ? gatherFloats(corner, lanes) : h00;
+    h10 = lanes ? gatherFloats(corner + kStep, lanes) : h10;
+    h01 = lanes ? gatherFloats(corner + static_cast<std::int64_t>(kRow) * kStep, lanes) : h01;
+    h11 = lanes ? gatherFloats(corner + static_cast<std::int64_t>(kRow + 1) * kStep, lanes) : h11;
   };
   // Of `lanes` at t, those still on the atlas and on their part; the
   // others are done, missed or having left the part.
@@ -194,10 +201,11 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
         Lanes a00{}, a10{}, a01{}, a11{};
         for (int k = 0; k < kLanes; ++k) {
           if (!hitting[k]) continue;
-          a00[k] = view[k].albedoAt(a[k], b[k])[c];
-          a10[k] = view[k].albedoAt(a[k] + 1, b[k])[c];
-          a01[k] = view[k].albedoAt(a[k], b[k] + 1)[c];
-          a11[k] = view[k].albedoAt(a[k] + 1, b[k] + 1)[c];
+          const int ak = static_cast<int>(a[k]), bk = static_cast<int>(b[k]);
+          a00[k] = view[k].albedoAt(ak, bk)[c];
+          a10[k] = view[k].albedoAt(ak + 1, bk)[c];
+          a01[k] = view[k].albedoAt(ak, bk + 1)[c];
+          a11[k] = view[k].albedoAt(ak + 1, bk + 1)[c];
         }
         const Lanes albedo = (w00 * a00 + w10 * a10 + w01 * a01 + w11 * a11) * (1 / 65535.0);
         using FloatLanes = float __attribute__((vector_size(kLanes * sizeof(float))));
