@@ -78,6 +78,8 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
   Lanes diagonal{};
   EdgeCrossingLanes along_u{}, along_v{}, across{};
   Lanes h00{}, h10{}, h01{}, h11{};
+  // Where in its last cell each lane crossed the relief.
+  Lanes hit_fu{}, hit_fv{};
 
   auto addresses = [](LaneIntegers base, Lanes index) {
     return base + __builtin_convertvector(index, LaneIntegers) * static_cast<std::int64_t>(sizeof(float));
@@ -91,7 +93,12 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
     if (any(moved)) {
       for (int k = 0; k < kLanes; ++k) {
         if (!moved[k]) continue;
-        view[k] = atlas.tileView(static_cast<std::int64_t>(in_tile_i[k]), static_cast<std::int64_t>(in_tile_j[k]));
+        // Neighbouring rays mostly share a tile: look it up once.
+        int same = 0;
+        while (same < k && !(moved[same] && in_tile_i[same] == in_tile_i[k] && in_tile_j[same] == in_tile_j[k])) ++same;
+        view[k] = same < k ? view[same]
+                           : atlas.tileView(static_cast<std::int64_t>(in_tile_i[k]),
+                                            static_cast<std::int64_t>(in_tile_j[k]));
         heights_at[k] = reinterpret_cast<std::intptr_t>(view[k].heights);
         coarse_at[k] = reinterpret_cast<std::intptr_t>(view[k].coarse_highest);
         fine_at[k] = reinterpret_cast<std::intptr_t>(view[k].fine_highest);
@@ -196,22 +203,8 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
       constexpr double kCellsPerMetre = 1 / SurfaceAtlas::kSpacingM;
       result.slope_x = hitting ? (lower ? h10 - h00 : h11 - h01) * kCellsPerMetre : result.slope_x;
       result.slope_s = hitting ? (lower ? h11 - h10 : h01 - h00) * kCellsPerMetre : result.slope_s;
-      const Lanes w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
-      for (int c = 0; c < 3; ++c) {
-        Lanes a00{}, a10{}, a01{}, a11{};
-        for (int k = 0; k < kLanes; ++k) {
-          if (!hitting[k]) continue;
-          const int ak = static_cast<int>(a[k]), bk = static_cast<int>(b[k]);
-          a00[k] = view[k].albedoAt(ak, bk)[c];
-          a10[k] = view[k].albedoAt(ak + 1, bk)[c];
-          a01[k] = view[k].albedoAt(ak, bk + 1)[c];
-          a11[k] = view[k].albedoAt(ak + 1, bk + 1)[c];
-        }
-        const Lanes albedo = (w00 * a00 + w10 * a10 + w01 * a01 + w11 * a11) * (1 / 65535.0);
-        using FloatLanes = float __attribute__((vector_size(kLanes * sizeof(float))));
-        const Lanes rounded = __builtin_convertvector(__builtin_convertvector(albedo, FloatLanes), Lanes);
-        result.albedo[c] = hitting ? rounded : result.albedo[c];
-      }
+      hit_fu = hitting ? fu : hit_fu;
+      hit_fv = hitting ? fv : hit_fv;
       result.t = hitting ? hit : result.t;
       result.s = hitting ? hit_v * SurfaceAtlas::kSpacingM : result.s;
       result.hit |= hitting;
@@ -239,6 +232,28 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
     t = skipping ? t + step : t;
     walking &= ~skipping;
     readCorners(lanes & ~skipping);
+  }
+  // The albedo at the crossings, bilinear between the corners of each
+  // lane's last cell, as TileView::sample works it out.
+  if (any(result.hit)) {
+    const Lanes w00 = (1 - hit_fu) * (1 - hit_fv), w10 = hit_fu * (1 - hit_fv), w01 = (1 - hit_fu) * hit_fv,
+                w11 = hit_fu * hit_fv;
+    Lanes corners[3][4] = {};
+    for (int k = 0; k < kLanes; ++k) {
+      if (!result.hit[k]) continue;
+      const int ak = static_cast<int>(a[k]), bk = static_cast<int>(b[k]);
+      const std::array<std::uint16_t, 3>* at[4] = {&view[k].albedoAt(ak, bk), &view[k].albedoAt(ak + 1, bk),
+                                                   &view[k].albedoAt(ak, bk + 1), &view[k].albedoAt(ak + 1, bk + 1)};
+      for (int c = 0; c < 3; ++c) {
+        for (int corner = 0; corner < 4; ++corner) corners[c][corner][k] = (*at[corner])[c];
+      }
+    }
+    using FloatLanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+    for (int c = 0; c < 3; ++c) {
+      const Lanes albedo =
+          (w00 * corners[c][0] + w10 * corners[c][1] + w01 * corners[c][2] + w11 * corners[c][3]) * (1 / 65535.0);
+      result.albedo[c] = __builtin_convertvector(__builtin_convertvector(albedo, FloatLanes), Lanes);
+    }
   }
   return result;
 }
