@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
@@ -68,6 +69,33 @@ inline Lanes gatherFloats(LaneIntegers addresses, LaneMask mask) {
   }
   return values;
 #endif
+}
+
+// exp() lane by lane in vector arithmetic, to within two units in the last
+// place for arguments of -708 to 709 (clamped to them, so far smaller ones
+// give about 3e-308 and larger ones about 8e307). Cody & Waite's method
+// ("Software Manual for the Elementary Functions", 1980): x = n ln2 + r
+// with |r| <= ln2 / 2, e^r from its Taylor series (the terms past r^13 are
+// below 1e-17 of it), and 2^n put straight into the exponent bits. ln 2 is
+// split into a part with trailing zeros, so that n times it is exact, and
+// the rest (the split of fdlibm's e_exp.c).
+inline Lanes expLanes(Lanes x) {
+  constexpr double kLog2E = 1.44269504088896338700, kLn2High = 6.93147180369123816490e-01,
+                   kLn2Low = 1.90821492927058770002e-10;
+  x = lanesMin(lanesMax(x, broadcast(-708.0)), broadcast(709.0));
+  Lanes n = x * kLog2E + 0.5;
+  {  // n = floor(n), through a conversion that truncates
+    const Lanes truncated = __builtin_convertvector(__builtin_convertvector(n, LaneIntegers), Lanes);
+    n = truncated > n ? truncated - 1 : truncated;
+  }
+  const Lanes r = (x - n * kLn2High) - n * kLn2Low;
+  Lanes series = broadcast(1.0 / 6227020800.0);  // 1/13!
+  for (double factorial : {479001600.0, 39916800.0, 3628800.0, 362880.0, 40320.0, 5040.0, 720.0, 120.0, 24.0, 6.0,
+                           2.0, 1.0, 1.0}) {
+    series = series * r + 1 / factorial;
+  }
+  const LaneIntegers exponent = (__builtin_convertvector(n, LaneIntegers) + 1023) << 52;
+  return series * reinterpret_cast<Lanes>(exponent);
 }
 
 // A vector per lane.

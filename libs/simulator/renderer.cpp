@@ -57,11 +57,10 @@ struct PoseLanes {
 // surface reflects and the water's veil, before vignetting.
 Lanes shade(const Scene::LaneHits& hits, const PoseLanes& pose, Channel channel, const WaterOptics& water,
             const RenderSettings& settings) {
-  auto exp = [](double x) { return std::exp(x); };
   // Backscatter builds up along the line of sight; a ray that meets
   // nothing sees the whole veiling light, or none in clear air.
   const double backscatter = water.backscatter_per_m[channel];
-  const Lanes veiled = hits.hit ? 1 - eachLane(-backscatter * hits.distance, exp) : broadcast(backscatter > 0 ? 1 : 0);
+  const Lanes veiled = hits.hit ? 1 - expLanes(-backscatter * hits.distance) : broadcast(backscatter > 0 ? 1 : 0);
   const Lanes veil = water.veiling_light[channel] * veiled;
   if (!any(hits.hit)) return veil;
   // Lights beside the lens, their beam centred on the optical axis.
@@ -74,7 +73,7 @@ Lanes shade(const Scene::LaneHits& hits, const PoseLanes& pose, Channel channel,
   const Lanes reflected =
       hits.albedo[static_cast<int>(channel)] * settings.light_power * beam * incidence /
       (light_distance * light_distance) *
-      eachLane(-water.direct_attenuation_per_m[channel] * (hits.distance + light_distance), exp);
+      expLanes(-water.direct_attenuation_per_m[channel] * (hits.distance + light_distance));
   return hits.hit ? veil + reflected : veil;
 }
 
