@@ -71,6 +71,23 @@ inline Lanes gatherFloats(LaneIntegers addresses, LaneMask mask) {
 #endif
 }
 
+// The two floats at each lane's address, as gatherFloats gives one.
+inline void gatherFloatPairs(LaneIntegers addresses, LaneMask mask, Lanes& first, Lanes& second) {
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+  const __mmask8 lanes = _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+  const __m512d pairs = _mm512_mask_i64gather_pd(_mm512_setzero_pd(), lanes, reinterpret_cast<__m512i>(addresses),
+                                                 nullptr, 1);
+  static_assert(kLanes == 8, "the shuffles below take eight pairs");
+  using Floats = float __attribute__((vector_size(2 * kLanes * sizeof(float))));
+  const Floats floats = reinterpret_cast<Floats>(pairs);
+  first = __builtin_convertvector(__builtin_shufflevector(floats, floats, 0, 2, 4, 6, 8, 10, 12, 14), Lanes);
+  second = __builtin_convertvector(__builtin_shufflevector(floats, floats, 1, 3, 5, 7, 9, 11, 13, 15), Lanes);
+#else
+  first = gatherFloats(addresses, mask);
+  second = gatherFloats(addresses + static_cast<std::int64_t>(sizeof(float)), mask);
+#endif
+}
+
 // exp() lane by lane in vector arithmetic, to within two units in the last
 // place for arguments of -708 to 709 (clamped to them, so far smaller ones
 // give about 3e-308 and larger ones about 8e307). Cody & Waite's method

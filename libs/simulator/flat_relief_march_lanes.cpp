@@ -138,10 +138,13 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
     constexpr double kRow = SurfaceAtlas::kTileCells + 1;  // grid points per row of a tile
     const LaneIntegers corner = addresses(heights_at, b * kRow + a);
     constexpr auto kStep = static_cast<std::int64_t>(sizeof(float));
-    h00 = lanes ? gatherFloats(corner, lanes) : h00;
-    h10 = lanes ? gatherFloats(corner + kStep, lanes) : h10;
-    h01 = lanes ? gatherFloats(corner + static_cast<std::int64_t>(kRow) * kStep, lanes) : h01;
-    h11 = lanes ? gatherFloats(corner + static_cast<std::int64_t>(kRow + 1) * kStep, lanes) : h11;
+    Lanes low_left, low_right, high_left, high_right;  // a row's two corners lie side by side
+    gatherFloatPairs(corner, lanes, low_left, low_right);
+    gatherFloatPairs(corner + static_cast<std::int64_t>(kRow) * kStep, lanes, high_left, high_right);
+    h00 = lanes ? low_left : h00;
+    h10 = lanes ? low_right : h10;
+    h01 = lanes ? high_left : h01;
+    h11 = lanes ? high_right : h11;
   };
   // Of `lanes` at t, those still on the atlas and on their part; the
   // others are done, missed or having left the part.

@@ -38,7 +38,13 @@ TEST(Lanes, GathersTheLanesOfTheMaskAndZeroesTheOthers) {
     mask[lane] = lane % 3 ? -1 : 0;
   }
   const Lanes gathered = gatherFloats(addresses, mask);
-  for (int lane = 0; lane < kLanes; ++lane) EXPECT_EQ(gathered[lane], lane % 3 ? 2 * lane + 1 : 0) << lane;
+  Lanes first, second;
+  gatherFloatPairs(addresses, mask, first, second);
+  for (int lane = 0; lane < kLanes; ++lane) {
+    EXPECT_EQ(gathered[lane], lane % 3 ? 2 * lane + 1 : 0) << lane;
+    EXPECT_EQ(first[lane], lane % 3 ? 2 * lane + 1 : 0) << lane;
+    EXPECT_EQ(second[lane], lane % 3 ? 2 * lane + 2 : 0) << lane;
+  }
 }
 
 }  // namespace
