@@ -53,6 +53,15 @@ Lanes eachLane(Lanes first, Lanes second, Function function) {
   return first;
 }
 
+// floor() lane by lane, for |w| below 2^31: through conversions to 32-bit
+// integers, which every x86-64 target does a register at a time (GCC turns
+// a lane-by-lane std::floor into slower code).
+inline Lanes floorLanes(Lanes w) {
+  using Int32Lanes = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
+  const Lanes truncated = __builtin_convertvector(__builtin_convertvector(w, Int32Lanes), Lanes);
+  return truncated > w ? truncated - 1 : truncated;
+}
+
 // The float at each lane's address (an integer), widened to double, in the
 // lanes of `mask`; zero in the others, whose addresses are not read. One
 // gather instruction with AVX-512, a load per lane otherwise.
@@ -100,11 +109,7 @@ inline Lanes expLanes(Lanes x) {
   constexpr double kLog2E = 1.44269504088896338700, kLn2High = 6.93147180369123816490e-01,
                    kLn2Low = 1.90821492927058770002e-10;
   x = lanesMin(lanesMax(x, broadcast(-708.0)), broadcast(709.0));
-  Lanes n = x * kLog2E + 0.5;
-  {  // n = floor(n), through a conversion that truncates
-    const Lanes truncated = __builtin_convertvector(__builtin_convertvector(n, LaneIntegers), Lanes);
-    n = truncated > n ? truncated - 1 : truncated;
-  }
+  const Lanes n = floorLanes(x * kLog2E + 0.5);
   const Lanes r = (x - n * kLn2High) - n * kLn2Low;
   Lanes series = broadcast(1.0 / 6227020800.0);  // 1/13!
   for (double factorial : {479001600.0, 39916800.0, 3628800.0, 362880.0, 40320.0, 5040.0, 720.0, 120.0, 24.0, 6.0,

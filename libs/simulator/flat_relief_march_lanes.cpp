@@ -11,15 +11,6 @@
 namespace hullmap {
 namespace {
 
-// floor() lane by lane, through a conversion to 32-bit integers (enough for
-// the atlas' cells) that plain x86-64 does four at a time; the cells are
-// kept as whole doubles, since it has no such conversions for 64 bits.
-Lanes floorLanes(Lanes w) {
-  using Int32Lanes = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
-  const Lanes truncated = __builtin_convertvector(__builtin_convertvector(w, Int32Lanes), Lanes);
-  return truncated > w ? truncated - 1 : truncated;
-}
-
 // Each lane's crossings of one family of parallel edges, as EdgeCrossings.
 struct EdgeCrossingLanes {
   Lanes next_t, interval, step;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -13,13 +14,14 @@
 namespace hullmap {
 namespace {
 
-// A standard normal variate from a hash (Box-Muller), so that noise does
-// not depend on the order in which threads visit pixels.
-double gaussianFromHash(std::uint64_t key) {
+// Two independent standard normal variates from a hash (Box-Muller's pair),
+// so that noise does not depend on the order in which threads visit pixels.
+std::array<double, 2> gaussiansFromHash(std::uint64_t key) {
   const std::uint64_t a = mix64(key), b = mix64(a);
   const double u1 = ((a >> 11) + 1.0) * (1.0 / 9007199254740993.0);
   const double u2 = (b >> 11) * (1.0 / 9007199254740992.0);
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+  const double radius = std::sqrt(-2 * std::log(u1));
+  return {radius * std::cos(2 * M_PI * u2), radius * std::sin(2 * M_PI * u2)};
 }
 
 // The camera's pose at fraction `time` (0 to 1) of the exposure: position
@@ -173,10 +175,12 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
         }
       }
       for (int u = 0; u < size.width; ++u) {
+        // Sensor noise: red and green from one pair of variates, blue from a second.
+        const std::array<double, 2> red_green = gaussiansFromHash(pixelKey(u) * 3);
+        const double noise[3] = {red_green[0], red_green[1], gaussiansFromHash(pixelKey(u) * 3 + 2)[0]};
         cv::Vec3f& pixel = image(v, u);
         for (int c = 0; c < 3; ++c) {
-          const double noise = settings.noise_sigma * gaussianFromHash(pixelKey(u) * 3 + c);
-          pixel[c] = static_cast<float>(sums[3 * u + c] / samples + noise);
+          pixel[c] = static_cast<float>(sums[3 * u + c] / samples + settings.noise_sigma * noise[c]);
         }
       }
     }
