@@ -64,7 +64,7 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
   Lanes i{}, j{}, a{}, b{};
   Lanes tile_i = broadcast(-1), tile_j = broadcast(-1), tile_top{};
   SurfaceAtlas::TileView view[kLanes]{};
-  LaneIntegers heights_at{}, coarse_at{}, fine_at{};
+  LaneIntegers heights_at{}, blocks_at{};
   // The walking lanes' diagonal, edge crossings and cell corners' heights.
   Lanes diagonal{};
   EdgeCrossingLanes along_u{}, along_v{}, across{};
@@ -91,8 +91,7 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
                            : atlas.tileView(static_cast<std::int64_t>(in_tile_i[k]),
                                             static_cast<std::int64_t>(in_tile_j[k]));
         heights_at[k] = reinterpret_cast<std::intptr_t>(view[k].heights);
-        coarse_at[k] = reinterpret_cast<std::intptr_t>(view[k].coarse_highest);
-        fine_at[k] = reinterpret_cast<std::intptr_t>(view[k].fine_highest);
+        blocks_at[k] = reinterpret_cast<std::intptr_t>(view[k].block_highest);
         tile_top[k] = view[k].highest;
       }
       tile_i = moved ? in_tile_i : tile_i;
@@ -104,12 +103,11 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
   };
   // safeStep, for `lanes` at (u, v, height); zero in the others.
   auto safeStep = [&](LaneMask lanes, Lanes u, Lanes v, Lanes height) __attribute__((always_inline)) {
-    // TileView::coarseHighest and fineHighest, gathered.
-    auto blockIndex = [&](double cells) {
-      return floorLanes(b * (1 / cells)) * (kTileCells / cells) + floorLanes(a * (1 / cells));
-    };
-    const Lanes coarse_top = gatherFloats(addresses(coarse_at, blockIndex(SurfaceAtlas::kCoarseBlockCells)), lanes);
-    const Lanes fine_top = gatherFloats(addresses(fine_at, blockIndex(SurfaceAtlas::kFineBlockCells)), lanes);
+    // TileView::fineHighest and coarseHighest, gathered together.
+    constexpr double kFine = SurfaceAtlas::kFineBlockCells;
+    const Lanes fine_block = floorLanes(b * (1 / kFine)) * (kTileCells / kFine) + floorLanes(a * (1 / kFine));
+    Lanes fine_top, coarse_top;
+    gatherFloatPairs(addresses(blocks_at, 2 * fine_block), lanes, fine_top, coarse_top);
     Lanes step{};
     auto consider = [&](Lanes top, double cells) {
       // The block's first cell (blocks are a power of two cells wide, so this is exact).

@@ -40,7 +40,8 @@ struct SurfaceAtlas::Tile {
   std::vector<float> height;                          // kTilePoints^2, row j, column i
   std::vector<std::array<std::uint16_t, 3>> albedo;   // the same points, 1/65535 steps
   float highest;
-  std::vector<float> coarse_highest, fine_highest;  // kCoarsePerTile^2 and kFinePerTile^2, row by row
+  std::vector<float> coarse_highest;  // kCoarsePerTile^2, row by row
+  std::vector<float> block_highest;   // TileView::block_highest
   mutable std::atomic<int> last_used{0};
 
   float heightAt(int a, int b) const { return height[static_cast<size_t>(b) * kTilePoints + a]; }
@@ -90,8 +91,18 @@ std::unique_ptr<SurfaceAtlas::Tile> SurfaceAtlas::computeTile(std::int64_t tile_
     }
     return highest;
   };
-  tile->fine_highest = highestOver(kFineBlockCells, kFinePerTile);
+  const std::vector<float> fine_highest = highestOver(kFineBlockCells, kFinePerTile);
   tile->coarse_highest = highestOver(kCoarseBlockCells, kCoarsePerTile);
+  // Side by side, so that a tracer reads both at once.
+  tile->block_highest.resize(2 * fine_highest.size());
+  constexpr int kFinePerCoarse = SurfaceAtlas::kCoarseBlockCells / SurfaceAtlas::kFineBlockCells;
+  for (int fj = 0; fj < kFinePerTile; ++fj) {
+    for (int fi = 0; fi < kFinePerTile; ++fi) {
+      const int fine = fj * kFinePerTile + fi;
+      tile->block_highest[2 * fine] = fine_highest[fine];
+      tile->block_highest[2 * fine + 1] = tile->coarse_highest[fj / kFinePerCoarse * kCoarsePerTile + fi / kFinePerCoarse];
+    }
+  }
   tile->highest = *std::max_element(tile->coarse_highest.begin(), tile->coarse_highest.end());
   return tile;
 }
@@ -128,7 +139,7 @@ float SurfaceAtlas::gridHeight(std::int64_t i, std::int64_t j) const {
 
 SurfaceAtlas::TileView SurfaceAtlas::tileView(std::int64_t tile_i, std::int64_t tile_j) const {
   const Tile& t = tile(tile_i, tile_j);
-  return {t.height.data(), t.albedo.data(), t.coarse_highest.data(), t.fine_highest.data(), t.highest};
+  return {t.height.data(), t.albedo.data(), t.block_highest.data(), t.highest};
 }
 
 double SurfaceAtlas::height(double x, double s) const { return sample(x, s, false).relief.height_m; }
@@ -180,7 +191,7 @@ SurfaceAtlas::Block SurfaceAtlas::blockBelow(double x, double s, double height_m
   const float coarse = t.coarse_highest[(cj - tj * kCoarsePerTile) * kCoarsePerTile + (ci - ti * kCoarsePerTile)];
   if (coarse < height_m) return square(coarse, kCoarseBlockCells, ci, cj);
   const std::int64_t fi = floorDivide(gx.cell, kFineBlockCells), fj = floorDivide(gs.cell, kFineBlockCells);
-  return square(t.fine_highest[(fj - tj * kFinePerTile) * kFinePerTile + (fi - ti * kFinePerTile)], kFineBlockCells,
+  return square(t.block_highest[2 * ((fj - tj * kFinePerTile) * kFinePerTile + (fi - ti * kFinePerTile))], kFineBlockCells,
                 fi, fj);
 }
 
@@ -217,7 +228,7 @@ std::size_t SurfaceAtlas::residentBytes() const {
   for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
     if (Tile* resident = tiles_[k].load(); resident && resident != kBeingComputed) {
       bytes += sizeof(Tile) + kTilePoints * kTilePoints * (sizeof(float) + 3 * sizeof(std::uint16_t)) +
-               (kFinePerTile * kFinePerTile + kCoarsePerTile * kCoarsePerTile) * sizeof(float);
+               (2 * kFinePerTile * kFinePerTile + kCoarsePerTile * kCoarsePerTile) * sizeof(float);
     }
   }
   return bytes;

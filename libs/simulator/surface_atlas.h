@@ -76,21 +76,16 @@ class SurfaceAtlas {
   struct TileView {
     const float* heights;  // (kTileCells + 1)^2 grid points, row b, column a
     const std::array<std::uint16_t, 3>* albedo;  // the same points, in 1/65535 steps
-    const float* coarse_highest;
-    const float* fine_highest;
+    // Per fine block, row by row: its highest relief, then its coarse block's.
+    const float* block_highest;
     float highest;
 
     float height(int a, int b) const { return heights[b * (kTileCells + 1) + a]; }
     const std::array<std::uint16_t, 3>& albedoAt(int a, int b) const { return albedo[b * (kTileCells + 1) + a]; }
     // The highest relief of the coarse and of the fine block holding cell (a, b).
-    float coarseHighest(int a, int b) const {
-      constexpr int kPerRow = kTileCells / kCoarseBlockCells;
-      return coarse_highest[b / kCoarseBlockCells * kPerRow + a / kCoarseBlockCells];
-    }
-    float fineHighest(int a, int b) const {
-      constexpr int kPerRow = kTileCells / kFineBlockCells;
-      return fine_highest[b / kFineBlockCells * kPerRow + a / kFineBlockCells];
-    }
+    static int fineBlock(int a, int b) { return b / kFineBlockCells * (kTileCells / kFineBlockCells) + a / kFineBlockCells; }
+    float fineHighest(int a, int b) const { return block_highest[2 * fineBlock(a, b)]; }
+    float coarseHighest(int a, int b) const { return block_highest[2 * fineBlock(a, b) + 1]; }
     // At fraction (fu, fv) across cell (a, b).
     Sample sample(int a, int b, double fu, double fv, bool with_albedo) const;
   };
