@@ -34,8 +34,12 @@ add_compile_options(-fno-math-errno)
 # target, so GCC's warning that such vectors pass differently on other
 # targets does not apply. Contraction into fused multiply-adds stays off,
 # so that results are the same bytes on every target.
+# -DHULLMAP_ARCH=x86-64 (or x86-64-v3, ...) builds for another target.
+set(HULLMAP_ARCH "" CACHE STRING "the -march to build for; empty: the build machine's vector unit")
 include(CheckCXXSourceRuns)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+if(HULLMAP_ARCH)
+  add_compile_options(-march=${HULLMAP_ARCH})
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   check_cxx_source_runs("
     int main() {
       return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512bw\") &&

@@ -70,7 +70,8 @@ inline Lanes gatherFloats(LaneIntegers addresses, LaneMask mask) {
   const __mmask8 lanes = _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
   const __m256 floats = _mm512_mask_i64gather_ps(_mm256_setzero_ps(), lanes, reinterpret_cast<__m512i>(addresses),
                                                  nullptr, 1);
-  return reinterpret_cast<Lanes>(_mm512_cvtps_pd(floats));
+  using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
+  return __builtin_convertvector(reinterpret_cast<Floats>(floats), Lanes);
 #else
   Lanes values{};
   for (int k = 0; k < kLanes; ++k) {
