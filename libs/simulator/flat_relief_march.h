@@ -66,9 +66,9 @@ struct FlatPartCrossingLanes {
 // marchOverFlatPart for the lanes of `active`, side by side: each lane
 // takes the steps its ray would take alone, with the same arithmetic, so
 // that it comes to the same crossing; a lane that is done waits for the
-// others. Rays that leave through different sides of a block or a cell
-// cost no mispredicted branches, which is where a single ray's march
-// spends most of its time.
+// others. A single ray's march is bound by its instruction count (several
+// hundred per ray, the same for a ray repeated as for rays in turn); here
+// one instruction serves every lane.
 FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const FlatPartRayLanes& ray,
                                              const FlatPartBoundsLanes& bounds, LaneMask active);
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// marchOverFlatPart (flat_relief_march.cpp) for four rays at once. The
+// marchOverFlatPart (flat_relief_march.cpp) for rays side by side. The
 // single ray's march is read first: this file takes the same steps, lane by
 // lane, with a mask in place of each branch.
 #include <algorithm>
