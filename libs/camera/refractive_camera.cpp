@@ -114,7 +114,7 @@ LaneMask RefractiveCamera::raysThroughPort(const LaneVector3& in_air, Channel ch
     const Lanes c = n.dot(incident);
     const Lanes radicand = 1.0 - ratio * ratio * (1.0 - c * c);
     valid &= radicand >= 0;
-    const Lanes root = eachLane(lanesMax(radicand, broadcast(0)), [](double r) { return std::sqrt(r); });
+    const Lanes root = sqrtLanes(lanesMax(radicand, broadcast(0)));
     return incident * broadcast(ratio) + n * (root - ratio * c);
   };
   const RefractiveIndices& index = media_[channel];
@@ -125,10 +125,10 @@ LaneMask RefractiveCamera::raysThroughPort(const LaneVector3& in_air, Channel ch
   const LaneVector3 outer_hit = inner_hit + in_port * (port_.thickness_m / n.dot(in_port));
   const LaneVector3 in_water = refract(in_port, index.port / index.water);
   const LaneVector3 off_axis = outer_hit - n * n.dot(outer_hit);
-  const Lanes exit_radius = eachLane(off_axis.dot(off_axis), [](double r) { return std::sqrt(r); });
+  const Lanes exit_radius = sqrtLanes(off_axis.dot(off_axis));
   valid &= exit_radius <= 0.5 * port_.diameter_m;
   origin = outer_hit;
-  direction = in_water * (1.0 / eachLane(in_water.dot(in_water), [](double r) { return std::sqrt(r); }));
+  direction = in_water * (1.0 / sqrtLanes(in_water.dot(in_water)));
   return valid;
 }
 

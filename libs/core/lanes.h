@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #if defined(__AVX512F__)
@@ -40,7 +41,7 @@ inline bool any(LaneMask mask) {
 inline Lanes lanesMin(Lanes a, Lanes b) { return b < a ? b : a; }
 inline Lanes lanesMax(Lanes a, Lanes b) { return a < b ? b : a; }
 
-// A function of doubles applied lane by lane (std::sqrt, std::exp, ...).
+// A function of doubles applied lane by lane.
 template <typename Function>
 Lanes eachLane(Lanes values, Function function) {
   for (int k = 0; k < kLanes; ++k) values[k] = function(values[k]);
@@ -51,6 +52,11 @@ template <typename Function>
 Lanes eachLane(Lanes first, Lanes second, Function function) {
   for (int k = 0; k < kLanes; ++k) first[k] = function(first[k], second[k]);
   return first;
+}
+
+// The square root lane by lane.
+inline Lanes sqrtLanes(Lanes values) {
+  return eachLane(values, [](double value) { return std::sqrt(value); });
 }
 
 // floor() lane by lane, for |w| below 2^31: through conversions to 32-bit

@@ -173,7 +173,7 @@ HullHitLanes intersectHullLanes(const HullForm& hull, const LaneVector3& origin,
   const Lanes a = direction.y * direction.y + direction.z * direction.z;
   const Lanes b = oy * direction.y + oz * direction.z, c = oy * oy + oz * oz - radius * radius;
   const Lanes discriminant = b * b - a * c;
-  const Lanes root = eachLane(lanesMax(discriminant, broadcast(0)), [](double d) { return std::sqrt(d); });
+  const Lanes root = sqrtLanes(lanesMax(discriminant, broadcast(0)));
   const Lanes q = -(b + eachLane(root, b, [](double r, double sign) { return std::copysign(r, sign); }));
   for (const Lanes distance : {q / a, c / q}) {
     const Lanes offset_y = oy + distance * direction.y, offset_z = oz + distance * direction.z;

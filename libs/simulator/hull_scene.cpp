@@ -2,9 +2,6 @@
 #include "simulator/hull_scene.h"
 
 #include <algorithm>
-#include <atomic>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 
 #include "simulator/flat_relief_march.h"
@@ -322,7 +319,7 @@ Scene::LaneHits HullScene::intersectLanes(const LaneVector3& origin, const LaneV
   // The side's normal is y and its section tangent -z, the bottom's -z and -y.
   const LaneVector3 normal{-crossing.slope_x, on_side ? broadcast(1) : crossing.slope_s,
                            on_side ? crossing.slope_s : broadcast(-1)};
-  const Lanes length = eachLane(normal.dot(normal), [](double squared) { return std::sqrt(squared); });
+  const Lanes length = sqrtLanes(normal.dot(normal));
   const LaneVector3 unit{normal.x / length, normal.y / length, normal.z / length};
   const LaneMask facing = unit.dot(direction) <= 0;
   hits.normal = {facing ? unit.x : -unit.x, facing ? unit.y : -unit.y, facing ? unit.z : -unit.z};

@@ -67,7 +67,7 @@ Lanes shade(const Scene::LaneHits& hits, const PoseLanes& pose, Channel channel,
   if (!any(hits.hit)) return veil;
   // Lights beside the lens, their beam centred on the optical axis.
   const LaneVector3 to_light = pose.translation - hits.point;
-  const Lanes light_distance = eachLane(to_light.dot(to_light), [](double d) { return std::sqrt(d); });
+  const Lanes light_distance = sqrtLanes(to_light.dot(to_light));
   const Lanes off_axis = lanesMax(Lanes{}, -pose.opticalAxis().dot(to_light) / light_distance);
   const Lanes incidence = lanesMax(Lanes{}, hits.normal.dot(to_light) / light_distance);
   Lanes beam = broadcast(1);
