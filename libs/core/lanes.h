@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <initializer_list>
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -101,6 +102,22 @@ inline void gatherFloatPairs(LaneIntegers addresses, LaneMask mask, Lanes& first
 #else
   first = gatherFloats(addresses, mask);
   second = gatherFloats(addresses + static_cast<std::int64_t>(sizeof(float)), mask);
+#endif
+}
+
+// The eight bytes at each lane's address, as one 64-bit integer (0 in the
+// lanes not in `mask`).
+inline LaneIntegers gatherWords(LaneIntegers addresses, LaneMask mask) {
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+  const __mmask8 lanes = _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+  return reinterpret_cast<LaneIntegers>(_mm512_mask_i64gather_epi64(
+      _mm512_setzero_si512(), lanes, reinterpret_cast<__m512i>(addresses), nullptr, 1));
+#else
+  LaneIntegers words{};
+  for (int k = 0; k < kLanes; ++k) {
+    if (mask[k]) std::memcpy(&words[k], reinterpret_cast<const void*>(addresses[k]), sizeof(std::int64_t));
+  }
+  return words;
 #endif
 }
 

@@ -1,21 +1,62 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "simulator/depth_render.h"
 
+#include <optional>
+
+#include "core/lanes.h"
+
 namespace hullmap {
+namespace {
+
+// A rigid transform's rotation and translation, the same in every lane.
+struct UniformPose {
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+
+  LaneVector3 rotate(const LaneVector3& v) const {
+    return {rotation(0, 0) * v.x + rotation(0, 1) * v.y + rotation(0, 2) * v.z,
+            rotation(1, 0) * v.x + rotation(1, 1) * v.y + rotation(1, 2) * v.z,
+            rotation(2, 0) * v.x + rotation(2, 1) * v.y + rotation(2, 2) * v.z};
+  }
+  LaneVector3 operator*(const LaneVector3& point) const {
+    const LaneVector3 rotated = rotate(point);
+    return {rotated.x + translation.x(), rotated.y + translation.y(), rotated.z + translation.z()};
+  }
+};
+
+}  // namespace
 
 cv::Mat1f renderDepth(const Scene& scene, const RefractiveCamera& camera, const RigidTransform& world_from_camera) {
   const ImageSize& size = camera.imageSize();
   cv::Mat1f depth(size.height, size.width, 0.0f);
+  const UniformPose to_world{world_from_camera.rotation.toRotationMatrix(), world_from_camera.translation};
   const RigidTransform camera_from_world = world_from_camera.inverse();
+  const UniformPose to_camera{camera_from_world.rotation.toRotationMatrix(), camera_from_world.translation};
 #pragma omp parallel for schedule(dynamic, 8)
   for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) {
-      const std::optional<Ray> ray = camera.backproject(Eigen::Vector2d(u, v), Channel::kGreen);
-      if (!ray) continue;
-      const std::optional<SurfaceSample> hit =
-          scene.intersect(world_from_camera * ray->origin, world_from_camera.rotation * ray->direction);
-      if (!hit) continue;
-      depth(v, u) = static_cast<float>((camera_from_world * hit->point).z());
+    // The row's pixel centres, a lane each, traced side by side as the
+    // renderer traces its samples (RefractiveCamera::backproject, in two halves).
+    for (int first = 0; first < size.width; first += kLanes) {
+      LaneVector3 in_air{};
+      LaneMask in_view{};
+      for (int lane = 0; lane < kLanes && first + lane < size.width; ++lane) {
+        const std::optional<Eigen::Vector3d> direction =
+            camera.lens().backprojectToDirection(Eigen::Vector2d(first + lane, v));
+        if (!direction) continue;
+        in_view[lane] = -1;
+        in_air.x[lane] = direction->x();
+        in_air.y[lane] = direction->y();
+        in_air.z[lane] = direction->z();
+      }
+      if (!any(in_view)) continue;
+      LaneVector3 origin, direction;
+      const LaneMask traced = in_view & camera.raysThroughPort(in_air, Channel::kGreen, origin, direction);
+      if (!any(traced)) continue;
+      const Scene::LaneHits hits = scene.intersectLanes(to_world * origin, to_world.rotate(direction), traced);
+      const Lanes z = (to_camera * hits.point).z;
+      for (int lane = 0; lane < kLanes; ++lane) {
+        if (hits.hit[lane]) depth(v, first + lane) = static_cast<float>(z[lane]);
+      }
     }
   }
   return depth;

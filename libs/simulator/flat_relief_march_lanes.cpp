@@ -64,7 +64,7 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
   Lanes i{}, j{}, a{}, b{};
   Lanes tile_i = broadcast(-1), tile_j = broadcast(-1), tile_top{};
   SurfaceAtlas::TileView view[kLanes]{};
-  LaneIntegers heights_at{}, blocks_at{};
+  LaneIntegers heights_at{}, blocks_at{}, albedo_at{};
   // The walking lanes' diagonal, edge crossings and cell corners' heights.
   Lanes diagonal{};
   EdgeCrossingLanes along_u{}, along_v{}, across{};
@@ -92,6 +92,7 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
                                             static_cast<std::int64_t>(in_tile_j[k]));
         heights_at[k] = reinterpret_cast<std::intptr_t>(view[k].heights);
         blocks_at[k] = reinterpret_cast<std::intptr_t>(view[k].block_highest);
+        albedo_at[k] = reinterpret_cast<std::intptr_t>(view[k].albedo);
         tile_top[k] = view[k].highest;
       }
       tile_i = moved ? in_tile_i : tile_i;
@@ -147,33 +148,45 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
     return on_atlas & ~left;
   };
 
+  // Each turn of the loop takes every marching lane one step: a lane
+  // between blocks, or come into a new cell, first finds where it is (the
+  // single ray's outer loop, and the end of its cell-by-cell loop); then a
+  // walking lane crosses its triangle. Placing both kinds together costs
+  // one set of gathers per turn, not one for each kind.
+  LaneMask new_cell{};  // the walking lanes come into a new cell
   while (any(marching)) {
-    // Between blocks: where each lane is, whether it may skip ahead, or
-    // else where its walk starts.
-    if (LaneMask lanes = marching & ~walking; any(lanes)) {
+    if (LaneMask lanes = marching & (~walking | new_cell); any(lanes)) {
       marching &= ~(lanes & (t > bounds.give_up));
       lanes &= marching;
       const Lanes u = uAt(t), v = vAt(t), height = heightAt(t);
-      i = lanes ? floorLanes(u) : i;
-      j = lanes ? floorLanes(v) : j;
+      // Between blocks the cell is found from the position; a walking lane
+      // knows it exactly (found afresh on the edge, rounding might give its
+      // neighbour).
+      const LaneMask placing = lanes & ~walking;
+      i = placing ? floorLanes(u) : i;
+      j = placing ? floorLanes(v) : j;
       lanes = stillOnPart(lanes, u, v);
-      const LaneMask rising = lanes & (ray.height_rate >= 0) & (height > bounds.highest_m);
+      const LaneMask rising = lanes & placing & (ray.height_rate >= 0) & (height > bounds.highest_m);
       marching &= ~rising;
       lanes &= ~rising;
+      // A block the lane clears: skip it.
       const Lanes step = safeStep(lanes, u, v, height);
       const LaneMask skipping = lanes & (step > 0);
       t = skipping ? t + step : t;
-      const LaneMask starting = lanes & ~skipping;
-      if (any(starting)) {
+      walking &= ~skipping;
+      lanes &= ~skipping;
+      // The others walk their cell, from where they are.
+      if (const LaneMask starting = lanes & ~walking; any(starting)) {
         diagonal = starting ? floorLanes(u - v) : diagonal;
         assignWhere(starting, edgeCrossings(u, ray.u_rate, inverse_u_rate, t), along_u);
         assignWhere(starting, edgeCrossings(v, ray.v_rate, inverse_v_rate, t), along_v);
         assignWhere(starting, edgeCrossings(u - v, diagonal_rate, inverse_diagonal_rate, t), across);
-        readCorners(starting);
         walking |= starting;
       }
+      readCorners(lanes);
     }
     LaneMask lanes = marching & walking;
+    new_cell = LaneMask{};
     if (!any(lanes)) continue;
     // One triangle per walking lane.
     const LaneMask lower_triangle = diagonal >= i - j;
@@ -209,42 +222,38 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
     diagonal = diagonal_crossed ? diagonal + across.step : diagonal;
     advanceWhere(diagonal_crossed, across);
     lanes &= ~diagonal_crossed;
-    if (!any(lanes)) continue;
     const LaneMask along_u_crossed = lanes & (t == along_u.next_t), along_v_crossed = lanes & ~along_u_crossed;
     i = along_u_crossed ? i + along_u.step : i;
     advanceWhere(along_u_crossed, along_u);
     j = along_v_crossed ? j + along_v.step : j;
     advanceWhere(along_v_crossed, along_v);
-    marching &= ~(lanes & (t > bounds.give_up));
-    lanes &= marching;
-    lanes = stillOnPart(lanes, uAt(t), vAt(t));
-    // A block the lane clears: skip it from here, where its cell is known exactly.
-    const Lanes step = safeStep(lanes, uAt(t), vAt(t), heightAt(t));
-    const LaneMask skipping = lanes & (step > 0);
-    t = skipping ? t + step : t;
-    walking &= ~skipping;
-    readCorners(lanes & ~skipping);
+    new_cell = lanes;
   }
   // The albedo at the crossings, bilinear between the corners of each
   // lane's last cell, as TileView::sample works it out.
   if (any(result.hit)) {
     const Lanes w00 = (1 - hit_fu) * (1 - hit_fv), w10 = hit_fu * (1 - hit_fv), w01 = (1 - hit_fu) * hit_fv,
                 w11 = hit_fu * hit_fv;
-    Lanes corners[3][4] = {};
-    for (int k = 0; k < kLanes; ++k) {
-      if (!result.hit[k]) continue;
-      const int ak = static_cast<int>(a[k]), bk = static_cast<int>(b[k]);
-      const std::array<std::uint16_t, 3>* at[4] = {&view[k].albedoAt(ak, bk), &view[k].albedoAt(ak + 1, bk),
-                                                   &view[k].albedoAt(ak, bk + 1), &view[k].albedoAt(ak + 1, bk + 1)};
-      for (int c = 0; c < 3; ++c) {
-        for (int corner = 0; corner < 4; ++corner) corners[c][corner][k] = (*at[corner])[c];
-      }
+    // Each corner holds red, green and blue in 16 bits each; the eight
+    // bytes at a row's first corner and at four bytes further hold both
+    // corners of the row (little-endian: the first channel lowest).
+    static_assert(sizeof(*SurfaceAtlas::TileView{}.albedo) == 6 && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__);
+    constexpr std::int64_t kCorner = 6, kRow = (SurfaceAtlas::kTileCells + 1) * kCorner;
+    const LaneIntegers low_row = albedo_at + __builtin_convertvector(b * (SurfaceAtlas::kTileCells + 1) + a, LaneIntegers) * kCorner;
+    auto channel = [](LaneIntegers word, int index) {
+      return __builtin_convertvector((word >> (16 * index)) & 0xffff, Lanes);
+    };
+    const LaneIntegers low_first = gatherWords(low_row, result.hit), low_second = gatherWords(low_row + 4, result.hit);
+    const LaneIntegers high_first = gatherWords(low_row + kRow, result.hit),
+                       high_second = gatherWords(low_row + kRow + 4, result.hit);
+    Lanes albedo[3];
+    for (int c = 0; c < 3; ++c) {
+      albedo[c] = w00 * channel(low_first, c) + w10 * channel(low_second, c + 1) + w01 * channel(high_first, c) +
+                  w11 * channel(high_second, c + 1);
     }
     using FloatLanes = float __attribute__((vector_size(kLanes * sizeof(float))));
     for (int c = 0; c < 3; ++c) {
-      const Lanes albedo =
-          (w00 * corners[c][0] + w10 * corners[c][1] + w01 * corners[c][2] + w11 * corners[c][3]) * (1 / 65535.0);
-      result.albedo[c] = __builtin_convertvector(__builtin_convertvector(albedo, FloatLanes), Lanes);
+      result.albedo[c] = __builtin_convertvector(__builtin_convertvector(albedo[c] * (1 / 65535.0), FloatLanes), Lanes);
     }
   }
   return result;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 namespace hullmap {
@@ -45,6 +46,25 @@ TEST(Lanes, GathersTheLanesOfTheMaskAndZeroesTheOthers) {
     EXPECT_EQ(gathered[lane], lane % 3 ? 2 * lane + 1 : 0) << lane;
     EXPECT_EQ(first[lane], lane % 3 ? 2 * lane + 1 : 0) << lane;
     EXPECT_EQ(second[lane], lane % 3 ? 2 * lane + 2 : 0) << lane;
+  }
+}
+
+TEST(Lanes, GathersEightBytesAtEachLanesAddress) {
+  // Addresses two bytes apart: the words overlap, as the renderer's reads
+  // of a row's two albedo corners do.
+  std::uint8_t bytes[2 * 8 + 8];
+  for (int k = 0; k < static_cast<int>(sizeof bytes); ++k) bytes[k] = static_cast<std::uint8_t>(k + 1);
+  LaneIntegers addresses{};
+  LaneMask mask{};
+  for (int lane = 0; lane < kLanes; ++lane) {
+    addresses[lane] = reinterpret_cast<std::intptr_t>(&bytes[2 * lane]);
+    mask[lane] = lane % 3 ? -1 : 0;
+  }
+  const LaneIntegers words = gatherWords(addresses, mask);
+  for (int lane = 0; lane < kLanes; ++lane) {
+    std::int64_t expected = 0;
+    if (lane % 3) std::memcpy(&expected, &bytes[2 * lane], sizeof expected);
+    EXPECT_EQ(words[lane], expected) << lane;
   }
 }
 
