@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
-#if defined(__AVX512F__)
+#if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
@@ -31,11 +31,23 @@ using LaneMask = LaneIntegers;
 inline Lanes broadcast(double value) { return Lanes{} + value; }
 inline LaneMask maskOf(bool value) { return LaneMask{} - static_cast<std::int64_t>(value); }
 
+// Whether any lane of a mask is set. The loop over the lanes is what GCC
+// would make of it, a lane at a time; the instruction that tests a whole
+// register takes one step (masks are all ones or all zeros per lane, so
+// their sign bits tell).
 inline bool any(LaneMask mask) {
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask)) != 0;
+#elif defined(__AVX__)
+  return !_mm256_testz_si256(reinterpret_cast<__m256i>(mask), reinterpret_cast<__m256i>(mask));
+#elif defined(__SSE2__)
+  return _mm_movemask_pd(reinterpret_cast<__m128d>(mask)) != 0;
+#else
   for (int k = 0; k < kLanes; ++k) {
     if (mask[k]) return true;
   }
   return false;
+#endif
 }
 
 // std::min and std::max lane by lane, with their treatment of ties and NaN.
