@@ -324,8 +324,10 @@ Scene::LaneHits HullScene::intersectLanes(const LaneVector3& origin, const LaneV
   const LaneMask facing = unit.dot(direction) <= 0;
   hits.normal = {facing ? unit.x : -unit.x, facing ? unit.y : -unit.y, facing ? unit.z : -unit.z};
   hits.albedo = crossing.albedo;
+  const LaneMask finish_alone = one_by_one | (crossing.hit & ~hits.hit);
+  if (!any(finish_alone)) return hits;
   for (int k = 0; k < kLanes; ++k) {
-    if (!one_by_one[k] && !(crossing.hit[k] && !hits.hit[k])) continue;
+    if (!finish_alone[k]) continue;
     const Eigen::Vector3d lane_origin(origin.x[k], origin.y[k], origin.z[k]);
     const Eigen::Vector3d lane_direction(direction.x[k], direction.y[k], direction.z[k]);
     if (one_by_one[k]) {

@@ -123,6 +123,8 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
     rotations.push_back(pose.rotation.toRotationMatrix());
     positions.push_back(pose.translation);
   }
+  PoseLanes still_pose{};
+  for (int lane = 0; lane < kLanes; ++lane) still_pose.setLane(lane, rotations[0], positions[0]);
   scene.prepareFor(probeRays(camera, exposure, moving));
 #pragma omp parallel
   {
@@ -140,7 +142,8 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
       for (int first = 0; first < row_samples; first += kLanes) {
         LaneVector3 in_air{};
         LaneMask in_view{};
-        PoseLanes pose{};
+        // Without motion blur every sample sees the pose at the shutter's opening.
+        PoseLanes pose = still_pose;
         int pixel_of[kLanes] = {};
         for (int lane = 0; lane < kLanes && first + lane < row_samples; ++lane) {
           const int u = (first + lane) / samples, k = (first + lane) % samples;
@@ -156,9 +159,11 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
           in_air.x[lane] = direction->x();
           in_air.y[lane] = direction->y();
           in_air.z[lane] = direction->z();
-          const int time_shift = static_cast<int>(mix64(pixelKey(u)) % samples);
-          const int stratum = moving ? (k * time_stride + time_shift) % samples : 0;
-          pose.setLane(lane, rotations[stratum], positions[stratum]);
+          if (moving) {
+            const int time_shift = static_cast<int>(mix64(pixelKey(u)) % samples);
+            const int stratum = (k * time_stride + time_shift) % samples;
+            pose.setLane(lane, rotations[stratum], positions[stratum]);
+          }
         }
         if (!any(in_view)) continue;
         for (Channel channel : kAllChannels) {
