@@ -156,6 +156,53 @@ inline Lanes expLanes(Lanes x) {
   return series * reinterpret_cast<Lanes>(exponent);
 }
 
+// log() lane by lane for positive normal numbers, to within a few units in
+// the last place. x = 2^e m with m in [sqrt(1/2), sqrt(2)), and
+// log m = 2 atanh(s) with s = (m - 1) / (m + 1), |s| < 0.172, from the
+// series 2 (s + s^3/3 + s^5/5 + ...) (the terms past s^23 are below 1e-17
+// of the sum); e ln 2 with ln 2 split as in expLanes.
+inline Lanes logLanes(Lanes x) {
+  constexpr double kLn2High = 6.93147180369123816490e-01, kLn2Low = 1.90821492927058770002e-10;
+  const LaneIntegers bits = reinterpret_cast<LaneIntegers>(x);
+  const LaneIntegers biased_exponent = (bits >> 52) & 0x7ff;
+  Lanes m = reinterpret_cast<Lanes>((bits & 0x000fffffffffffff) | (std::int64_t{1023} << 52));  // in [1, 2)
+  const LaneMask halved = m > M_SQRT2;
+  m = halved ? m * 0.5 : m;
+  const Lanes e = __builtin_convertvector(biased_exponent - 1023 - halved, Lanes);  // a true mask is -1
+  const Lanes s = (m - 1) / (m + 1), z = s * s;
+  Lanes series = broadcast(1.0 / 23);
+  for (double odd : {21.0, 19.0, 17.0, 15.0, 13.0, 11.0, 9.0, 7.0, 5.0, 3.0, 1.0}) series = series * z + 1 / odd;
+  return e * kLn2High + (e * kLn2Low + 2 * s * series);
+}
+
+// sin and cos lane by lane, for |x| up to a few hundred, to within a few
+// units in the last place of 1. x = n pi/2 + r with |r| <= pi/4 (pi/2 split
+// as in fdlibm's k_rem_pio2: n times its first part is exact), sin r and
+// cos r from their Taylor series (the terms past r^17 and r^18 are below
+// 1e-19), and the quadrant n mod 4 picks which, with which sign.
+inline void sinCosLanes(Lanes x, Lanes& sine, Lanes& cosine) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01, kPiOver2High = 1.57079632673412561417e+00,
+                   kPiOver2Low = 6.07710050650619224932e-11;
+  const Lanes n = floorLanes(x * kTwoOverPi + 0.5);
+  const Lanes r = (x - n * kPiOver2High) - n * kPiOver2Low, r2 = r * r;
+  // (-1)^k / (2k+1)! and (-1)^k / (2k)!, from the highest k down.
+  Lanes sin_series = broadcast(1 / 355687428096000.0), cos_series = broadcast(-1 / 6402373705728000.0);
+  for (double factorial : {-1307674368000.0, 6227020800.0, -39916800.0, 362880.0, -5040.0, 120.0, -6.0, 1.0}) {
+    sin_series = sin_series * r2 + 1 / factorial;
+  }
+  for (double factorial :
+       {20922789888000.0, -87178291200.0, 479001600.0, -3628800.0, 40320.0, -720.0, 24.0, -2.0, 1.0}) {
+    cos_series = cos_series * r2 + 1 / factorial;
+  }
+  const Lanes sin_r = r * sin_series;
+  const LaneIntegers quadrant = __builtin_convertvector(n, LaneIntegers) & 3;
+  const LaneMask swapped = (quadrant & 1) != 0;
+  sine = swapped ? cos_series : sin_r;
+  cosine = swapped ? sin_r : cos_series;
+  sine = (quadrant & 2) != 0 ? -sine : sine;
+  cosine = ((quadrant + 1) & 2) != 0 ? -cosine : cosine;
+}
+
 // A vector per lane.
 struct LaneVector3 {
   Lanes x, y, z;

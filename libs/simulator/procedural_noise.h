@@ -9,13 +9,16 @@ namespace hullmap {
 // A 64-bit mix (the finaliser of SplitMix64): a hash of integers that the
 // procedural textures and the sensor noise draw their randomness from, so
 // that every value depends only on its position and seed, never on the
-// order of evaluation.
-inline std::uint64_t mix64(std::uint64_t z) {
+// order of evaluation. For a std::uint64_t, or for a vector of them (GCC's
+// vector extensions) mixed lane by lane.
+template <typename Words>
+Words mix64Each(Words z) {
   z += 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
 }
+inline std::uint64_t mix64(std::uint64_t z) { return mix64Each(z); }
 
 // A uniform value in [0, 1) for the lattice point (i, j) of a layer `key`.
 inline double latticeValue(std::int64_t i, std::int64_t j, std::uint64_t key) {

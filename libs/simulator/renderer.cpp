@@ -14,14 +14,23 @@
 namespace hullmap {
 namespace {
 
-// Two independent standard normal variates from a hash (Box-Muller's pair),
-// so that noise does not depend on the order in which threads visit pixels.
-std::array<double, 2> gaussiansFromHash(std::uint64_t key) {
-  const std::uint64_t a = mix64(key), b = mix64(a);
-  const double u1 = ((a >> 11) + 1.0) * (1.0 / 9007199254740993.0);
-  const double u2 = (b >> 11) * (1.0 / 9007199254740992.0);
-  const double radius = std::sqrt(-2 * std::log(u1));
-  return {radius * std::cos(2 * M_PI * u2), radius * std::sin(2 * M_PI * u2)};
+// Unsigned 64-bit integers per lane, for hashing.
+using LaneWords = std::uint64_t __attribute__((vector_size(kLanes * sizeof(std::uint64_t))));
+
+// Two independent standard normal variates per lane from a hash of its key
+// (Box-Muller's pair), so that noise does not depend on the order in which
+// threads visit pixels.
+void gaussiansFromHash(LaneWords keys, Lanes& first, Lanes& second) {
+  const LaneWords a = mix64Each(keys), b = mix64Each(a);
+  // 53 random bits each (below 2^53, so the conversion is exact); u1 in (0, 1], u2 in [0, 1).
+  auto toLanes = [](LaneWords bits) { return __builtin_convertvector(reinterpret_cast<LaneIntegers>(bits), Lanes); };
+  const Lanes u1 = (toLanes(a >> 11) + 1.0) * (1.0 / 9007199254740993.0);
+  const Lanes u2 = toLanes(b >> 11) * (1.0 / 9007199254740992.0);
+  const Lanes radius = sqrtLanes(-2 * logLanes(u1));
+  Lanes sine, cosine;
+  sinCosLanes(2 * M_PI * u2, sine, cosine);
+  first = radius * cosine;
+  second = radius * sine;
 }
 
 // The camera's pose at fraction `time` (0 to 1) of the exposure: position
@@ -179,13 +188,20 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
           }
         }
       }
-      for (int u = 0; u < size.width; ++u) {
-        // Sensor noise: red and green from one pair of variates, blue from a second.
-        const std::array<double, 2> red_green = gaussiansFromHash(pixelKey(u) * 3);
-        const double noise[3] = {red_green[0], red_green[1], gaussiansFromHash(pixelKey(u) * 3 + 2)[0]};
-        cv::Vec3f& pixel = image(v, u);
-        for (int c = 0; c < 3; ++c) {
-          pixel[c] = static_cast<float>(sums[3 * u + c] / samples + settings.noise_sigma * noise[c]);
+      // Sensor noise: red and green from one pair of variates, blue from a
+      // second, for a lane's worth of pixels at once.
+      for (int first = 0; first < size.width; first += kLanes) {
+        LaneWords keys{};
+        for (int lane = 0; lane < kLanes; ++lane) keys[lane] = pixelKey(first + lane) * 3;
+        Lanes noise[3], unused;
+        gaussiansFromHash(keys, noise[0], noise[1]);
+        gaussiansFromHash(keys + 2, noise[2], unused);
+        for (int lane = 0; lane < kLanes && first + lane < size.width; ++lane) {
+          const int u = first + lane;
+          cv::Vec3f& pixel = image(v, u);
+          for (int c = 0; c < 3; ++c) {
+            pixel[c] = static_cast<float>(sums[3 * u + c] / samples + settings.noise_sigma * noise[c][lane]);
+          }
         }
       }
     }

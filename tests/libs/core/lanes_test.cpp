@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -28,6 +29,52 @@ TEST(Lanes, ExpIsWithinTwoUnitsInTheLastPlaceOfTheLibrarys) {
   // Beyond the range: clamped, never infinite, NaN or negative.
   EXPECT_GT(expLanes(broadcast(-1e6))[0], 0);
   EXPECT_TRUE(std::isfinite(expLanes(broadcast(1e6))[0]));
+}
+
+TEST(Lanes, LogIsWithinAFewUnitsInTheLastPlaceOfTheLibrarys) {
+  // The renderer's noise takes logs of (0, 1]; the rest of the normal range too.
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> exponent(-1020, 1020), unit(0, 1);
+  double worst_ulps = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Lanes x;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      x[lane] = trial % 2 ? std::exp2(exponent(random)) : 1 - unit(random);
+    }
+    const Lanes got = logLanes(x);
+    for (int lane = 0; lane < kLanes; ++lane) {
+      const double expected = std::log(x[lane]);
+      const double ulp = expected == 0 ? 0x1p-1074 : std::nextafter(std::fabs(expected), INFINITY) - std::fabs(expected);
+      worst_ulps = std::max(worst_ulps, std::fabs(got[lane] - expected) / ulp);
+    }
+  }
+  EXPECT_LE(worst_ulps, 4) << worst_ulps;
+  EXPECT_EQ(logLanes(broadcast(1))[0], 0.0);
+  // Either side of sqrt(2), where the mantissa is halved: within 4 units (5.6e-17 each).
+  for (double x : {std::sqrt(2.0), std::nextafter(std::sqrt(2.0), 0.0), std::nextafter(std::sqrt(2.0), 2.0)}) {
+    EXPECT_NEAR(logLanes(broadcast(x))[0], std::log(x), 2.3e-16) << x;
+  }
+}
+
+TEST(Lanes, SinAndCosAreWithinAFewUnitsOfTheLibrarysOverSeveralTurns) {
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> angle(-20, 20);
+  double worst = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Lanes x;
+    for (int lane = 0; lane < kLanes; ++lane) x[lane] = angle(random);
+    Lanes sine, cosine;
+    sinCosLanes(x, sine, cosine);
+    for (int lane = 0; lane < kLanes; ++lane) {
+      worst = std::max({worst, std::fabs(sine[lane] - std::sin(x[lane])), std::fabs(cosine[lane] - std::cos(x[lane]))});
+    }
+  }
+  // A few units in the last place of 1 (2.2e-16).
+  EXPECT_LE(worst, 1e-15) << worst;
+  Lanes sine, cosine;
+  sinCosLanes(broadcast(0), sine, cosine);
+  EXPECT_EQ(sine[0], 0.0);
+  EXPECT_EQ(cosine[0], 1.0);
 }
 
 TEST(Lanes, GathersTheLanesOfTheMaskAndZeroesTheOthers) {

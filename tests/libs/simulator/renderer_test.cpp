@@ -73,6 +73,44 @@ TEST(Renderer, IsTheSameWhateverTheThreadsAndDiffersWithTheSeed) {
   EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0);
 }
 
+TEST(Renderer, SensorNoiseIsNormalWithItsSigmaAndIndependentAcrossChannelsAndPixels) {
+  const StereoRig rig = defaultRig();
+  const EdgeScene scene;
+  RenderSettings settings;
+  settings.samples_per_axis = 1;
+  const WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}};
+  settings.noise_sigma = 0;
+  const cv::Mat3f clean = renderImage(scene, water, rig.left, Exposure::still({}), settings, 3);
+  settings.noise_sigma = 0.01;
+  const cv::Mat3f noisy = renderImage(scene, water, rig.left, Exposure::still({}), settings, 3);
+  // The noise of every pixel and channel, in units of sigma.
+  const cv::Mat3f noise = (noisy - clean) / settings.noise_sigma;
+  const double count = static_cast<double>(noise.total());
+  double sum[3] = {}, square[3] = {}, cross[3] = {}, beside = 0, beyond_three = 0;
+  for (int v = 0; v < noise.rows; ++v) {
+    for (int u = 0; u < noise.cols; ++u) {
+      const cv::Vec3f& n = noise(v, u);
+      for (int c = 0; c < 3; ++c) {
+        sum[c] += n[c];
+        square[c] += n[c] * n[c];
+        cross[c] += n[c] * n[(c + 1) % 3];
+        beyond_three += std::abs(n[c]) > 3;
+      }
+      if (u + 1 < noise.cols) beside += n[1] * noise(v, u + 1)[1];
+    }
+  }
+  // 786432 values a channel: the standard errors of the mean and of a
+  // correlation are about 0.0011, of the variance 0.0016.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(sum[c] / count, 0, 0.006) << c;
+    EXPECT_NEAR(square[c] / count, 1, 0.008) << c;
+    EXPECT_NEAR(cross[c] / count, 0, 0.006) << c;
+  }
+  EXPECT_NEAR(beside / count, 0, 0.006);
+  // A normal distribution's tails: 0.27 % beyond three sigma.
+  EXPECT_NEAR(beyond_three / (3 * count), 0.0027, 0.0003);
+}
+
 // Nothing at all: every ray misses.
 class EmptyScene : public Scene {
  public:
