@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
@@ -133,6 +134,17 @@ inline LaneIntegers gatherWords(LaneIntegers addresses, LaneMask mask) {
 #endif
 }
 
+// The polynomial c[0] x^(N-1) + c[1] x^(N-2) + ... + c[N-1], lane by lane,
+// by Horner's rule. The series below pass their coefficients as constants
+// (1 / n! written out): a loop over the factorials that divided at run time
+// spent a scalar division per term, longer than the whole series.
+template <std::size_t N>
+Lanes horner(Lanes x, const double (&coefficients)[N]) {
+  Lanes sum = broadcast(coefficients[0]);
+  for (std::size_t k = 1; k < N; ++k) sum = sum * x + coefficients[k];
+  return sum;
+}
+
 // exp() lane by lane in vector arithmetic, to within two units in the last
 // place for arguments of -708 to 709 (clamped to them, so far smaller ones
 // give about 3e-308 and larger ones about 8e307). Cody & Waite's method
@@ -147,13 +159,11 @@ inline Lanes expLanes(Lanes x) {
   x = lanesMin(lanesMax(x, broadcast(-708.0)), broadcast(709.0));
   const Lanes n = floorLanes(x * kLog2E + 0.5);
   const Lanes r = (x - n * kLn2High) - n * kLn2Low;
-  Lanes series = broadcast(1.0 / 6227020800.0);  // 1/13!
-  for (double factorial : {479001600.0, 39916800.0, 3628800.0, 362880.0, 40320.0, 5040.0, 720.0, 120.0, 24.0, 6.0,
-                           2.0, 1.0, 1.0}) {
-    series = series * r + 1 / factorial;
-  }
+  static constexpr double kInverseFactorials[] = {  // 1/13! down to 1/0!
+      1 / 6227020800.0, 1 / 479001600.0, 1 / 39916800.0, 1 / 3628800.0, 1 / 362880.0, 1 / 40320.0, 1 / 5040.0,
+      1 / 720.0,        1 / 120.0,       1 / 24.0,       1 / 6.0,       1 / 2.0,      1.0,         1.0};
   const LaneIntegers exponent = (__builtin_convertvector(n, LaneIntegers) + 1023) << 52;
-  return series * reinterpret_cast<Lanes>(exponent);
+  return horner(r, kInverseFactorials) * reinterpret_cast<Lanes>(exponent);
 }
 
 // log() lane by lane for positive normal numbers, to within a few units in
@@ -170,9 +180,9 @@ inline Lanes logLanes(Lanes x) {
   m = halved ? m * 0.5 : m;
   const Lanes e = __builtin_convertvector(biased_exponent - 1023 - halved, Lanes);  // a true mask is -1
   const Lanes s = (m - 1) / (m + 1), z = s * s;
-  Lanes series = broadcast(1.0 / 23);
-  for (double odd : {21.0, 19.0, 17.0, 15.0, 13.0, 11.0, 9.0, 7.0, 5.0, 3.0, 1.0}) series = series * z + 1 / odd;
-  return e * kLn2High + (e * kLn2Low + 2 * s * series);
+  static constexpr double kInverseOdds[] = {1 / 23.0, 1 / 21.0, 1 / 19.0, 1 / 17.0, 1 / 15.0, 1 / 13.0,
+                                            1 / 11.0, 1 / 9.0,  1 / 7.0,  1 / 5.0,  1 / 3.0,  1.0};
+  return e * kLn2High + (e * kLn2Low + 2 * s * horner(z, kInverseOdds));
 }
 
 // sin and cos lane by lane, for |x| up to a few hundred, to within a few
@@ -186,15 +196,14 @@ inline void sinCosLanes(Lanes x, Lanes& sine, Lanes& cosine) {
   const Lanes n = floorLanes(x * kTwoOverPi + 0.5);
   const Lanes r = (x - n * kPiOver2High) - n * kPiOver2Low, r2 = r * r;
   // (-1)^k / (2k+1)! and (-1)^k / (2k)!, from the highest k down.
-  Lanes sin_series = broadcast(1 / 355687428096000.0), cos_series = broadcast(-1 / 6402373705728000.0);
-  for (double factorial : {-1307674368000.0, 6227020800.0, -39916800.0, 362880.0, -5040.0, 120.0, -6.0, 1.0}) {
-    sin_series = sin_series * r2 + 1 / factorial;
-  }
-  for (double factorial :
-       {20922789888000.0, -87178291200.0, 479001600.0, -3628800.0, 40320.0, -720.0, 24.0, -2.0, 1.0}) {
-    cos_series = cos_series * r2 + 1 / factorial;
-  }
-  const Lanes sin_r = r * sin_series;
+  static constexpr double kSinCoefficients[] = {1 / 355687428096000.0, -1 / 1307674368000.0, 1 / 6227020800.0,
+                                                -1 / 39916800.0,       1 / 362880.0,         -1 / 5040.0,
+                                                1 / 120.0,             -1 / 6.0,             1.0};
+  static constexpr double kCosCoefficients[] = {-1 / 6402373705728000.0, 1 / 20922789888000.0, -1 / 87178291200.0,
+                                                1 / 479001600.0,         -1 / 3628800.0,       1 / 40320.0,
+                                                -1 / 720.0,              1 / 24.0,             -1 / 2.0,
+                                                1.0};
+  const Lanes sin_r = r * horner(r2, kSinCoefficients), cos_series = horner(r2, kCosCoefficients);
   const LaneIntegers quadrant = __builtin_convertvector(n, LaneIntegers) & 3;
   const LaneMask swapped = (quadrant & 1) != 0;
   sine = swapped ? cos_series : sin_r;
