@@ -58,14 +58,39 @@ void Fouling::forSettledCells(double x, double s, double cell_m, std::uint64_t k
                               Visit visit) const {
   const auto ci = static_cast<std::int64_t>(std::floor(x / cell_m));
   const auto cj = static_cast<std::int64_t>(std::floor(s / cell_m));
-  for (std::int64_t i = ci - 1; i <= ci + 1; ++i) {
-    for (std::int64_t j = cj - 1; j <= cj + 1; ++j) {
-      // Whether an organism settled in a cell depends on the cell, not on
-      // the point asked about, so that none is cut where density changes.
-      const double cx = (i + latticeValue(i, j, k + 1)) * cell_m, cs = (j + latticeValue(i, j, k + 2)) * cell_m;
-      if (latticeValue(i, j, k) <= settle_fraction * std::pow(cellDensity(i, j, k, cx, cs), 2)) visit(i, j, cx, cs);
+  // The cells round (ci, cj) where an organism settled, and where. The
+  // surface atlas asks about its points row by row, a few dozen in a row
+  // in each cell: the last neighbourhood of each layer is kept per thread,
+  // so that the hashes are worked out once per cell, not once per point.
+  struct Settled {
+    std::int64_t i, j;
+    double cx, cs;
+  };
+  struct Neighbourhood {
+    std::uint64_t identity, layer;
+    std::int64_t ci, cj;
+    double cell_m, settle_fraction;
+    int count;
+    Settled cells[9];
+    bool filled;
+  };
+  thread_local std::array<Neighbourhood, 4> kept{};
+  Neighbourhood& here = kept[k % kept.size()];
+  if (!here.filled || here.identity != identity_ || here.layer != k || here.ci != ci || here.cj != cj ||
+      here.cell_m != cell_m || here.settle_fraction != settle_fraction) {
+    here = Neighbourhood{identity_, k, ci, cj, cell_m, settle_fraction, 0, {}, true};
+    for (std::int64_t i = ci - 1; i <= ci + 1; ++i) {
+      for (std::int64_t j = cj - 1; j <= cj + 1; ++j) {
+        // Whether an organism settled in a cell depends on the cell, not on
+        // the point asked about, so that none is cut where density changes.
+        const double cx = (i + latticeValue(i, j, k + 1)) * cell_m, cs = (j + latticeValue(i, j, k + 2)) * cell_m;
+        if (latticeValue(i, j, k) <= settle_fraction * std::pow(cellDensity(i, j, k, cx, cs), 2)) {
+          here.cells[here.count++] = {i, j, cx, cs};
+        }
+      }
     }
   }
+  for (int n = 0; n < here.count; ++n) visit(here.cells[n].i, here.cells[n].j, here.cells[n].cx, here.cells[n].cs);
 }
 
 double Fouling::density(double x, double s) const {
