@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <initializer_list>
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -32,13 +31,18 @@ using LaneMask = LaneIntegers;
 inline Lanes broadcast(double value) { return Lanes{} + value; }
 inline LaneMask maskOf(bool value) { return LaneMask{} - static_cast<std::int64_t>(value); }
 
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+// A mask as AVX-512 takes it, a bit per lane (each lane's sign bit).
+inline __mmask8 maskBits(LaneMask mask) { return _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask)); }
+#endif
+
 // Whether any lane of a mask is set. The loop over the lanes is what GCC
 // would make of it, a lane at a time; the instruction that tests a whole
 // register takes one step (masks are all ones or all zeros per lane, so
 // their sign bits tell).
 inline bool any(LaneMask mask) {
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask)) != 0;
+  return maskBits(mask) != 0;
 #elif defined(__AVX__)
   return !_mm256_testz_si256(reinterpret_cast<__m256i>(mask), reinterpret_cast<__m256i>(mask));
 #elif defined(__SSE2__)
@@ -87,7 +91,7 @@ inline Lanes floorLanes(Lanes w) {
 // gather instruction with AVX-512, a load per lane otherwise.
 inline Lanes gatherFloats(LaneIntegers addresses, LaneMask mask) {
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-  const __mmask8 lanes = _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+  const __mmask8 lanes = maskBits(mask);
   const __m256 floats = _mm512_mask_i64gather_ps(_mm256_setzero_ps(), lanes, reinterpret_cast<__m512i>(addresses),
                                                  nullptr, 1);
   using Floats = float __attribute__((vector_size(kLanes * sizeof(float))));
@@ -104,7 +108,7 @@ inline Lanes gatherFloats(LaneIntegers addresses, LaneMask mask) {
 // The two floats at each lane's address, as gatherFloats gives one.
 inline void gatherFloatPairs(LaneIntegers addresses, LaneMask mask, Lanes& first, Lanes& second) {
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-  const __mmask8 lanes = _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+  const __mmask8 lanes = maskBits(mask);
   const __m512d pairs = _mm512_mask_i64gather_pd(_mm512_setzero_pd(), lanes, reinterpret_cast<__m512i>(addresses),
                                                  nullptr, 1);
   static_assert(kLanes == 8, "the shuffles below take eight pairs");
@@ -122,7 +126,7 @@ inline void gatherFloatPairs(LaneIntegers addresses, LaneMask mask, Lanes& first
 // lanes not in `mask`).
 inline LaneIntegers gatherWords(LaneIntegers addresses, LaneMask mask) {
 #if defined(__AVX512F__) && defined(__AVX512DQ__)
-  const __mmask8 lanes = _mm512_movepi64_mask(reinterpret_cast<__m512i>(mask));
+  const __mmask8 lanes = maskBits(mask);
   return reinterpret_cast<LaneIntegers>(_mm512_mask_i64gather_epi64(
       _mm512_setzero_si512(), lanes, reinterpret_cast<__m512i>(addresses), nullptr, 1));
 #else
@@ -133,6 +137,10 @@ inline LaneIntegers gatherWords(LaneIntegers addresses, LaneMask mask) {
   return words;
 #endif
 }
+
+// ln 2 split into a part with trailing zeros, so that n times it is exact
+// for the exponents of doubles, and the rest (the split of fdlibm's e_exp.c).
+inline constexpr double kLn2High = 6.93147180369123816490e-01, kLn2Low = 1.90821492927058770002e-10;
 
 // The polynomial c[0] x^(N-1) + c[1] x^(N-2) + ... + c[N-1], lane by lane,
 // by Horner's rule. The series below pass their coefficients as constants
@@ -149,13 +157,11 @@ Lanes horner(Lanes x, const double (&coefficients)[N]) {
 // place for arguments of -708 to 709 (clamped to them, so far smaller ones
 // give about 3e-308 and larger ones about 8e307). Cody & Waite's method
 // ("Software Manual for the Elementary Functions", 1980): x = n ln2 + r
-// with |r| <= ln2 / 2, e^r from its Taylor series (the terms past r^13 are
-// below 1e-17 of it), and 2^n put straight into the exponent bits. ln 2 is
-// split into a part with trailing zeros, so that n times it is exact, and
-// the rest (the split of fdlibm's e_exp.c).
+// with |r| <= ln2 / 2 (ln 2 split as kLn2High + kLn2Low), e^r from its
+// Taylor series (the terms past r^13 are below 1e-17 of it), and 2^n put
+// straight into the exponent bits.
 inline Lanes expLanes(Lanes x) {
-  constexpr double kLog2E = 1.44269504088896338700, kLn2High = 6.93147180369123816490e-01,
-                   kLn2Low = 1.90821492927058770002e-10;
+  constexpr double kLog2E = 1.44269504088896338700;
   x = lanesMin(lanesMax(x, broadcast(-708.0)), broadcast(709.0));
   const Lanes n = floorLanes(x * kLog2E + 0.5);
   const Lanes r = (x - n * kLn2High) - n * kLn2Low;
@@ -170,9 +176,8 @@ inline Lanes expLanes(Lanes x) {
 // the last place. x = 2^e m with m in [sqrt(1/2), sqrt(2)), and
 // log m = 2 atanh(s) with s = (m - 1) / (m + 1), |s| < 0.172, from the
 // series 2 (s + s^3/3 + s^5/5 + ...) (the terms past s^23 are below 1e-17
-// of the sum); e ln 2 with ln 2 split as in expLanes.
+// of the sum); e ln 2 with ln 2 split as kLn2High + kLn2Low.
 inline Lanes logLanes(Lanes x) {
-  constexpr double kLn2High = 6.93147180369123816490e-01, kLn2Low = 1.90821492927058770002e-10;
   const LaneIntegers bits = reinterpret_cast<LaneIntegers>(x);
   const LaneIntegers biased_exponent = (bits >> 52) & 0x7ff;
   Lanes m = reinterpret_cast<Lanes>((bits & 0x000fffffffffffff) | (std::int64_t{1023} << 52));  // in [1, 2)

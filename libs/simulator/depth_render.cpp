@@ -4,34 +4,18 @@
 #include <optional>
 
 #include "core/lanes.h"
+#include "simulator/pose_lanes.h"
 
 namespace hullmap {
-namespace {
-
-// A rigid transform's rotation and translation, the same in every lane.
-struct UniformPose {
-  Eigen::Matrix3d rotation;
-  Eigen::Vector3d translation;
-
-  LaneVector3 rotate(const LaneVector3& v) const {
-    return {rotation(0, 0) * v.x + rotation(0, 1) * v.y + rotation(0, 2) * v.z,
-            rotation(1, 0) * v.x + rotation(1, 1) * v.y + rotation(1, 2) * v.z,
-            rotation(2, 0) * v.x + rotation(2, 1) * v.y + rotation(2, 2) * v.z};
-  }
-  LaneVector3 operator*(const LaneVector3& point) const {
-    const LaneVector3 rotated = rotate(point);
-    return {rotated.x + translation.x(), rotated.y + translation.y(), rotated.z + translation.z()};
-  }
-};
-
-}  // namespace
 
 cv::Mat1f renderDepth(const Scene& scene, const RefractiveCamera& camera, const RigidTransform& world_from_camera) {
   const ImageSize& size = camera.imageSize();
   cv::Mat1f depth(size.height, size.width, 0.0f);
-  const UniformPose to_world{world_from_camera.rotation.toRotationMatrix(), world_from_camera.translation};
+  const PoseLanes to_world =
+      PoseLanes::uniform(world_from_camera.rotation.toRotationMatrix(), world_from_camera.translation);
   const RigidTransform camera_from_world = world_from_camera.inverse();
-  const UniformPose to_camera{camera_from_world.rotation.toRotationMatrix(), camera_from_world.translation};
+  const PoseLanes to_camera =
+      PoseLanes::uniform(camera_from_world.rotation.toRotationMatrix(), camera_from_world.translation);
 #pragma omp parallel for schedule(dynamic, 8)
   for (int v = 0; v < size.height; ++v) {
     // The row's pixel centres, a lane each, traced side by side as the

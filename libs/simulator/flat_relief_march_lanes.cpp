@@ -59,11 +59,10 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
   LaneMask walking{};          // the lanes walking cell by cell, the others between blocks
   Lanes t{};
   // Each lane's cell (whole numbers), its tile (kTileCells wide) and the
-  // cell within the tile; the tile's data, and the addresses of its heights
-  // and its blocks' highest relief, for gathers.
+  // cell within the tile; the tile's highest relief, and the addresses of
+  // its heights, its blocks' highest relief and its albedo, for gathers.
   Lanes i{}, j{}, a{}, b{};
   Lanes tile_i = broadcast(-1), tile_j = broadcast(-1), tile_top{};
-  SurfaceAtlas::TileView view[kLanes]{};
   LaneIntegers heights_at{}, blocks_at{}, albedo_at{};
   // The walking lanes' diagonal, edge crossings and cell corners' heights.
   Lanes diagonal{};
@@ -87,13 +86,19 @@ FlatPartCrossingLanes marchOverFlatPartLanes(const SurfaceAtlas& atlas, const Fl
         // Neighbouring rays mostly share a tile: look it up once.
         int same = 0;
         while (same < k && !(moved[same] && in_tile_i[same] == in_tile_i[k] && in_tile_j[same] == in_tile_j[k])) ++same;
-        view[k] = same < k ? view[same]
-                           : atlas.tileView(static_cast<std::int64_t>(in_tile_i[k]),
-                                            static_cast<std::int64_t>(in_tile_j[k]));
-        heights_at[k] = reinterpret_cast<std::intptr_t>(view[k].heights);
-        blocks_at[k] = reinterpret_cast<std::intptr_t>(view[k].block_highest);
-        albedo_at[k] = reinterpret_cast<std::intptr_t>(view[k].albedo);
-        tile_top[k] = view[k].highest;
+        if (same < k) {
+          heights_at[k] = heights_at[same];
+          blocks_at[k] = blocks_at[same];
+          albedo_at[k] = albedo_at[same];
+          tile_top[k] = tile_top[same];
+          continue;
+        }
+        const SurfaceAtlas::TileView view =
+            atlas.tileView(static_cast<std::int64_t>(in_tile_i[k]), static_cast<std::int64_t>(in_tile_j[k]));
+        heights_at[k] = reinterpret_cast<std::intptr_t>(view.heights);
+        blocks_at[k] = reinterpret_cast<std::intptr_t>(view.block_highest);
+        albedo_at[k] = reinterpret_cast<std::intptr_t>(view.albedo);
+        tile_top[k] = view.highest;
       }
       tile_i = moved ? in_tile_i : tile_i;
       tile_j = moved ? in_tile_j : tile_j;

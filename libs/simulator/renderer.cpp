@@ -3,12 +3,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numeric>
 #include <optional>
 #include <vector>
 
+#include "simulator/pose_lanes.h"
 #include "simulator/procedural_noise.h"
 
 namespace hullmap {
@@ -42,27 +42,6 @@ RigidTransform poseDuringExposure(const Exposure& exposure, double time) {
   pose.translation = (1 - time) * exposure.open.translation + time * exposure.close.translation;
   return pose;
 }
-
-// The camera's pose at each lane's moment of the exposure, as the rows of
-// its rotation matrix and its translation, to move rays into the world
-// side by side.
-struct PoseLanes {
-  LaneVector3 rows[3], translation;
-
-  void setLane(int lane, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position) {
-    for (int r = 0; r < 3; ++r) {
-      rows[r].x[lane] = rotation(r, 0);
-      rows[r].y[lane] = rotation(r, 1);
-      rows[r].z[lane] = rotation(r, 2);
-    }
-    translation.x[lane] = position.x();
-    translation.y[lane] = position.y();
-    translation.z[lane] = position.z();
-  }
-  LaneVector3 rotate(const LaneVector3& v) const { return {rows[0].dot(v), rows[1].dot(v), rows[2].dot(v)}; }
-  LaneVector3 operator*(const LaneVector3& point) const { return rotate(point) + translation; }
-  LaneVector3 opticalAxis() const { return {rows[0].z, rows[1].z, rows[2].z}; }
-};
 
 // What the lanes' rays bring to the pixel in one channel: the light the
 // surface reflects and the water's veil, before vignetting.
@@ -132,8 +111,7 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
     rotations.push_back(pose.rotation.toRotationMatrix());
     positions.push_back(pose.translation);
   }
-  PoseLanes still_pose{};
-  for (int lane = 0; lane < kLanes; ++lane) still_pose.setLane(lane, rotations[0], positions[0]);
+  const PoseLanes still_pose = PoseLanes::uniform(rotations[0], positions[0]);
   scene.prepareFor(probeRays(camera, exposure, moving));
 #pragma omp parallel
   {
@@ -151,7 +129,8 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
       for (int first = 0; first < row_samples; first += kLanes) {
         LaneVector3 in_air{};
         LaneMask in_view{};
-        // Without motion blur every sample sees the pose at the shutter's opening.
+        // The camera's pose at each lane's moment of the exposure; without
+        // motion blur every sample sees the pose at the shutter's opening.
         PoseLanes pose = still_pose;
         int pixel_of[kLanes] = {};
         for (int lane = 0; lane < kLanes && first + lane < row_samples; ++lane) {

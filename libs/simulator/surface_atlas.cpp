@@ -40,8 +40,7 @@ struct SurfaceAtlas::Tile {
   std::vector<float> height;                          // kTilePoints^2, row j, column i
   std::vector<std::array<std::uint16_t, 3>> albedo;   // the same points, 1/65535 steps
   float highest;
-  std::vector<float> coarse_highest;  // kCoarsePerTile^2, row by row
-  std::vector<float> block_highest;   // TileView::block_highest
+  std::vector<float> block_highest;  // TileView::block_highest
   mutable std::atomic<int> last_used{0};
 
   float heightAt(int a, int b) const { return height[static_cast<size_t>(b) * kTilePoints + a]; }
@@ -92,7 +91,7 @@ std::unique_ptr<SurfaceAtlas::Tile> SurfaceAtlas::computeTile(std::int64_t tile_
     return highest;
   };
   const std::vector<float> fine_highest = highestOver(kFineBlockCells, kFinePerTile);
-  tile->coarse_highest = highestOver(kCoarseBlockCells, kCoarsePerTile);
+  const std::vector<float> coarse_highest = highestOver(kCoarseBlockCells, kCoarsePerTile);
   // Side by side, so that a tracer reads both at once.
   tile->block_highest.resize(2 * fine_highest.size());
   constexpr int kFinePerCoarse = SurfaceAtlas::kCoarseBlockCells / SurfaceAtlas::kFineBlockCells;
@@ -100,10 +99,10 @@ std::unique_ptr<SurfaceAtlas::Tile> SurfaceAtlas::computeTile(std::int64_t tile_
     for (int fi = 0; fi < kFinePerTile; ++fi) {
       const int fine = fj * kFinePerTile + fi;
       tile->block_highest[2 * fine] = fine_highest[fine];
-      tile->block_highest[2 * fine + 1] = tile->coarse_highest[fj / kFinePerCoarse * kCoarsePerTile + fi / kFinePerCoarse];
+      tile->block_highest[2 * fine + 1] = coarse_highest[fj / kFinePerCoarse * kCoarsePerTile + fi / kFinePerCoarse];
     }
   }
-  tile->highest = *std::max_element(tile->coarse_highest.begin(), tile->coarse_highest.end());
+  tile->highest = *std::max_element(coarse_highest.begin(), coarse_highest.end());
   return tile;
 }
 
@@ -181,18 +180,16 @@ SurfaceAtlas::Sample SurfaceAtlas::TileView::sample(int a, int b, double fu, dou
 SurfaceAtlas::Block SurfaceAtlas::blockBelow(double x, double s, double height_m) const {
   const GridPosition gx = gridPosition(x, gridPointsX()), gs = gridPosition(s, gridPointsS());
   const std::int64_t ti = floorDivide(gx.cell, kTileCells), tj = floorDivide(gs.cell, kTileCells);
-  const Tile& t = tile(ti, tj);
-  auto square = [&](float highest, int cells, std::int64_t bi, std::int64_t bj) {
+  const TileView view = tileView(ti, tj);
+  const int a = static_cast<int>(gx.cell - ti * kTileCells), b = static_cast<int>(gs.cell - tj * kTileCells);
+  auto square = [&](float highest, int cells) {
+    const std::int64_t bi = floorDivide(gx.cell, cells), bj = floorDivide(gs.cell, cells);
     const double size = cells * kSpacingM;
     return Block{highest, bi * size, (bi + 1) * size, bj * size, (bj + 1) * size};
   };
-  if (t.highest < height_m) return square(t.highest, kTileCells, ti, tj);
-  const std::int64_t ci = floorDivide(gx.cell, kCoarseBlockCells), cj = floorDivide(gs.cell, kCoarseBlockCells);
-  const float coarse = t.coarse_highest[(cj - tj * kCoarsePerTile) * kCoarsePerTile + (ci - ti * kCoarsePerTile)];
-  if (coarse < height_m) return square(coarse, kCoarseBlockCells, ci, cj);
-  const std::int64_t fi = floorDivide(gx.cell, kFineBlockCells), fj = floorDivide(gs.cell, kFineBlockCells);
-  return square(t.block_highest[2 * ((fj - tj * kFinePerTile) * kFinePerTile + (fi - ti * kFinePerTile))], kFineBlockCells,
-                fi, fj);
+  if (view.highest < height_m) return square(view.highest, kTileCells);
+  if (const float coarse = view.coarseHighest(a, b); coarse < height_m) return square(coarse, kCoarseBlockCells);
+  return square(view.fineHighest(a, b), kFineBlockCells);
 }
 
 void SurfaceAtlas::prepareTilesAt(const std::vector<Eigen::Vector2d>& points) const {
@@ -228,7 +225,7 @@ std::size_t SurfaceAtlas::residentBytes() const {
   for (std::int64_t k = 0; k < tiles_x_ * tiles_s_; ++k) {
     if (Tile* resident = tiles_[k].load(); resident && resident != kBeingComputed) {
       bytes += sizeof(Tile) + kTilePoints * kTilePoints * (sizeof(float) + 3 * sizeof(std::uint16_t)) +
-               (2 * kFinePerTile * kFinePerTile + kCoarsePerTile * kCoarsePerTile) * sizeof(float);
+               2 * kFinePerTile * kFinePerTile * sizeof(float);
     }
   }
   return bytes;
