@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <tuple>
+#include <vector>
 
 #include "camera_fixtures.h"
 #include "core/error.h"
@@ -223,16 +225,24 @@ TEST(RefractiveCamera, RefractsRaysSideBySideAsItRefractsEachAlone) {
   port.diameter_m = 0.06;
   const RefractiveCamera camera(testing::makeLens(LensKind::kFisheye), port,
                                 Media::uniform(RefractiveIndices{1.47, 1.49, 1.333}));
+  // One fixed set of pixels, whatever the lane count (2, 4 or 8 with the
+  // target's vector unit), taken a packet of kLanes at a time: the counts
+  // below are then the same on every CPU.
+  constexpr int kPixels = 4000;
+  static_assert(kPixels % kLanes == 0, "whole packets");
   std::mt19937_64 random(8);
   std::uniform_real_distribution<double> u(-50, 1074), v(-50, 818);
+  std::vector<std::optional<Eigen::Vector3d>> directions(kPixels);
+  for (std::optional<Eigen::Vector3d>& direction : directions) {
+    const double pixel_u = u(random), pixel_v = v(random);
+    direction = camera.lens().backprojectToDirection({pixel_u, pixel_v});
+  }
   int kept = 0, lost = 0;
-  for (int trial = 0; trial < 500; ++trial) {
+  for (int first = 0; first < kPixels; first += kLanes) {
     LaneVector3 in_air{};
-    std::optional<Eigen::Vector3d> directions[kLanes];
     for (int lane = 0; lane < kLanes; ++lane) {
-      directions[lane] = camera.lens().backprojectToDirection({u(random), v(random)});
       // A lane without a direction holds the zero vector, as the renderer's do.
-      const Eigen::Vector3d direction = directions[lane].value_or(Eigen::Vector3d::Zero());
+      const Eigen::Vector3d direction = directions[first + lane].value_or(Eigen::Vector3d::Zero());
       in_air.x[lane] = direction.x();
       in_air.y[lane] = direction.y();
       in_air.z[lane] = direction.z();
@@ -241,9 +251,9 @@ TEST(RefractiveCamera, RefractsRaysSideBySideAsItRefractsEachAlone) {
       LaneVector3 origin, direction;
       const LaneMask valid = camera.raysThroughPort(in_air, channel, origin, direction);
       for (int lane = 0; lane < kLanes; ++lane) {
-        const std::optional<Ray> alone =
-            directions[lane] ? camera.rayThroughPort(*directions[lane], channel) : std::nullopt;
-        ASSERT_EQ(valid[lane] != 0, alone.has_value()) << "trial " << trial << " lane " << lane;
+        const std::optional<Eigen::Vector3d>& in_air_alone = directions[first + lane];
+        const std::optional<Ray> alone = in_air_alone ? camera.rayThroughPort(*in_air_alone, channel) : std::nullopt;
+        ASSERT_EQ(valid[lane] != 0, alone.has_value()) << "pixel " << first + lane;
         if (!alone) {
           ++lost;
           continue;
@@ -255,8 +265,9 @@ TEST(RefractiveCamera, RefractsRaysSideBySideAsItRefractsEachAlone) {
       }
     }
   }
-  EXPECT_GT(kept, 250 * kLanes);
-  EXPECT_GT(lost, 250 * kLanes);
+  // Both outcomes common: at least a sixth of the 3 x 4000 rays each.
+  EXPECT_GT(kept, kPixels / 2);
+  EXPECT_GT(lost, kPixels / 2);
 }
 
 TEST(RefractiveCamera, RejectsImpossiblePortsAndMedia) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
+#include <vector>
 
 namespace hullmap {
 namespace {
@@ -197,41 +199,58 @@ TEST(HullScene, TracesRaysSideBySideAsItTracesEachAlone) {
                                              {11.0, keel + 0.15, 0.4, 0.6}, {11.0, 6.5, 0.3, 0.6}, {0.05, 2.2, 0.1, 1.5}};
   std::uniform_real_distribution<double> spread(-1.0, 1.0);
   std::bernoulli_distribution in_packet(0.8);
-  int hits = 0, misses = 0;
-  for (int trial = 0; trial < 2400; ++trial) {
+  // One fixed set of rays, whatever the lane count (2, 4 or 8 with the
+  // target's vector unit): 2400 cameras with 8 rays each, taken a packet of
+  // kLanes at a time, so that the counts below are the same on every CPU.
+  constexpr int kCameras = 2400, kRaysPerCamera = 8, kRays = kCameras * kRaysPerCamera;
+  static_assert(kRays % kLanes == 0, "whole packets");
+  struct TestRay {
+    Eigen::Vector3d origin, direction;
+    bool active;
+  };
+  std::vector<TestRay> rays;
+  rays.reserve(kRays);
+  for (int trial = 0; trial < kCameras; ++trial) {
     const Placement& placement = placements[trial % placements.size()];
     const double x0 = placement.x + 0.01 * spread(random), s0 = placement.s + 0.01 * spread(random);
     const Eigen::Vector3d normal = kHull.normalAt(s0), tangent = kHull.sectionTangentAt(s0);
     const Eigen::Vector3d camera = kHull.pointAt(x0, s0) + placement.standoff * normal;
     auto tilt = [&] { return placement.tilt * spread(random); };
+    for (int k = 0; k < kRaysPerCamera; ++k) {
+      const double along = tilt(), across = tilt();
+      const Eigen::Vector3d direction = (-normal + along * Eigen::Vector3d::UnitX() + across * tangent).normalized();
+      rays.push_back({camera, direction, in_packet(random)});
+    }
+  }
+  int hits = 0, misses = 0;
+  for (int first = 0; first < kRays; first += kLanes) {
     LaneVector3 origin{}, direction{};
     LaneMask active{};
-    Eigen::Vector3d origins[kLanes], directions[kLanes];
     for (int lane = 0; lane < kLanes; ++lane) {
-      origins[lane] = camera;
-      directions[lane] = (-normal + tilt() * Eigen::Vector3d::UnitX() + tilt() * tangent).normalized();
-      active[lane] = in_packet(random) ? -1 : 0;
-      origin.x[lane] = camera.x();
-      origin.y[lane] = camera.y();
-      origin.z[lane] = camera.z();
-      direction.x[lane] = directions[lane].x();
-      direction.y[lane] = directions[lane].y();
-      direction.z[lane] = directions[lane].z();
+      const TestRay& ray = rays[first + lane];
+      active[lane] = ray.active ? -1 : 0;
+      origin.x[lane] = ray.origin.x();
+      origin.y[lane] = ray.origin.y();
+      origin.z[lane] = ray.origin.z();
+      direction.x[lane] = ray.direction.x();
+      direction.y[lane] = ray.direction.y();
+      direction.z[lane] = ray.direction.z();
     }
     const Scene::LaneHits together = scene.intersectLanes(origin, direction, active);
     for (int lane = 0; lane < kLanes; ++lane) {
+      const TestRay& ray = rays[first + lane];
       if (!active[lane]) {
         ASSERT_EQ(together.hit[lane], 0);
         continue;
       }
-      const std::optional<SurfaceSample> alone = scene.intersect(origins[lane], directions[lane]);
-      ASSERT_EQ(together.hit[lane] != 0, alone.has_value()) << "trial " << trial << " lane " << lane;
+      const std::optional<SurfaceSample> alone = scene.intersect(ray.origin, ray.direction);
+      ASSERT_EQ(together.hit[lane] != 0, alone.has_value()) << "ray " << first + lane;
       if (!alone) {
         ++misses;
         continue;
       }
       ++hits;
-      ASSERT_NEAR(together.distance[lane], alone->distance, 1e-12) << "trial " << trial << " lane " << lane;
+      ASSERT_NEAR(together.distance[lane], alone->distance, 1e-12) << "ray " << first + lane;
       const Eigen::Vector3d point(together.point.x[lane], together.point.y[lane], together.point.z[lane]);
       const Eigen::Vector3d normal_together(together.normal.x[lane], together.normal.y[lane], together.normal.z[lane]);
       ASSERT_NEAR((point - alone->point).norm(), 0, 1e-12);
@@ -239,8 +258,9 @@ TEST(HullScene, TracesRaysSideBySideAsItTracesEachAlone) {
       for (int c = 0; c < 3; ++c) ASSERT_EQ(together.albedo[c][lane], alone->albedo[c]);
     }
   }
-  EXPECT_GT(hits, 1000 * kLanes);
-  EXPECT_GT(misses, 50 * kLanes);
+  // Both outcomes common among the active rays (about 0.8 of 19200).
+  EXPECT_GT(hits, kRays / 2);
+  EXPECT_GT(misses, kRays / 50);
 }
 
 TEST(HullScene, MissesWhatLiesOffTheHull) {
