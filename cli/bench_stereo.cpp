@@ -1,15 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 //
-// `hullmap bench stereo`: hullmap's refractive stereo beside the two
-// baselines users reach for today, on a simulated dive's frames against
-// its ground truth, in one run:
-// (a) OpenCV's StereoSGBM on grey images rectified with the perspective
+// `hullmap bench stereo`: hullmap's refractive stereo beside the
+// baselines users reach for today and beside itself with one thing
+// changed, on a simulated dive's frames against its ground truth, in one
+// run:
+// (a) OpenCV's StereoSGBM on images rectified with the perspective
 //     approximation (a pinhole with k1 k2 p1 p2 k3) fitted under water;
 // (b) OpenCV's StereoSGBM on hullmap's pseudo-rectified images, taking the
 //     epipolar curves for rows (its depth from hullmap's exact model);
-// (c) hullmap: semi-global matching along the curves.
+// (c) hullmap: semi-global matching along the curves;
+// (d) hullmap's matcher along the rows of the pseudo-rectified images (the
+//     bend ignored; the depth still from the exact model): what the curves
+//     are worth;
+// (e) hullmap's matcher on (a)'s rectification, its depth from the
+//     perspective approximation: what the refractive model is worth.
+// (c), (d) and (e) share the census, the penalties and every filter; every
+// method sees the same luminance (each colour through its own channel's
+// map, then averaged). Each method is scored on all its pixels and on the
+// pixels every method returned, so that a method that returns only its
+// easy pixels gains nothing by it.
 #include <sys/resource.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -31,6 +43,7 @@
 #include "dataset/image_file.h"
 #include "dense_stereo/refractive_stereo.h"
 #include "depth_errors.h"
+#include "stereo/covisibility.h"
 #include "stereo_options.h"
 
 namespace hullmap::cli {
@@ -43,11 +56,14 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Grey as users make it of colour images (OpenCV's luminance weights).
-cv::Mat greyOf(const cv::Mat& image) {
-  cv::Mat grey = image;
-  if (image.channels() >= 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  return eightBitChannel(grey, 0);
+// The largest bend of the epipolar curves over the disparities searched:
+// how far off the rows a matcher along rows looks.
+double largestBend(const BendTable* bends) {
+  double largest = 0;
+  if (bends) {
+    for (float bend : bends->values) largest = std::max(largest, std::abs(static_cast<double>(bend)));
+  }
+  return largest;
 }
 
 // OpenCV's StereoSGBM as its documentation suggests it for one channel:
@@ -59,19 +75,24 @@ cv::Ptr<cv::StereoSGBM> openCvMatcher(int min_disparity, int disparities) {
 }
 
 // Baseline (a): the perspective approximation's rectification, its maps
-// and the way back from raw left pixels.
+// (per colour channel, into one rectified frame, as the pseudo-rectified
+// images are made) and the way back from raw left pixels.
 struct PerspectiveRectification {
-  cv::Mat left_x, left_y, right_x, right_y;
+  // [side][channel], OpenCV's order (blue, green, red)
+  std::array<std::array<std::pair<cv::Mat, cv::Mat>, 3>, 2> maps;
   cv::Mat q;               // disparity -> rectified 3D
   cv::Matx33d left_from_rectified;
   cv::Mat raw_to_rectified;  // CV_32FC2: each raw left pixel in the rectified image
   int min_disparity = 0;
 
   PerspectiveRectification(const StereoRig& rig, double fit_distance_m, double max_depth_m, const ImageSize& size) {
-    const Lens left = PerspectiveApproximation::fit(rig.left, fit_distance_m).lens(Channel::kGreen);
-    const Lens right = PerspectiveApproximation::fit(rig.right, fit_distance_m).lens(Channel::kGreen);
-    const cv::Mat k1 = cameraMatrix(left.intrinsics()), d1 = distortionVector(left.distortion());
-    const cv::Mat k2 = cameraMatrix(right.intrinsics()), d2 = distortionVector(right.distortion());
+    const PerspectiveApproximation left = PerspectiveApproximation::fit(rig.left, fit_distance_m);
+    const PerspectiveApproximation right = PerspectiveApproximation::fit(rig.right, fit_distance_m);
+    auto matrices = [](const Lens& lens) {
+      return std::pair{cameraMatrix(lens.intrinsics()), distortionVector(lens.distortion())};
+    };
+    const auto [k1, d1] = matrices(left.lens(Channel::kGreen));
+    const auto [k2, d2] = matrices(right.lens(Channel::kGreen));
     const Eigen::Matrix3d r = rig.right_from_left.rotation.toRotationMatrix();
     const cv::Mat rotation = (cv::Mat_<double>(3, 3) << r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0),
                               r(2, 1), r(2, 2));
@@ -82,8 +103,13 @@ struct PerspectiveRectification {
     // alpha 1: every raw pixel kept, so that the focal length (and with it
     // the depths 128 disparities span) is about the pseudo-rectified one.
     cv::stereoRectify(k1, d1, k2, d2, image_size, rotation, translation, r1, r2, p1, p2, q, cv::CALIB_ZERO_DISPARITY, 1);
-    cv::initUndistortRectifyMap(k1, d1, r1, p1, image_size, CV_32FC1, left_x, left_y);
-    cv::initUndistortRectifyMap(k2, d2, r2, p2, image_size, CV_32FC1, right_x, right_y);
+    for (const auto& [index, channel] : {std::pair{0, Channel::kBlue}, std::pair{1, Channel::kGreen}, std::pair{2, Channel::kRed}}) {
+      const auto [left_k, left_d] = matrices(left.lens(channel));
+      const auto [right_k, right_d] = matrices(right.lens(channel));
+      cv::initUndistortRectifyMap(left_k, left_d, r1, p1, image_size, CV_32FC1, maps[0][index].first, maps[0][index].second);
+      cv::initUndistortRectifyMap(right_k, right_d, r2, p2, image_size, CV_32FC1, maps[1][index].first,
+                                  maps[1][index].second);
+    }
     left_from_rectified = cv::Matx33d(r1).t();
     std::vector<cv::Point2f> raw, rectified;
     for (int v = 0; v < size.height; ++v) {
@@ -95,10 +121,27 @@ struct PerspectiveRectification {
     min_disparity = std::max(0, static_cast<int>(std::floor(p1.at<double>(0, 0) * rig.baselineM() / max_depth_m)) - 4);
   }
 
-  // Depth in the raw left pixels (0 where invalid) from SGBM's disparity.
-  cv::Mat1f rawDepth(const cv::Mat& disparity16) const {
-    cv::Mat disparity;
-    disparity16.convertTo(disparity, CV_32F, 1.0 / 16);
+  // A raw image rectified as RefractiveStereo::pseudoRectified makes its
+  // images: each colour through its own channel's map, then averaged.
+  cv::Mat rectified(Side side, const cv::Mat& raw) const {
+    const auto& side_maps = maps[side == Side::kLeft ? 0 : 1];
+    auto remapped = [&](int channel, int map) {
+      cv::Mat out;
+      cv::remap(eightBitChannel(raw, channel), out, side_maps[map].first, side_maps[map].second, cv::INTER_LINEAR,
+                cv::BORDER_CONSTANT, cv::Scalar(0));
+      return out;
+    };
+    if (raw.channels() < 3) return remapped(0, 1);
+    cv::Mat sum(raw.rows, raw.cols, CV_16UC1, cv::Scalar(0));
+    for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_16U);
+    cv::Mat luminance;
+    sum.convertTo(luminance, CV_8U, 1.0 / 3);
+    return luminance;
+  }
+
+  // Depth in the raw left pixels (0 where invalid) from a disparity map
+  // in the rectified geometry (NaN where invalid), as f b / d would have it.
+  cv::Mat1f rawDepth(const cv::Mat1f& disparity) const {
     cv::Mat points;
     cv::reprojectImageTo3D(disparity, points, q, true);
     cv::Mat1f depth(raw_to_rectified.rows, raw_to_rectified.cols, 0.0f);
@@ -106,8 +149,7 @@ struct PerspectiveRectification {
       for (int u = 0; u < depth.cols; ++u) {
         const cv::Point2f p = raw_to_rectified.at<cv::Point2f>(v, u);
         const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
-        if (x < 0 || y < 0 || x >= points.cols || y >= points.rows) continue;
-        if (disparity16.at<short>(y, x) <= (min_disparity - 1) * 16) continue;  // SGBM's invalid
+        if (x < 0 || y < 0 || x >= points.cols || y >= points.rows || !std::isfinite(disparity(y, x))) continue;
         const cv::Vec3f point = points.at<cv::Vec3f>(y, x);
         const cv::Vec3d in_left = left_from_rectified * cv::Vec3d(point[0], point[1], point[2]);
         if (in_left[2] > 0 && std::isfinite(in_left[2]) && point[2] < 1e4) depth(v, u) = static_cast<float>(in_left[2]);
@@ -116,6 +158,25 @@ struct PerspectiveRectification {
     return depth;
   }
 };
+
+// StereoSGBM's fixed-point disparities as floats, NaN where it found none
+// (it marks them with min_disparity - 1).
+cv::Mat1f disparityOfSgbm(const cv::Mat& disparity16, int min_disparity) {
+  cv::Mat1f disparity(disparity16.size(), NAN);
+  for (int y = 0; y < disparity.rows; ++y) {
+    for (int x = 0; x < disparity.cols; ++x) {
+      const short d = disparity16.at<short>(y, x);
+      if (d > (min_disparity - 1) * 16) disparity(y, x) = d / 16.0f;
+    }
+  }
+  return disparity;
+}
+
+// The methods compared, in the JSON's order and names.
+enum Method { kCurves, kRows, kPerspective, kSgbmPseudo, kSgbmPerspective, kMethods };
+constexpr const char* kMethodNames[kMethods] = {
+    "hullmap_curves", "hullmap_rows_of_pseudo_rectified", "hullmap_on_perspective_rectification",
+    "sgbm_on_pseudo_rectified_rows", "sgbm_on_perspective_rectification"};
 
 struct BenchOptions {
   std::string dive = "demo-dive";
@@ -133,68 +194,87 @@ void runStereoBenchmark(const BenchOptions& options) {
   const PerspectiveRectification perspective(rig, stereo.rectification().referenceDistanceM(), options.stereo.max_depth_m,
                                              rig.left.imageSize());
   const int disparities = stereo.matching().disparities;
-  DepthErrors ours, sgbm_pseudo, sgbm_perspective;
-  std::vector<double> ours_s, matcher_s, sgbm_s;
+  SemiGlobalOptions on_perspective = stereo.matching();
+  on_perspective.min_disparity = perspective.min_disparity;
+  DepthErrors all[kMethods], common[kMethods];
+  std::vector<double> ours_s, matcher_s, rows_s, sgbm_s;
   MatchingWorkspace workspace;
   Progress progress("bench stereo", frames);
+  auto readTruth = [&](const std::string& side, int k) {
+    const std::string path = (root / "ground_truth" / "depth" / (side + "_" + frameFileStem(k) + ".tiff")).string();
+    const cv::Mat truth = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (truth.empty() || truth.type() != CV_32FC1) throw InputError(path + ": no float32 ground-truth depth map");
+    return cv::Mat1f(truth);
+  };
+  auto timed = [](std::vector<double>& seconds, auto&& work) {
+    const auto start = std::chrono::steady_clock::now();
+    auto result = work();
+    seconds.push_back(secondsSince(start));
+    return result;
+  };
   for (int k = 0; k < frames; ++k) {
     const cv::Mat left = readImageFileOrThrow((root / dive.frames[k].left).string());
     const cv::Mat right = readImageFileOrThrow((root / dive.frames[k].right).string());
-    const std::string truth_path = (root / "ground_truth" / "depth" / ("left_" + frameFileStem(k) + ".tiff")).string();
-    const cv::Mat truth = cv::imread(truth_path, cv::IMREAD_UNCHANGED);
-    if (truth.empty() || truth.type() != CV_32FC1) throw InputError(truth_path + ": no float32 ground-truth depth map");
+    const cv::Mat1f truth = readTruth("left", k);
+    const cv::Mat1b covisible = covisibleMask(rig, truth, readTruth("right", k));
 
-    auto start = std::chrono::steady_clock::now();
-    const StereoDepth result = stereo.compute(left, right, &workspace);
-    ours_s.push_back(secondsSince(start));
-    ours.add(result.depth, truth);
-
+    cv::Mat1f depth[kMethods];
+    depth[kCurves] = timed(ours_s, [&] { return stereo.compute(left, right, &workspace); }).depth;
     const cv::Mat pseudo_left = stereo.pseudoRectified(Side::kLeft, left);
     const cv::Mat pseudo_right = stereo.pseudoRectified(Side::kRight, right);
-    start = std::chrono::steady_clock::now();
-    matchSemiGlobal(pseudo_left, pseudo_right, &stereo.bends(), stereo.matching(), &workspace);
-    matcher_s.push_back(secondsSince(start));
-    cv::Mat disparity16;
-    start = std::chrono::steady_clock::now();
-    openCvMatcher(stereo.matching().min_disparity, disparities)->compute(pseudo_left, pseudo_right, disparity16);
-    sgbm_s.push_back(secondsSince(start));
-    cv::Mat1f disparity(disparity16.size(), NAN);
-    for (int y = 0; y < disparity.rows; ++y) {
-      for (int x = 0; x < disparity.cols; ++x) {
-        const short d = disparity16.at<short>(y, x);
-        if (d > (stereo.matching().min_disparity - 1) * 16) disparity(y, x) = d / 16.0f;
-      }
-    }
-    sgbm_pseudo.add(stereo.rawDepth(disparity), truth);
+    timed(matcher_s, [&] { return matchSemiGlobal(pseudo_left, pseudo_right, stereo.bends(), stereo.matching(), &workspace); });
+    const DisparityMap rows =
+        timed(rows_s, [&] { return matchSemiGlobal(pseudo_left, pseudo_right, nullptr, stereo.matching(), &workspace); });
+    depth[kRows] = stereo.rawDepth(rows.disparity);
+    const cv::Mat sgbm16 = timed(sgbm_s, [&] {
+      cv::Mat disparity16;
+      openCvMatcher(stereo.matching().min_disparity, disparities)->compute(pseudo_left, pseudo_right, disparity16);
+      return disparity16;
+    });
+    depth[kSgbmPseudo] = stereo.rawDepth(disparityOfSgbm(sgbm16, stereo.matching().min_disparity));
 
-    cv::Mat rectified_left, rectified_right;
-    cv::remap(greyOf(left), rectified_left, perspective.left_x, perspective.left_y, cv::INTER_LINEAR);
-    cv::remap(greyOf(right), rectified_right, perspective.right_x, perspective.right_y, cv::INTER_LINEAR);
-    cv::Mat perspective_disparity16;
-    openCvMatcher(perspective.min_disparity, disparities)->compute(rectified_left, rectified_right, perspective_disparity16);
-    sgbm_perspective.add(perspective.rawDepth(perspective_disparity16), truth);
+    const cv::Mat rectified_left = perspective.rectified(Side::kLeft, left);
+    const cv::Mat rectified_right = perspective.rectified(Side::kRight, right);
+    depth[kPerspective] =
+        perspective.rawDepth(matchSemiGlobal(rectified_left, rectified_right, nullptr, on_perspective, &workspace).disparity);
+    cv::Mat perspective16;
+    openCvMatcher(perspective.min_disparity, disparities)->compute(rectified_left, rectified_right, perspective16);
+    depth[kSgbmPerspective] = perspective.rawDepth(disparityOfSgbm(perspective16, perspective.min_disparity));
+
+    // The pixels every method returned.
+    cv::Mat1b returned_by_all(truth.size(), static_cast<unsigned char>(255));
+    for (const cv::Mat1f& method_depth : depth) returned_by_all &= method_depth > 0;
+    for (int m = 0; m < kMethods; ++m) {
+      all[m].add(depth[m], truth, &covisible);
+      cv::Mat1f on_common(truth.size(), 0.0f);
+      depth[m].copyTo(on_common, returned_by_all);
+      common[m].add(on_common, truth, &covisible);
+    }
     progress.advance();
   }
   progress.finish();
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const nlohmann::json report{
+  nlohmann::json report{
       {"benchmark", "stereo"},
       {"dive", options.dive},
       {"frames", frames},
       {"image", std::to_string(rig.left.imageSize().width) + "x" + std::to_string(rig.left.imageSize().height)},
       {"disparities", disparities},
       {"depth_range_m", {options.stereo.min_depth_m, options.stereo.max_depth_m}},
-      {"hullmap_curves", ours.summary()},
-      {"sgbm_on_pseudo_rectified_rows", sgbm_pseudo.summary()},
-      {"sgbm_on_perspective_rectification", sgbm_perspective.summary()},
+      {"largest_bend_px", largestBend(stereo.bends())},
       {"seconds_per_pair",
        {{"hullmap_whole_pair", median(ours_s)},
         {"hullmap_matcher_alone", median(matcher_s)},
+        {"hullmap_matcher_along_rows", median(rows_s)},
         {"opencv_sgbm_3way", median(sgbm_s)}}},
       {"model_bytes", stereo.modelMemoryBytes()},
       {"matcher_bytes_per_pair", static_cast<double>(workspace.bytes())},
       {"peak_resident_bytes", static_cast<double>(usage.ru_maxrss) * 1024}};
+  for (int m = 0; m < kMethods; ++m) {
+    report[kMethodNames[m]] = all[m].summary();
+    report["common_pixels"][kMethodNames[m]] = common[m].summary();
+  }
   std::cout << report.dump(2) << std::endl;
 }
 
@@ -204,11 +284,14 @@ void addBenchStereoCommand(CLI::App& bench) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = bench.add_subcommand(
       "stereo",
-      "refractive stereo beside two baselines, on a simulated dive's first frames against its ground "
-      "truth, in one run: (a) OpenCV's StereoSGBM on images rectified with the perspective approximation "
-      "fitted under water, (b) StereoSGBM on hullmap's pseudo-rectified images (curves taken for rows), "
-      "(c) hullmap's matcher along the curves; the errors overall and per region, the times per pair "
-      "(median) and memory; prints one JSON object.\n\n"
+      "refractive stereo beside two baselines and two ablations of itself, on a simulated dive's first "
+      "frames against its ground truth, in one run: (a) OpenCV's StereoSGBM on images rectified with the "
+      "perspective approximation fitted under water, (b) StereoSGBM on hullmap's pseudo-rectified images "
+      "(curves taken for rows), (c) hullmap's matcher along the curves, (d) hullmap's matcher along the "
+      "rows of the pseudo-rectified images, (e) hullmap's matcher on (a)'s rectification; the errors "
+      "overall and per region, on all pixels and on the pixels all methods returned (common_pixels), "
+      "with the completeness over the covisible pixels; the times per pair (median) and memory; prints "
+      "one JSON object.\n\n"
       "Example:\n  hullmap bench stereo --dive demo-dive --frames 3");
   command->add_option("--dive", options->dive, "a simulated dive folder (with ground_truth/depth)")
       ->check(CLI::ExistingDirectory)

@@ -14,3 +14,17 @@ check_cxx_compiler_flag(-mpopcnt HULLMAP_HAS_POPCNT)
 if(HULLMAP_HAS_POPCNT)
   set_source_files_properties(dense_stereo/semi_global_matching.cpp PROPERTIES COMPILE_OPTIONS -mpopcnt)
 endif()
+# The matcher also carries versions of its inner loops for AVX2 and AVX-512
+# that the loader picks by the CPU it runs on (function multiversioning). A
+# build for a named older target keeps only the versions that target has,
+# so that it runs, and is tested, exactly the code such a CPU runs:
+# x86-64-v3 the AVX2 one, x86-64 and x86-64-v2 the plain one.
+if(HULLMAP_ARCH MATCHES "^x86-64(-v2)?$")
+  set(HULLMAP_WIDEST_VECTOR_VERSION 1)
+elseif(HULLMAP_ARCH STREQUAL "x86-64-v3")
+  set(HULLMAP_WIDEST_VECTOR_VERSION 3)
+else()
+  set(HULLMAP_WIDEST_VECTOR_VERSION 4)
+endif()
+set_property(SOURCE dense_stereo/semi_global_matching.cpp APPEND PROPERTY
+  COMPILE_DEFINITIONS HULLMAP_WIDEST_VECTOR_VERSION=${HULLMAP_WIDEST_VECTOR_VERSION})

@@ -19,6 +19,7 @@ hullmap_test(test_batch_projection libs/camera/batch_projection_test.cpp hullmap
 hullmap_test(test_triangulation libs/stereo/triangulation_test.cpp hullmap_rig)
 hullmap_test(test_pseudo_rectification libs/stereo/pseudo_rectification_test.cpp hullmap_rig)
 hullmap_test(test_epipolar_curves libs/stereo/epipolar_curves_test.cpp hullmap_rig)
+hullmap_test(test_covisibility libs/stereo/covisibility_test.cpp hullmap_rig)
 hullmap_test(test_rig_file libs/rig/rig_file_test.cpp hullmap_rig)
 hullmap_test(test_opencv_calibration libs/rig/opencv_calibration_test.cpp hullmap_rig opencv_core)
 hullmap_test(test_atomic_file libs/core/atomic_file_test.cpp hullmap_core)

@@ -21,11 +21,12 @@ struct CurveSample {
 }  // namespace
 
 EpipolarCurves::EpipolarCurves(const PseudoRectification& rectification, const EpipolarCurveOptions& options)
-    : rectification_(rectification), cell_px_(options.cell_px) {
+    : rectification_(rectification), along_rows_(!rectification.refracts()), cell_px_(options.cell_px) {
   if (options.cell_px < 1 || options.depth_samples < 4 * (kDegree + 1)) {
     throw InputError("epipolar curves: cells of at least 1 px and at least " + std::to_string(4 * (kDegree + 1)) +
                      " depth samples");
   }
+  if (along_rows_) return;  // the closed form needs no nodes
   const ImageSize& size = rectification.imageSize();
   columns_ = (size.width - 2) / cell_px_ + 2;  // the last node at or beyond the last pixel
   rows_ = (size.height - 2) / cell_px_ + 2;
@@ -169,7 +170,23 @@ double EpipolarCurves::evaluate(const Coefficients& c, double t) {
   return value;
 }
 
+double EpipolarCurves::depthAlongRows(double u, double v, double disparity) const {
+  if (!(disparity > 0)) return INFINITY;
+  // The virtual pinhole's ray of the pixel, at the rectified depth f b / d,
+  // back in the left camera's frame.
+  const double focal = rectification_.focalPx();
+  const Eigen::Vector2d centre = rectification_.principalPoint();
+  const Eigen::Vector3d in_rectified =
+      rectification_.baselineM() / disparity * Eigen::Vector3d(u - centre.x(), v - centre.y(), focal);
+  return (rectification_.rectifiedFromLeft().inverse() * in_rectified).z();
+}
+
 std::pair<double, double> EpipolarCurves::disparityRange(double u, double v) const {
+  if (along_rows_) {
+    // Depth is b / d times the left z of the rectified point at b = d = 1.
+    const double unit = depthAlongRows(u, v, 1.0);
+    return {unit / rectification_.farthestM(), unit / rectification_.nearestM()};
+  }
   const Neighbourhood n = around(u, v);
   double far = 0, near = 0;
   for (int k = 0; k < 4; ++k) {
@@ -180,6 +197,7 @@ std::pair<double, double> EpipolarCurves::disparityRange(double u, double v) con
 }
 
 double EpipolarCurves::bend(double u, double v, double disparity) const {
+  if (along_rows_) return 0;
   const Neighbourhood n = around(u, v);
   double value = 0;
   for (int k = 0; k < 4; ++k) {
@@ -191,6 +209,7 @@ double EpipolarCurves::bend(double u, double v, double disparity) const {
 }
 
 double EpipolarCurves::depth(double u, double v, double disparity) const {
+  if (along_rows_) return depthAlongRows(u, v, disparity);
   const Neighbourhood n = around(u, v);
   const double t = scaled(disparity);
   double inverse_depth = 0;

@@ -29,6 +29,10 @@ namespace hullmap {
 // edge see only far matches); its inverse depth the blend of theirs.
 // Nodes with no match in the right image at all take the nearest fitted
 // node's curve.
+//
+// A rig whose ports bend no ray (in air) has rows for curves at every
+// distance and the pinhole's depth, z = f b / d in the rectified frame:
+// nothing is fitted then, and the model is that closed form.
 struct EpipolarCurveOptions {
   int cell_px = 16;
   int depth_samples = 96;
@@ -59,6 +63,8 @@ class EpipolarCurves {
   explicit EpipolarCurves(const PseudoRectification& rectification, const EpipolarCurveOptions& options = {});
 
   const PseudoRectification& rectification() const { return rectification_; }
+  // Whether the curves are rows at every distance (the rig refracts no ray).
+  bool areRows() const { return along_rows_; }
 
   // Exact: where the point at depth `depth_m` (left camera z) seen by the
   // left pseudo-rectified pixel lands in the right pseudo-rectified image
@@ -91,7 +97,11 @@ class EpipolarCurves {
   double scaled(double disparity) const { return (disparity - disparity_offset_) * disparity_scale_; }
   static double evaluate(const Coefficients& c, double t);
 
+  // The rows' closed form: the depth of a match at `disparity`.
+  double depthAlongRows(double u, double v, double disparity) const;
+
   PseudoRectification rectification_;
+  bool along_rows_;
   int cell_px_;
   int columns_ = 0, rows_ = 0;  // nodes
   double disparity_offset_ = 0, disparity_scale_ = 1;

@@ -56,6 +56,14 @@ std::pair<Eigen::Vector3d, double> paraxialViewpoint(const RefractiveCamera& cam
 
 }  // namespace
 
+bool PseudoRectification::refracts() const {
+  for (const RefractiveCamera* camera : {&rig_.left, &rig_.right}) {
+    const RefractiveIndices& green = camera->media()[Channel::kGreen];
+    if (green.air != green.port || green.port != green.water) return true;
+  }
+  return false;
+}
+
 PseudoRectification::PseudoRectification(const StereoRig& rig, const PseudoRectificationOptions& options)
     : rig_(rig), options_(options), size_(rig.left.imageSize()) {
   if (!(options.nearest_m > 0 && options.farthest_m > options.nearest_m && std::isfinite(options.farthest_m))) {

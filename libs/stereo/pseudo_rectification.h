@@ -52,6 +52,11 @@ class PseudoRectification {
   double focalPx() const { return focal_px_; }
   Eigen::Vector2d principalPoint() const { return principal_point_; }
   double referenceDistanceM() const { return reference_m_; }
+  // Whether the ports bend the green rays the pair is rectified in (some
+  // index of either camera differs from the others). Where they do not (a
+  // rig in air), this is an ordinary rectification and its epipolar lines
+  // are rows at every distance.
+  bool refracts() const;
   double nearestM() const { return options_.nearest_m; }
   double farthestM() const { return options_.farthest_m; }
   // The virtual baseline, m: the right virtual centre lies at (b, 0, 0) in

@@ -32,7 +32,7 @@ RefractiveStereo::RefractiveStereo(const StereoRig& rig, const RefractiveStereoO
   const std::optional<Eigen::Vector2d> far = curves_.exactRightPixel(centre, options.max_depth_m);
   if (!far) throw InputError("the far end of the depth range is not seen by both cameras");
   matching_.min_disparity = std::max(0, static_cast<int>(std::floor(centre.x() - far->x())) - 4);
-  bends_ = curves_.bendTable(matching_.min_disparity, matching_.disparities);
+  if (!curves_.areRows()) bends_ = curves_.bendTable(matching_.min_disparity, matching_.disparities);
   for (Side side : {Side::kLeft, Side::kRight}) {
     // OpenCV's channel order is blue, green, red.
     for (const auto& [index, channel] : {std::pair{0, Channel::kBlue}, std::pair{1, Channel::kGreen}, std::pair{2, Channel::kRed}}) {
@@ -84,7 +84,7 @@ StereoDepth RefractiveStereo::compute(const cv::Mat& left, const cv::Mat& right,
     }
   }
   StereoDepth result;
-  result.pseudo = matchSemiGlobal(pseudoRectified(Side::kLeft, left), pseudoRectified(Side::kRight, right), &bends_,
+  result.pseudo = matchSemiGlobal(pseudoRectified(Side::kLeft, left), pseudoRectified(Side::kRight, right), bends(),
                                   matching_, workspace);
   result.depth = rawDepth(result.pseudo.disparity);
   result.confidence = cv::Mat1f(size.height, size.width, 0.0f);

@@ -55,7 +55,8 @@ class RefractiveStereo {
   const PseudoRectification& rectification() const { return rectification_; }
   const EpipolarCurves& curves() const { return curves_; }
   const SemiGlobalOptions& matching() const { return matching_; }
-  const BendTable& bends() const { return bends_; }
+  // The bends the matcher follows; null where the curves are rows (a rig in air).
+  const BendTable* bends() const { return curves_.areRows() ? nullptr : &bends_; }
   // The depth at the largest disparity searched, at the image centre.
   double nearestDepthM() const;
   size_t modelMemoryBytes() const { return curves_.memoryBytes() + bends_.memoryBytes(); }

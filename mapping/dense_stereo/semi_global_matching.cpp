@@ -23,15 +23,24 @@
 // clone built for them runs.
 // The costs have versions written for AVX-512 (with its popcount) and AVX2
 // beside the plain one (function multiversioning: the loader picks the
-// version the CPU runs).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// version the CPU runs). A build for an older target keeps only the
+// versions it has (HULLMAP_WIDEST_VECTOR_VERSION, set in
+// mapping/CMakeLists.txt: 4 AVX-512, 3 AVX2, 1 neither).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && HULLMAP_WIDEST_VECTOR_VERSION >= 3
 #include <immintrin.h>
-#define HULLMAP_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #define HULLMAP_X86_VERSIONS 1
 #define HULLMAP_DEFAULT_VERSION __attribute__((target("default")))
+#if HULLMAP_WIDEST_VECTOR_VERSION >= 4
+#define HULLMAP_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#define HULLMAP_AVX512_VERSION 1
+#else
+#define HULLMAP_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#define HULLMAP_AVX512_VERSION 0
+#endif
 #else
 #define HULLMAP_VECTOR_CLONES
 #define HULLMAP_X86_VERSIONS 0
+#define HULLMAP_AVX512_VERSION 0
 #define HULLMAP_DEFAULT_VERSION
 #endif
 
@@ -174,6 +183,9 @@ void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, c
   for (; d < searched; ++d) out[d] = blendedCost(centre, match + (upper[d] - d), width, weights[d]);  // the last few
 }
 
+#endif
+
+#if HULLMAP_AVX512_VERSION
 // The same, eight disparities at a time with AVX-512, whose popcount is
 // one instruction per eight pixels. (GCC 12's AVX-512 intrinsics start
 // from an undefined vector, and it warns about it: a known false alarm.)
@@ -341,8 +353,13 @@ void chooseRowWinners(const std::uint16_t* sums, const std::uint8_t* costs, int 
   for (int x = 0; x < width; ++x) {
     const std::uint16_t* sum = sums + static_cast<size_t>(x) * disparities;
     const std::uint8_t* cost = costs + static_cast<size_t>(x) * disparities;
+    // Near the left edge the larger disparities would match pixels left of
+    // the right image: the surface such a pixel sees may be out of the right
+    // camera's view, and the best of the disparities left is then a wrong
+    // match that the other checks often let through (on the demo dive, the
+    // left columns' errors of up to 480 %). Only a whole search counts.
     const int searched = std::min(disparities, x - first + 1);
-    if (searched < 3) continue;
+    if (searched < disparities) continue;
     std::uint32_t smallest = kNoWinner;
     int cost_total = 0;
     for (int d = 0; d < searched; ++d) {

@@ -20,7 +20,10 @@ namespace hullmap {
 //   edges (where depth jumps are likely);
 // - the winner at each pixel, refined to a fraction of a disparity by a
 //   V (equiangular) fit through its neighbours' aggregated costs;
-// - kept only if it is unique (the best beats every disparity not next
+// - kept only if its whole disparity range lies inside the right image
+//   (near the left edge the surface may be out of the right camera's view,
+//   and the best of what is left is then a wrong match), it is not at an
+//   end of the range, it is unique (the best beats every disparity not next
 //   to it by `uniqueness`), agrees with the right image's own winner
 //   within one disparity (left-right check), has texture (the census cost
 //   varies over the disparities by `least_cost_contrast` bits at least),

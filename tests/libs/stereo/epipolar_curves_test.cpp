@@ -98,5 +98,23 @@ TEST(EpipolarCurves, AreRowsAtTheReferenceDistanceAndInAir) {
   }
 }
 
+// In air nothing is fitted: the model is the pinhole's closed form, and it
+// is exact wherever the match lies.
+TEST(EpipolarCurves, InAirAreRowsInClosedFormExactEverywhere) {
+  EXPECT_FALSE(EpipolarCurves(PseudoRectification(defaultRig())).areRows());
+  const PseudoRectification rectification(testing_support::inAir(defaultRig()));
+  const EpipolarCurves curves(rectification);
+  ASSERT_TRUE(curves.areRows());
+  for (const Eigen::Vector2d& pixel : {Eigen::Vector2d(5, 5), Eigen::Vector2d(512, 384), Eigen::Vector2d(1000, 700)}) {
+    for (double depth : {0.3, 0.8, 2.9}) {
+      const std::optional<Eigen::Vector2d> match = curves.exactRightPixel(pixel, depth);
+      ASSERT_TRUE(match);
+      const double disparity = pixel.x() - match->x();
+      EXPECT_NEAR(curves.depth(pixel.x(), pixel.y(), disparity), depth, 1e-9 * depth) << pixel.transpose();
+      EXPECT_EQ(curves.bend(pixel.x(), pixel.y(), disparity), 0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hullmap
