@@ -42,6 +42,7 @@
 #include "dataset/dive.h"
 #include "dataset/image_file.h"
 #include "dense_stereo/refractive_stereo.h"
+#include "dense_stereo/search_bounds.h"
 #include "depth_errors.h"
 #include "stereo/covisibility.h"
 #include "stereo_options.h"
@@ -80,12 +81,14 @@ cv::Ptr<cv::StereoSGBM> openCvMatcher(int min_disparity, int disparities) {
 struct PerspectiveRectification {
   // [side][channel], OpenCV's order (blue, green, red)
   std::array<std::array<std::pair<cv::Mat, cv::Mat>, 3>, 2> maps;
+  std::array<cv::Mat1b, 2> matchable;  // left, right: the rectified pixels that can be matched (search_bounds.h)
   cv::Mat q;               // disparity -> rectified 3D
   cv::Matx33d left_from_rectified;
   cv::Mat raw_to_rectified;  // CV_32FC2: each raw left pixel in the rectified image
   int min_disparity = 0;
 
-  PerspectiveRectification(const StereoRig& rig, double fit_distance_m, double max_depth_m, const ImageSize& size) {
+  PerspectiveRectification(const StereoRig& rig, double fit_distance_m, double max_depth_m, const ImageSize& size,
+                           const SemiGlobalOptions& matching) {
     const PerspectiveApproximation left = PerspectiveApproximation::fit(rig.left, fit_distance_m);
     const PerspectiveApproximation right = PerspectiveApproximation::fit(rig.right, fit_distance_m);
     auto matrices = [](const Lens& lens) {
@@ -109,6 +112,9 @@ struct PerspectiveRectification {
       cv::initUndistortRectifyMap(left_k, left_d, r1, p1, image_size, CV_32FC1, maps[0][index].first, maps[0][index].second);
       cv::initUndistortRectifyMap(right_k, right_d, r2, p2, image_size, CV_32FC1, maps[1][index].first,
                                   maps[1][index].second);
+    }
+    for (int side = 0; side < 2; ++side) {
+      matchable[side] = matchablePixels(maps[side][1].first, maps[side][1].second, size, matching);
     }
     left_from_rectified = cv::Matx33d(r1).t();
     std::vector<cv::Point2f> raw, rectified;
@@ -192,7 +198,7 @@ void runStereoBenchmark(const BenchOptions& options) {
   if (frames < 1) throw InputError(options.dive + ": no frames");
   const RefractiveStereo stereo(rig, options.stereo);
   const PerspectiveRectification perspective(rig, stereo.rectification().referenceDistanceM(), options.stereo.max_depth_m,
-                                             rig.left.imageSize());
+                                             rig.left.imageSize(), stereo.matching());
   const int disparities = stereo.matching().disparities;
   SemiGlobalOptions on_perspective = stereo.matching();
   on_perspective.min_disparity = perspective.min_disparity;
@@ -223,8 +229,10 @@ void runStereoBenchmark(const BenchOptions& options) {
     const cv::Mat pseudo_left = stereo.pseudoRectified(Side::kLeft, left);
     const cv::Mat pseudo_right = stereo.pseudoRectified(Side::kRight, right);
     timed(matcher_s, [&] { return matchSemiGlobal(pseudo_left, pseudo_right, stereo.bends(), stereo.matching(), &workspace); });
-    const DisparityMap rows =
+    DisparityMap rows =
         timed(rows_s, [&] { return matchSemiGlobal(pseudo_left, pseudo_right, nullptr, stereo.matching(), &workspace); });
+    keepMatchesSearchedInsideThePictures(rows, stereo.matchable(Side::kLeft), stereo.matchable(Side::kRight), nullptr,
+                                         stereo.matching());
     depth[kRows] = stereo.rawDepth(rows.disparity);
     const cv::Mat sgbm16 = timed(sgbm_s, [&] {
       cv::Mat disparity16;
@@ -235,8 +243,10 @@ void runStereoBenchmark(const BenchOptions& options) {
 
     const cv::Mat rectified_left = perspective.rectified(Side::kLeft, left);
     const cv::Mat rectified_right = perspective.rectified(Side::kRight, right);
-    depth[kPerspective] =
-        perspective.rawDepth(matchSemiGlobal(rectified_left, rectified_right, nullptr, on_perspective, &workspace).disparity);
+    DisparityMap on_rectified = matchSemiGlobal(rectified_left, rectified_right, nullptr, on_perspective, &workspace);
+    keepMatchesSearchedInsideThePictures(on_rectified, perspective.matchable[0], perspective.matchable[1], nullptr,
+                                         on_perspective);
+    depth[kPerspective] = perspective.rawDepth(on_rectified.disparity);
     cv::Mat perspective16;
     openCvMatcher(perspective.min_disparity, disparities)->compute(rectified_left, rectified_right, perspective16);
     depth[kSgbmPerspective] = perspective.rawDepth(disparityOfSgbm(perspective16, perspective.min_disparity));

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "dataset/image_file.h"
+#include "dense_stereo/search_bounds.h"
 
 namespace hullmap {
 namespace {
@@ -40,6 +41,9 @@ RefractiveStereo::RefractiveStereo(const StereoRig& rig, const RefractiveStereoO
     }
   }
   const ImageSize& size = rig.left.imageSize();
+  for (int side = 0; side < 2; ++side) {
+    matchable_[side] = matchablePixels(maps_[side][1].first, maps_[side][1].second, size, matching_);
+  }
   raw_to_pseudo_x_.create(size.height, size.width, CV_32FC1);
   raw_to_pseudo_y_.create(size.height, size.width, CV_32FC1);
 #pragma omp parallel for schedule(dynamic, 8)
@@ -86,6 +90,7 @@ StereoDepth RefractiveStereo::compute(const cv::Mat& left, const cv::Mat& right,
   StereoDepth result;
   result.pseudo = matchSemiGlobal(pseudoRectified(Side::kLeft, left), pseudoRectified(Side::kRight, right), bends(),
                                   matching_, workspace);
+  keepMatchesSearchedInsideThePictures(result.pseudo, matchable_[0], matchable_[1], bends(), matching_);
   result.depth = rawDepth(result.pseudo.disparity);
   result.confidence = cv::Mat1f(size.height, size.width, 0.0f);
   for (int v = 0; v < size.height; ++v) {

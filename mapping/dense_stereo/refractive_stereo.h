@@ -15,7 +15,9 @@ namespace hullmap {
 //    reference distance and rectification in one remap) in the green
 //    channel, which the rig's model is referred to and which carries none
 //    of the red and blue fringes a port adds;
-// 2. semi-global matching along the epipolar curves;
+// 2. semi-global matching along the epipolar curves, keeping the pixels
+//    whose whole search runs inside the right image's picture
+//    (search_bounds.h);
 // 3. each raw left pixel's depth from the disparity at its pseudo-rectified
 //    position, through the curves' depth model (exact to 0.1 %).
 // The disparities searched start at the far end of the depth range; with
@@ -53,6 +55,10 @@ class RefractiveStereo {
   cv::Mat1f rawDepth(const cv::Mat1f& disparity) const;
 
   const PseudoRectification& rectification() const { return rectification_; }
+  // The pseudo-rectified pixels that can be matched (search_bounds.h): left (0) and right (1).
+  const cv::Mat1b& matchable(PseudoRectification::Side side) const {
+    return matchable_[side == PseudoRectification::Side::kLeft ? 0 : 1];
+  }
   const EpipolarCurves& curves() const { return curves_; }
   const SemiGlobalOptions& matching() const { return matching_; }
   // The bends the matcher follows; null where the curves are rows (a rig in air).
@@ -69,6 +75,7 @@ class RefractiveStereo {
   // pseudo -> raw, per side and colour (OpenCV's order: blue, green, red)
   std::array<std::array<std::pair<cv::Mat, cv::Mat>, 3>, 2> maps_;
   cv::Mat raw_to_pseudo_x_, raw_to_pseudo_y_;          // raw left -> pseudo (green)
+  std::array<cv::Mat1b, 2> matchable_;
 };
 
 }  // namespace hullmap

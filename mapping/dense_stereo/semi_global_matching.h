@@ -32,7 +32,12 @@ namespace hullmap {
 // The defaults were chosen on the simulator's demo dive (3 frames, `hullmap
 // bench stereo`): with P2 = 84, 200 px speckles and 3 bits of texture, 39 %
 // of the pixels had depth and 14 % of those were more than 1 % off; with
-// these, 46 % and 20 % (SGBM: 41 to 42 %, 72 %).
+// these, 46 % and 20 % (SGBM: 41 to 42 %, 72 %). The speckles' 300 px:
+// over all 130 frames of the flat-painted demo dive (`hullmap eval depth`,
+// with the search bounds of search_bounds.h), 100 px left 0.66 % of the
+// estimates more than 5 % off and a mean error 2.9 times the median, 200 px
+// 0.37 % and 1.9 times, 300 px 0.32 % and 1.8 times, for 1.4 points of
+// completeness.
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;
@@ -41,7 +46,7 @@ struct SemiGlobalOptions {
   int p2 = 120;
   double uniqueness = 0.05;       // the best at least this fraction below the next best
   int least_cost_contrast = 2;    // bits between the best and the mean cost
-  int speckle_px = 100;           // smaller islands of disparity are dropped
+  int speckle_px = 300;           // smaller islands of disparity are dropped
   double speckle_step = 1.5;      // disparities differing by more start another island
 };
 
