@@ -1,4 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <set>
 
@@ -6,6 +9,24 @@
 #include "core/error.h"
 
 namespace hullmap::cli {
+namespace {
+
+// What a command prints reaches its reader only when the buffers are
+// flushed, and a full disk (`> /dev/full`) or a closed pipe shows only
+// there: without this check a million projected points could be lost with
+// exit 0. Run once, after every command, so no command can forget it.
+void flushStandardOutput() {
+  errno = 0;
+  std::cout.flush();
+  const bool flushed = std::fflush(stdout) == 0;
+  const int error = errno;
+  if (!flushed || std::ferror(stdout) || !std::cout) {
+    throw RuntimeFailure(std::string("standard output: cannot be written") +
+                         (error != 0 ? std::string(": ") + std::strerror(error) : std::string()));
+  }
+}
+
+}  // namespace
 
 void printWarnings(const optics::Warnings& warnings) {
   std::set<std::string> printed;
@@ -38,6 +59,7 @@ int runHullmap(int argc, char** argv) {
   addBenchCommands(app);
   try {
     app.parse(argc, argv);
+    flushStandardOutput();
   } catch (const CLI::ParseError& error) {
     // --help and --version are "errors" with exit code 0 in CLI11.
     const int code = app.exit(error);
