@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "core/error.h"
 #include "core/staging_folder.h"
+#include "number_checks.h"
 #include "optics/environment.h"
 
 namespace hullmap::cli {
@@ -43,8 +44,11 @@ void addBoardOptions(CLI::App* command, BoardOptions* board) {
   command->add_option("--board", board->spec,
                       "checkerboard:COLUMNSxROWS (inner corners) or charuco:COLUMNSxROWS (squares)")
       ->capture_default_str();
-  command->add_option("--square-m", board->square_m, "side of a square in metres")->required();
-  command->add_option("--marker-m", board->marker_m, "ChArUco: side of a marker in metres");
+  command->add_option("--square-m", board->square_m, "side of a square in metres")
+      ->required()
+      ->check(finitePositive(10, "m"));
+  command->add_option("--marker-m", board->marker_m, "ChArUco: side of a marker in metres")
+      ->check(finitePositive(10, "m"));
   command->add_option("--dictionary", board->dictionary, "ChArUco: OpenCV's ArUco dictionary, e.g. DICT_4X4_50");
 }
 

@@ -10,6 +10,7 @@
 #include "camera_report.h"
 #include "commands.h"
 #include "core/error.h"
+#include "number_checks.h"
 #include "rig/rig_file.h"
 
 namespace hullmap::cli {
@@ -138,7 +139,7 @@ void addCameraCommands(CLI::App& app) {
       ->capture_default_str();
   report->add_option("--fit-distance-m", report_options->fit_distance_m,
                      "distance at which the in-water pinhole is fitted")
-      ->check(CLI::PositiveNumber)
+      ->check(finiteIn(0.05, 100, "m"))
       ->capture_default_str();
   report->add_option("--json", report_options->json_path,
                      "also write the report as JSON to this file");

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "dataset/dive_check.h"
 #include "dataset/dive_init.h"
+#include "number_checks.h"
 
 namespace hullmap::cli {
 namespace {
@@ -30,7 +31,7 @@ void addInitCommand(CLI::App& dive_app) {
   command->add_option("--timestamps", o->init.timestamps_csv, "timestamps CSV: name,timestamp_s")
       ->check(CLI::ExistingFile);
   command->add_option("--fps", o->fps, "frame rate, when neither names nor a CSV give timestamps")
-      ->check(CLI::PositiveNumber);
+      ->check(finitePositive(100000, "Hz"));
   command->add_option("--bayer", o->bayer, "the Bayer pattern of raw images")
       ->check(CLI::IsMember({"rggb", "bggr", "grbg", "gbrg"}));
   command->add_option("--out", o->init.output_folder, "the dive folder to create")->required();

@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "core/error.h"
 #include "environment_spec.h"
+#include "number_checks.h"
 #include "optics/ctd_log.h"
 #include "optics/dominant_wavelength.h"
 #include "rig/rig_file.h"
@@ -32,10 +33,10 @@ void addWaterCommand(CLI::App& optics_app) {
       "refractive index of seawater relative to air (Millard & Seaver 1990, or Quan & Fry 1995).\n\n"
       "Example:\n  hullmap optics water --temperature-c 20 --salinity-psu 0 --pressure-dbar 0 "
       "--wavelength-nm 589.3");
-  water->add_option("--temperature-c", o->temperature_c, "water temperature, degC")->required();
-  water->add_option("--salinity-psu", o->salinity_psu, "practical salinity")->required();
-  water->add_option("--pressure-dbar", o->pressure_dbar, "sea pressure (0 at the surface), dbar")->required();
-  water->add_option("--wavelength-nm", o->wavelength_nm, "wavelength in air, nm")->required();
+  water->add_option("--temperature-c", o->temperature_c, "water temperature, degC")->required()->check(finiteNumber());
+  water->add_option("--salinity-psu", o->salinity_psu, "practical salinity")->required()->check(finiteNumber());
+  water->add_option("--pressure-dbar", o->pressure_dbar, "sea pressure (0 at the surface), dbar")->required()->check(finiteNumber());
+  water->add_option("--wavelength-nm", o->wavelength_nm, "wavelength in air, nm")->required()->check(finiteNumber());
   water->add_option("--model", o->model, "formula")
       ->check(CLI::IsMember({"millard-seaver", "quan-fry"}))
       ->capture_default_str();
@@ -56,11 +57,11 @@ void addAirCommand(CLI::App& optics_app) {
       "absolute refractive index of air (Ciddor 1996), e.g. inside the housing.\n\n"
       "Example:\n  hullmap optics air --temperature-c 20 --pressure-pa 101325 --relative-humidity 0.5 "
       "--co2-ppm 450 --wavelength-nm 633");
-  command->add_option("--temperature-c", air->temperature_c, "air temperature, degC")->required();
-  command->add_option("--pressure-pa", air->pressure_pa, "air pressure, Pa")->required();
-  command->add_option("--relative-humidity", air->relative_humidity, "relative humidity, 0 to 1")->required();
-  command->add_option("--co2-ppm", air->co2_ppm, "CO2 mole fraction, ppm")->required();
-  command->add_option("--wavelength-nm", *wavelength_nm, "wavelength, nm")->required();
+  command->add_option("--temperature-c", air->temperature_c, "air temperature, degC")->required()->check(finiteNumber());
+  command->add_option("--pressure-pa", air->pressure_pa, "air pressure, Pa")->required()->check(finiteNumber());
+  command->add_option("--relative-humidity", air->relative_humidity, "relative humidity, 0 to 1")->required()->check(finiteNumber());
+  command->add_option("--co2-ppm", air->co2_ppm, "CO2 mole fraction, ppm")->required()->check(finiteNumber());
+  command->add_option("--wavelength-nm", *wavelength_nm, "wavelength, nm")->required()->check(finiteNumber());
   command->callback([air, wavelength_nm] {
     optics::Warnings warnings;
     const double index = optics::airIndexCiddor1996(*air, *wavelength_nm, &warnings);
@@ -82,8 +83,9 @@ void addMaterialCommand(CLI::App& optics_app) {
   command->add_option("material", o->material, "pmma, polycarbonate, bk7 or sapphire")
       ->required()
       ->check(CLI::IsMember({"pmma", "polycarbonate", "bk7", "sapphire"}));
-  command->add_option("--wavelength-nm", o->wavelength_nm, "wavelength, nm")->required();
+  command->add_option("--wavelength-nm", o->wavelength_nm, "wavelength, nm")->required()->check(finiteNumber());
   command->add_option("--temperature-c", o->temperature_c, "material temperature, degC")
+      ->check(finiteNumber())
       ->capture_default_str();
   command->callback([o] {
     optics::Warnings warnings;
@@ -110,7 +112,7 @@ void addChromaticCommand(CLI::App& optics_app) {
       ->check(CLI::IsMember({"left", "right"}))
       ->capture_default_str();
   command->add_option("--distance-m", o->distance_m, "camera-frame depth of the points, m")
-      ->check(CLI::PositiveNumber)
+      ->check(finiteIn(0.05, 100, "m"))
       ->capture_default_str();
   command->add_option("--heat-map", o->heat_map, "PNG to write")->capture_default_str();
   command->add_flag("--force", o->force, "replace --heat-map if it exists");
@@ -151,7 +153,7 @@ void addSensitivityCommand(CLI::App& optics_app) {
   command->add_option("--assumed", o->assumed, "the conditions the model assumes")->required();
   command->add_option("--true", o->truth, "the conditions really met")->required();
   command->add_option("--distance-m", o->distance_m, "camera-frame depth of the points, m")
-      ->check(CLI::PositiveNumber)
+      ->check(finiteIn(0.05, 100, "m"))
       ->capture_default_str();
   command->add_option("--channel", o->channel, "colour channel")
       ->check(CLI::IsMember({"red", "green", "blue"}))
@@ -223,7 +225,7 @@ void addWavelengthsCommand(CLI::App& optics_app) {
       ->check(CLI::ExistingFile);
   command->add_option("--attenuation-column", o->attenuation_column, "its column")->capture_default_str();
   command->add_option("--water-path-m", o->water_path_m, "light's path through water, m")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finiteIn(0, 1000, "m"))
       ->capture_default_str();
   command->callback([o] {
     const optics::SensorResponse response = optics::readSensorResponseCsv(o->response);
@@ -254,7 +256,7 @@ void addCtdCommand(CLI::App& optics_app) {
       "Example:\n  hullmap optics ctd --rig default --log ctd.csv --time 12.5 --time 80");
   command->add_option("--rig", o->rig, "rig file with an environment, or 'default'")->capture_default_str();
   command->add_option("--log", o->log, "CTD log CSV")->required()->check(CLI::ExistingFile);
-  command->add_option("--time", o->times_s, "times, s (the log's clock)")->required();
+  command->add_option("--time", o->times_s, "times, s (the log's clock)")->required()->check(finiteNumber());
   command->callback([o] {
     const LoadedRig loaded = loadRigAndWarn(o->rig);
     if (!loaded.optics) throw InputError(o->rig + ": gives media, not an environment");

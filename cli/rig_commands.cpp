@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "core/error.h"
+#include "number_checks.h"
 #include "rig/opencv_calibration.h"
 #include "rig/rig_file.h"
 
@@ -84,7 +85,7 @@ void addRigCommands(CLI::App& app) {
       ->capture_default_str();
   import->add_option("--metres-per-unit", options->metres_per_unit,
                      "unit of T (0.001 when the target was measured in mm)")
-      ->check(CLI::PositiveNumber)
+      ->check(finitePositive(1))
       ->capture_default_str();
   import->add_option("--image-size", options->image_size,
                      "width and height in pixels, when the file has no image_width/image_height")

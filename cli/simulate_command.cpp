@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "core/error.h"
+#include "number_checks.h"
 #include "simulator/jerlov_water.h"
 #include "simulator/simulate.h"
 
@@ -35,7 +36,7 @@ void addSimulateCommand(CLI::App& app) {
   command->add_option("--frames", o->frames, "at most this many frames")->check(CLI::PositiveNumber);
   command->add_option("--seed", o->simulation.seed, "the fouling and wobble seed")->capture_default_str();
   command->add_option("--standoff-m", o->standoff_m, "camera to hull distance, m (preset: 0.6)")
-      ->check(CLI::Range(0.1, 3.0));
+      ->check(finiteIn(0.1, 3.0, "m"));
   command->add_option("--encoding", o->encoding, "rgb, mono, bayer_rggb, bayer_bggr, bayer_grbg or bayer_gbrg")
       ->capture_default_str();
   command->add_option("--bit-depth", o->simulation.bit_depth, "8 or 16 bits per sample")
@@ -49,7 +50,7 @@ void addSimulateCommand(CLI::App& app) {
                       "(10 x 7 squares of 5 cm, 3.75 cm DICT_4X4_50 markers, seen in part near the image corners)")
       ->check(CLI::IsMember({"checkerboard", "charuco"}));
   command->add_option("--exposure-ms", o->exposure_ms, "motion blur: the shutter stays open this long (0: none)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(finiteIn(0.0, 100.0, "ms"));
   command->callback([o] {
     const std::optional<ImageEncoding> encoding = imageEncodingFromName(o->encoding);
     if (!encoding) throw InputError("--encoding: unknown encoding '" + o->encoding + "'");

@@ -4,13 +4,18 @@
 #include <CLI/CLI.hpp>
 
 #include "dense_stereo/refractive_stereo.h"
+#include "number_checks.h"
 
 namespace hullmap::cli {
 
 // The depth range, disparity levels and the matcher's settings, as every stereo command takes them.
 inline void addStereoOptions(CLI::App* command, RefractiveStereoOptions* options) {
-  command->add_option("--min-depth-m", options->min_depth_m, "nearest depth searched")->capture_default_str();
-  command->add_option("--max-depth-m", options->max_depth_m, "farthest depth searched")->capture_default_str();
+  command->add_option("--min-depth-m", options->min_depth_m, "nearest depth searched")
+      ->check(finiteIn(0.01, 100, "m"))
+      ->capture_default_str();
+  command->add_option("--max-depth-m", options->max_depth_m, "farthest depth searched")
+      ->check(finiteIn(0.01, 100, "m"))
+      ->capture_default_str();
   command->add_option("--disparities", options->matching.disparities, "disparity levels searched from the far end")
       ->check(CLI::Range(16, 512))
       ->capture_default_str();
@@ -23,7 +28,7 @@ inline void addStereoOptions(CLI::App* command, RefractiveStereoOptions* options
       ->capture_default_str();
   command->add_option("--uniqueness", matching.uniqueness,
                       "the best aggregated cost at least this fraction below the next")
-      ->check(CLI::Range(0.0, 0.5))
+      ->check(finiteIn(0.0, 0.5))
       ->capture_default_str();
   command->add_option("--texture-bits", matching.least_cost_contrast,
                       "census bits between the best and the mean matching cost, at least")
