@@ -2,6 +2,7 @@
 #include "rig/rig_file.h"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -110,6 +111,16 @@ RigidTransform readTransform(const JsonField& field) {
                                       std::to_string(length));
   }
   rotation.normalize();
+  // A camera more than 100 m from the rig's origin is a unit mistake (or a
+  // typo), and 1e308 would make the baseline infinite.
+  constexpr double kFarthestM = 100;
+  for (double component : t) {
+    if (std::abs(component) > kFarthestM) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", component);
+      field.child("translation_m").fail("must lie within 100 m of the rig's origin, got " + std::string(value) + " m");
+    }
+  }
   return RigidTransform{rotation, Eigen::Vector3d(t[0], t[1], t[2])};
 }
 
