@@ -47,6 +47,13 @@ std::map<std::string, std::vector<double>> readColumns(const std::string& path,
         throw InputError(path + ": line " + std::to_string(number) + ": " + header[i] +
                          " must not be negative, got " + fields[i]);
       }
+      // Sensors and light sources live between the near UV and the near
+      // infrared; a wavelength far beyond is a mistake, and a huge one
+      // would make the integration grid below endless.
+      if (header[i] == "wavelength_nm" && !(*value >= 100 && *value <= 5000)) {
+        throw InputError(path + ": line " + std::to_string(number) +
+                         ": wavelength_nm must lie within 100 to 5000 nm, got " + fields[i]);
+      }
       columns[header[i]].push_back(*value);
     }
   }
@@ -56,6 +63,13 @@ std::map<std::string, std::vector<double>> readColumns(const std::string& path,
     if (!(wavelengths[i] > wavelengths[i - 1])) throw InputError(path + ": wavelength_nm must increase");
   }
   return columns;
+}
+
+// The largest value of a spectrum, or 1 where it has none above 0 (the
+// caller then finds that no light reaches the channel).
+double peakOf(const Spectrum& spectrum) {
+  const double peak = spectrum.value.empty() ? 0.0 : *std::max_element(spectrum.value.begin(), spectrum.value.end());
+  return peak > 0 ? peak : 1.0;
 }
 
 }  // namespace
@@ -96,11 +110,15 @@ PerChannel<double> dominantWavelengths(const SensorResponse& response, const Spe
                          " must cover the " + channelName(channel) + " response's wavelengths");
       }
     }
+    // Response and illuminant are relative: only their shapes count. Each
+    // is divided by its peak, so that values near the largest double (a
+    // file in odd units) sum to finite numbers instead of infinity.
+    const double response_peak = peakOf(r), illuminant_peak = illuminant ? peakOf(*illuminant) : 1.0;
     // Integrate on a 0.5 nm grid: finer than any published response curve.
     double weighted = 0, total = 0;
     for (double nm = r.wavelength_nm.front(); nm <= r.wavelength_nm.back(); nm += 0.5) {
-      double weight = r.at(nm);
-      if (illuminant) weight *= illuminant->at(nm);
+      double weight = r.at(nm) / response_peak;
+      if (illuminant) weight *= illuminant->at(nm) / illuminant_peak;
       if (attenuation_per_m) weight *= std::exp(-attenuation_per_m->at(nm) * water_path_m);
       weighted += nm * weight;
       total += weight;
