@@ -146,6 +146,7 @@ void addCameraCommands(CLI::App& app) {
   report->add_option("--heat-maps", report_options->heat_map_dir,
                      "also write PNG heat maps of the pixel shift into this folder")
       ->check(CLI::ExistingDirectory);
+  report->add_flag("--force", report_options->force, "replace the JSON and heat maps where they exist");
   report->callback([report_options] { runCameraReport(*report_options); });
 }
 

@@ -4,11 +4,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "camera/perspective_approximation.h"
 #include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/output_check.h"
 #include "rig/rig_file.h"
 
 namespace hullmap::cli {
@@ -134,19 +137,74 @@ void printReport(const StereoRig& rig, const std::vector<CameraReport>& reports,
   }
 }
 
+constexpr const char* kCameras[] = {"left", "right"};
+
+// "DIR/left_pixel_shift_fitted_pinhole_0.30m.png"; `pinhole` is
+// fitted_pinhole or in_air_pinhole.
+std::string heatMapPath(const std::string& folder, const std::string& camera, const char* pinhole,
+                        double distance_m) {
+  char distance[32];
+  std::snprintf(distance, sizeof distance, "%.2fm", distance_m);
+  return folder + "/" + camera + "_pixel_shift_" + pinhole + "_" + distance + ".png";
+}
+
+// Every file the report will write, checked before any work: none exists
+// (unless --force) and each can be written.
+void checkOutputs(const CameraReportOptions& options) {
+  std::vector<std::string> paths;
+  if (!options.json_path.empty()) paths.push_back(options.json_path);
+  if (!options.heat_map_dir.empty()) {
+    for (const char* camera : kCameras) {
+      for (double distance : kReportDistancesM) {
+        for (const char* pinhole : {"fitted_pinhole", "in_air_pinhole"}) {
+          paths.push_back(heatMapPath(options.heat_map_dir, camera, pinhole, distance));
+        }
+      }
+    }
+  }
+  for (const std::string& path : paths) {
+    if (options.force && std::filesystem::exists(path)) continue;
+    try {
+      checkNewFile(path);
+    } catch (const InputError& error) {
+      throw InputError(std::string(error.what()) + (options.force ? "" : " (use --force to replace it)"));
+    }
+  }
+}
+
+// Every statistic a finite number: where no pixel of a part of the image
+// sees a point at a distance (a lens whose distortion folds back inside
+// the image, say) there is no shift to report, and NaN printed as a
+// result reads as one.
+void checkFinite(const std::vector<CameraReport>& reports, const std::string& rig_name) {
+  for (const CameraReport& report : reports) {
+    for (const DistanceShifts& s : report.shifts) {
+      for (const ImageStatistics* statistics : {&s.in_air_pinhole, &s.fitted_pinhole}) {
+        if (!finiteEverywhere(*statistics)) {
+          char distance[32];
+          std::snprintf(distance, sizeof distance, "%.2f", s.distance_m);
+          throw InputError(rig_name + ": " + report.camera + " camera: part of the image (centre, edges or corners) sees no point at z = " +
+                           distance + " m (does its lens' distortion fold back inside the image?)");
+        }
+      }
+    }
+  }
+}
+
 void writeHeatMaps(const std::vector<CameraReport>& reports, const CameraReportOptions& options) {
+  const ExistingFile existing = options.force ? ExistingFile::kReplace : ExistingFile::kKeep;
   for (const CameraReport& report : reports) {
     for (const DistanceShifts& s : report.shifts) {
       char distance[32];
       std::snprintf(distance, sizeof distance, "%.2fm", s.distance_m);
-      const std::string stem = options.heat_map_dir + "/" + report.camera + "_pixel_shift_";
-      writeHeatMapPng(stem + "fitted_pinhole_" + distance + ".png", s.fitted_pinhole.map,
+      writeHeatMapPng(heatMapPath(options.heat_map_dir, report.camera, "fitted_pinhole", s.distance_m),
+                      s.fitted_pinhole.map,
                       report.camera + ", z " + distance + ": pinhole fitted at " +
                           std::to_string(options.fit_distance_m).substr(0, 4) + " m vs refractive",
-                      "px", ExistingFile::kReplace);
-      writeHeatMapPng(stem + "in_air_pinhole_" + distance + ".png", s.in_air_pinhole.map,
-                      report.camera + ", z " + distance + ": in-air pinhole vs refractive", "px",
-                      ExistingFile::kReplace);
+                      "px", existing);
+      writeHeatMapPng(heatMapPath(options.heat_map_dir, report.camera, "in_air_pinhole", s.distance_m),
+                      s.in_air_pinhole.map, report.camera + ", z " + distance + ": in-air pinhole vs refractive",
+                      "px", existing);
     }
   }
 }
@@ -155,14 +213,16 @@ void writeHeatMaps(const std::vector<CameraReport>& reports, const CameraReportO
 
 std::vector<CameraReport> buildCameraReports(const StereoRig& rig, Channel channel,
                                              double fit_distance_m) {
-  return {reportCamera("left", rig.left, channel, fit_distance_m),
-          reportCamera("right", rig.right, channel, fit_distance_m)};
+  return {reportCamera(kCameras[0], rig.left, channel, fit_distance_m),
+          reportCamera(kCameras[1], rig.right, channel, fit_distance_m)};
 }
 
 void runCameraReport(const CameraReportOptions& options) {
+  checkOutputs(options);
   const StereoRig rig = loadRigAndWarn(options.rig).rig;
   const Channel channel = *channelFromName(options.channel);
   const std::vector<CameraReport> reports = buildCameraReports(rig, channel, options.fit_distance_m);
+  checkFinite(reports, options.rig);
   if (!options.json_path.empty()) {
     nlohmann::json document{{"format", "hullmap-camera-report/1"},
                             {"rig", options.rig},
@@ -182,7 +242,8 @@ void runCameraReport(const CameraReportOptions& options) {
       }
       document["cameras"].push_back(camera);
     }
-    writeFileAtomically(options.json_path, document.dump(2) + "\n");
+    writeFileAtomically(options.json_path, document.dump(2) + "\n",
+                        options.force ? ExistingFile::kReplace : ExistingFile::kKeep);
   }
   if (!options.heat_map_dir.empty()) writeHeatMaps(reports, options);
   printReport(rig, reports, channel, options.fit_distance_m, options.rig);

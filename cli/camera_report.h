@@ -15,6 +15,7 @@ struct CameraReportOptions {
   double fit_distance_m = 1.0;
   std::string json_path;     // empty: text only
   std::string heat_map_dir;  // empty: no PNG heat maps
+  bool force = false;        // replace the JSON and heat maps where they exist
 };
 
 // Angles between the rays through opposite image edges, radians; NaN where

@@ -34,6 +34,11 @@ ImageStatistics statisticsOverImage(
   return stats;
 }
 
+bool finiteEverywhere(const ImageStatistics& s) {
+  return s.samples > 0 && std::isfinite(s.centre) && std::isfinite(s.edge) && std::isfinite(s.corner) &&
+         std::isfinite(s.mean) && std::isfinite(s.max);
+}
+
 nlohmann::json toJson(const ImageStatistics& s, const std::string& unit) {
   auto value = [](double x) -> nlohmann::json {
     if (std::isnan(x)) return nullptr;

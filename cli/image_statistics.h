@@ -25,6 +25,12 @@ ImageStatistics statisticsOverImage(
     const ImageSize& size, const Eigen::Vector2d& principal_point,
     const std::function<std::optional<double>(const Eigen::Vector2d&)>& value_at);
 
+// Whether every statistic is a finite number: the centre, the edge and the
+// corner each had a value, and so did some of the grid. A report of a
+// quantity that is not (a lens whose distortion folds back inside the
+// image sees nothing at its corners) must not print NaN as a result.
+bool finiteEverywhere(const ImageStatistics& statistics);
+
 // {"centre": .., "edge": .., "corner": .., "mean": .., "max": .., "samples": ..},
 // each name followed by `unit` (e.g. "centre_px"); null where NaN.
 nlohmann::json toJson(const ImageStatistics& statistics, const std::string& unit);

@@ -7,6 +7,7 @@
 #include "chromatic_aberration.h"
 #include "commands.h"
 #include "core/error.h"
+#include "core/output_check.h"
 #include "environment_spec.h"
 #include "number_checks.h"
 #include "optics/ctd_log.h"
@@ -117,9 +118,17 @@ void addChromaticCommand(CLI::App& optics_app) {
   command->add_option("--heat-map", o->heat_map, "PNG to write")->capture_default_str();
   command->add_flag("--force", o->force, "replace --heat-map if it exists");
   command->callback([o] {
+    if (!o->force) checkNewFile(o->heat_map);
     const StereoRig rig = loadRigAndWarn(o->rig).rig;
     const RefractiveCamera& camera = o->camera == "left" ? rig.left : rig.right;
     const ImageStatistics offset = redBlueOffset(camera, o->distance_m);
+    if (!finiteEverywhere(offset)) {
+      char distance[32];
+      std::snprintf(distance, sizeof distance, "%g", o->distance_m);
+      throw InputError(o->rig + ": " + o->camera + " camera: part of the image (centre, edges or corners) sees no " +
+                       "point at z = " + distance + " m in red and blue (inside the port, or a lens whose " +
+                       "distortion folds back inside the image?)");
+    }
     char title[128];
     std::snprintf(title, sizeof title, "%s camera: red-blue offset, points at z = %.2f m",
                   o->camera.c_str(), o->distance_m);
@@ -162,6 +171,12 @@ void addSensitivityCommand(CLI::App& optics_app) {
       ->check(CLI::ExistingDirectory);
   command->add_flag("--force", o->force, "replace heat maps that exist");
   command->callback([o] {
+    const std::string projection_map = o->heat_maps + "/sensitivity_projection_px.png";
+    const std::string triangulation_map = o->heat_maps + "/sensitivity_triangulation_mm.png";
+    if (!o->heat_maps.empty() && !o->force) {
+      checkNewFile(projection_map);
+      checkNewFile(triangulation_map);
+    }
     const LoadedRig loaded = loadRigAndWarn(o->rig);
     if (!loaded.optics) {
       throw InputError(o->rig + ": gives media, not an environment, so there is nothing to vary");
@@ -176,10 +191,8 @@ void addSensitivityCommand(CLI::App& optics_app) {
     const Sensitivity result = analyseSensitivity(assumed_rig, true_rig, o->distance_m, channel);
     if (!o->heat_maps.empty()) {
       const ExistingFile existing = o->force ? ExistingFile::kReplace : ExistingFile::kKeep;
-      writeHeatMapPng(o->heat_maps + "/sensitivity_projection_px.png", result.projection_px.map,
-                      "projection error, assumed vs true", "px", existing);
-      writeHeatMapPng(o->heat_maps + "/sensitivity_triangulation_mm.png",
-                      result.triangulation_mm.map, "triangulation error, assumed vs true", "mm",
+      writeHeatMapPng(projection_map, result.projection_px.map, "projection error, assumed vs true", "px", existing);
+      writeHeatMapPng(triangulation_map, result.triangulation_mm.map, "triangulation error, assumed vs true", "mm",
                       existing);
     }
     std::printf("assumed: %s\ntrue:    %s\npoints at z = %.3f m, %s channel, left camera\n",

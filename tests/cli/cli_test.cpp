@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "bench_projection.h"
 #include "camera_report.h"
 #include "chromatic_aberration.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "environment_spec.h"
 #include "rig/default_rig.h"
@@ -35,6 +40,26 @@ TEST(CameraReport, DefaultRigHasTheThesisFieldsOfView) {
   }
   // The fitted pinhole is best at its own distance (1 m, the third row).
   EXPECT_LT(left.shifts[2].fitted_pinhole.mean, left.shifts[0].fitted_pinhole.mean);
+}
+
+TEST(CameraReport, ReplacesNoFileWithoutForce) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("hullmap-report-" + std::to_string(getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string json = (folder / "report.json").string();
+  std::ofstream(json) << "mine";
+  CameraReportOptions options;
+  options.json_path = json;
+  EXPECT_THROW(runCameraReport(options), InputError);
+  EXPECT_EQ(readFile(json), "mine");
+  // One existing heat map among the sixteen refuses them all, before any work.
+  options.json_path = (folder / "new.json").string();
+  options.heat_map_dir = folder.string();
+  std::ofstream(folder / "right_pixel_shift_in_air_pinhole_3.00m.png") << "mine";
+  EXPECT_THROW(runCameraReport(options), InputError);
+  EXPECT_FALSE(std::filesystem::exists(folder / "new.json"));
+  EXPECT_FALSE(std::filesystem::exists(folder / "left_pixel_shift_fitted_pinhole_0.30m.png"));
+  std::filesystem::remove_all(folder);
 }
 
 TEST(Sensitivity, TheRightAssumptionCostsNothing) {
