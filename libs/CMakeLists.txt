@@ -59,7 +59,8 @@ add_library(hullmap_dataset
   dataset/trajectory.cpp
   dataset/image_file.cpp
   dataset/dive_check.cpp
-  dataset/dive_init.cpp)
+  dataset/dive_init.cpp
+  dataset/loaded_dive.cpp)
 target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgcodecs)
 
 # Calibration: board detection, the lens in air, the port under water.

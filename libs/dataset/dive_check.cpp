@@ -40,6 +40,23 @@ class ProblemList {
 
 }  // namespace
 
+std::vector<std::string> frameImageProblems(const ImageFileInfo& info, const Dive& dive,
+                                            const RefractiveCamera* camera) {
+  std::vector<std::string> problems;
+  if (camera && (info.width != camera->imageSize().width || info.height != camera->imageSize().height)) {
+    problems.push_back("is " + std::to_string(info.width) + "x" + std::to_string(info.height) + ", the rig's camera " +
+                       std::to_string(camera->imageSize().width) + "x" + std::to_string(camera->imageSize().height));
+  }
+  if (info.channels != channelsOf(dive.encoding)) {
+    problems.push_back("has " + std::to_string(info.channels) + " channels, encoding " +
+                       imageEncodingName(dive.encoding) + " has " + std::to_string(channelsOf(dive.encoding)));
+  }
+  if (info.bit_depth != dive.bit_depth) {
+    problems.push_back("is " + std::to_string(info.bit_depth) + " bit, dive.json says " + std::to_string(dive.bit_depth));
+  }
+  return problems;
+}
+
 std::vector<DiveProblem> checkDive(const std::string& folder) {
   ProblemList problems;
   const fs::path root(folder);
@@ -96,6 +113,10 @@ std::vector<DiveProblem> checkDive(const std::string& folder) {
         evaluate(environment, (root / dive.ctd_log).string() + " at " + std::to_string(frame.timestamp_s) + " s");
       }
     }
+  } else if (rig && ctd) {
+    problems.add((root / dive.ctd_log).string(),
+                 "a CTD log needs an environment to compute the water's indices from (in dive.json or the rig "
+                 "file); the rig gives its media as numbers");
   }
   for (const std::string* navigation : {&dive.navigation.depth_csv, &dive.navigation.dvl_csv, &dive.navigation.poses_tum}) {
     if (navigation->empty() || !inside(*navigation)) continue;
@@ -128,19 +149,7 @@ std::vector<DiveProblem> checkDive(const std::string& folder) {
         problems.add(path, problem);
         continue;
       }
-      if (camera && (info->width != camera->imageSize().width || info->height != camera->imageSize().height)) {
-        problems.add(path, "is " + std::to_string(info->width) + "x" + std::to_string(info->height) +
-                               ", the rig's camera " + std::to_string(camera->imageSize().width) + "x" +
-                               std::to_string(camera->imageSize().height));
-      }
-      if (info->channels != channelsOf(dive.encoding)) {
-        problems.add(path, "has " + std::to_string(info->channels) + " channels, encoding " +
-                               imageEncodingName(dive.encoding) + " has " + std::to_string(channelsOf(dive.encoding)));
-      }
-      if (info->bit_depth != dive.bit_depth) {
-        problems.add(path, "is " + std::to_string(info->bit_depth) + " bit, dive.json says " +
-                               std::to_string(dive.bit_depth));
-      }
+      for (const std::string& problem : frameImageProblems(*info, dive, camera)) problems.add(path, problem);
     }
   }
   if (dive.frames.empty()) problems.add(dive_path, "no frames");

@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+#include "camera/refractive_camera.h"
+#include "dataset/dive.h"
+#include "dataset/image_file.h"
+
 namespace hullmap {
 
 struct DiveProblem {
@@ -18,5 +22,12 @@ struct DiveProblem {
 // repeat or go back, frames outside the CTD log, and paths that escape the
 // folder. Empty when the dive is sound.
 std::vector<DiveProblem> checkDive(const std::string& folder);
+
+// What is wrong with an image of this shape as one of `dive`'s frames seen
+// by `camera` (null: the rig did not load): its size against the camera's,
+// its channels against the encoding, its bit depth against dive.json's.
+// Empty when it fits.
+std::vector<std::string> frameImageProblems(const ImageFileInfo& info, const Dive& dive,
+                                            const RefractiveCamera* camera);
 
 }  // namespace hullmap

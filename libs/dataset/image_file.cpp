@@ -98,11 +98,15 @@ std::optional<cv::Mat> readImageFile(const std::string& path, std::string* probl
   return image;
 }
 
+ImageFileInfo imageInfoOf(const cv::Mat& image) {
+  const int depth = image.depth() == CV_16U ? 16 : image.depth() == CV_8U ? 8 : 0;
+  return ImageFileInfo{image.cols, image.rows, image.channels(), depth};
+}
+
 std::optional<ImageFileInfo> inspectImageFile(const std::string& path, std::string* problem) {
   const std::optional<cv::Mat> image = readImageFile(path, problem);
   if (!image) return std::nullopt;
-  const int depth = image->depth() == CV_16U ? 16 : image->depth() == CV_8U ? 8 : 0;
-  return ImageFileInfo{image->cols, image->rows, image->channels(), depth};
+  return imageInfoOf(*image);
 }
 
 std::vector<std::filesystem::path> listImageFiles(const std::string& folder) {

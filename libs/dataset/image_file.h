@@ -18,6 +18,9 @@ struct ImageFileInfo {
   int bit_depth = 0;  // 8 or 16
 };
 
+// The shape of a decoded image (bit depth 0 for samples neither 8 nor 16 bit).
+ImageFileInfo imageInfoOf(const cv::Mat& image);
+
 // Reads and fully decodes a PNG or JPEG file. Returns the image's shape, or
 // the reason it cannot be used in `problem`: missing, unreadable, not a PNG
 // or JPEG, truncated (PNG without its IEND chunk, JPEG without its

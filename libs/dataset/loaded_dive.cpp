@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dataset/loaded_dive.h"
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "dataset/dive_check.h"
+#include "dataset/image_file.h"
+
+namespace hullmap {
+
+std::string LoadedDive::path(const std::string& relative) const {
+  return (std::filesystem::path(folder) / relative).string();
+}
+
+std::optional<Media> LoadedDive::mediaAt(size_t index, optics::Warnings* warnings_out) const {
+  if (!optics) return std::nullopt;
+  optics::Environment environment = optics->environment;
+  if (ctd) environment.water = ctd->at(dive.frames.at(index).timestamp_s, environment.water);
+  return optics::mediaFromEnvironment(environment, optics->wavelengths_nm, warnings_out);
+}
+
+cv::Mat LoadedDive::readImage(size_t index, bool left) const {
+  const StereoFrame& frame = dive.frames.at(index);
+  const std::string file = path(left ? frame.left : frame.right);
+  cv::Mat image = readImageFileOrThrow(file);
+  const std::vector<std::string> problems =
+      frameImageProblems(imageInfoOf(image), dive, left ? &rig.left : &rig.right);
+  if (!problems.empty()) {
+    std::string message = file + ": ";
+    for (size_t i = 0; i < problems.size(); ++i) message += (i > 0 ? "; " : "") + problems[i];
+    throw InputError(message);
+  }
+  return image;
+}
+
+LoadedDive loadDive(const std::string& folder) {
+  const std::vector<DiveProblem> problems = checkDive(folder);
+  if (!problems.empty()) {
+    std::string message = folder + ": not a sound dive, " + std::to_string(problems.size()) + " problem" +
+                          (problems.size() > 1 ? "s" : "") + " (as `hullmap dive check` finds them):";
+    for (const DiveProblem& problem : problems) message += "\n  " + problem.file + ": " + problem.reason;
+    throw InputError(message);
+  }
+  const std::filesystem::path root(folder);
+  Dive dive = readDive(folder);
+  LoadedRig loaded = loadRigWithOptics(dive.rig == "default" ? "default" : (root / dive.rig).string());
+  StereoRig rig = loaded.rig;
+  std::optional<RigOptics> optics = loaded.optics;
+  optics::Warnings warnings = loaded.warnings;
+  if (dive.optics) {
+    // The dive's own water replaces the rig file's, warnings and all.
+    optics = dive.optics;
+    warnings.clear();
+    rig = withMedia(rig, optics::mediaFromEnvironment(optics->environment, optics->wavelengths_nm, &warnings));
+  }
+  std::optional<optics::CtdLog> ctd;
+  if (!dive.ctd_log.empty()) ctd = optics::CtdLog::read((root / dive.ctd_log).string());
+  return LoadedDive{folder, std::move(dive), std::move(rig), std::move(optics), std::move(ctd), std::move(warnings)};
+}
+
+StereoRig withMedia(const StereoRig& rig, const Media& media) {
+  return StereoRig{RefractiveCamera(rig.left.lens(), rig.left.port(), media),
+                   RefractiveCamera(rig.right.lens(), rig.right.port(), media), rig.right_from_left};
+}
+
+}  // namespace hullmap
