@@ -18,6 +18,7 @@ add_library(hullmap_commands
   calibrate_commands.cpp
   calibration_report.cpp
   stereo_commands.cpp
+  stereo_dive.cpp
   number_checks.cpp
   eval_commands.cpp
   depth_errors.cpp

@@ -1,9 +1,4 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include <sys/stat.h>
-
-#include <omp.h>
-
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,12 +10,13 @@
 #include "commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/progress.h"
+#include "core/output_check.h"
 #include "dataset/dive.h"
 #include "dataset/image_file.h"
+#include "dataset/loaded_dive.h"
 #include "dense_stereo/refractive_stereo.h"
 #include "heat_map.h"
-#include "optics/environment.h"
+#include "stereo_dive.h"
 #include "stereo_options.h"
 
 namespace hullmap::cli {
@@ -33,11 +29,6 @@ struct PairOptions {
   std::string ply;
   RefractiveStereoOptions stereo;
 };
-
-bool exists(const std::string& path) {
-  struct stat status;
-  return stat(path.c_str(), &status) == 0;
-}
 
 // "depth.tiff" -> "depth_confidence.tiff", "depth.png".
 std::string besideWithSuffix(const std::string& path, const std::string& suffix, const std::string& extension) {
@@ -91,8 +82,15 @@ void runPair(const PairOptions& options) {
   if (options.ply == options.output || options.ply == confidence_path || options.ply == preview_path) {
     throw InputError(options.ply + ": --ply names a file the depth map's outputs take");
   }
+  // Every output checked before any work: a path that cannot be written
+  // fails now, with nothing written.
   for (const std::string& path : {options.output, confidence_path, preview_path, options.ply}) {
-    if (!path.empty() && exists(path)) throw InputError(path + ": already exists; choose a new --out or --ply");
+    if (path.empty()) continue;
+    try {
+      checkNewFile(path);
+    } catch (const InputError& error) {
+      throw InputError(std::string(error.what()) + "; choose another --out or --ply");
+    }
   }
   const LoadedRig loaded = loadRigAndWarn(options.rig);
   const cv::Mat left = readImageFileOrThrow(options.left), right = readImageFileOrThrow(options.right);
@@ -134,85 +132,18 @@ void runPair(const PairOptions& options) {
               options.ply.empty() ? "" : ", points ", options.ply.c_str());
 }
 
-struct DiveOptions {
-  std::string dive;
-  std::string output;
-  RefractiveStereoOptions stereo;
-};
-
 }  // namespace
 
-StereoRig diveRig(const std::string& folder, const Dive& dive) {
-  const std::filesystem::path root(folder);
-  LoadedRig loaded = loadRigAndWarn(dive.rig == "default" ? "default" : (root / dive.rig).string());
-  if (!dive.optics) return loaded.rig;
-  optics::Warnings warnings;
-  const Media media = optics::mediaFromEnvironment(dive.optics->environment, dive.optics->wavelengths_nm, &warnings);
-  printWarnings(warnings);
-  StereoRig& rig = loaded.rig;
-  return StereoRig{RefractiveCamera(rig.left.lens(), rig.left.port(), media),
-                   RefractiveCamera(rig.right.lens(), rig.right.port(), media), rig.right_from_left};
+StereoRig diveRig(const std::string& folder, const Dive& /*dive: read by the caller, loaded again here*/) {
+  // Through the one validating reader, so that `bench stereo` refuses what
+  // `dive check` refuses too.
+  const LoadedDive loaded = loadDive(folder);
+  printWarnings(loaded.warnings);
+  return loaded.rig;
 }
-
-namespace {
-
-// Every frame of a dive, two at a time (each matcher on one core: frames
-// are independent, rows are not). A frame whose depth map exists is done
-// (it was written whole or not at all) and is skipped, so that an
-// interrupted run goes on where it stopped.
-void runDive(const DiveOptions& options) {
-  const Dive dive = readDive(options.dive);
-  const StereoRig rig = diveRig(options.dive, dive);
-  std::filesystem::create_directories(options.output);
-  std::vector<size_t> todo;
-  for (size_t k = 0; k < dive.frames.size(); ++k) {
-    if (!exists((std::filesystem::path(options.output) / ("left_" + frameFileStem(k) + ".tiff")).string())) todo.push_back(k);
-  }
-  std::fprintf(stderr, "stereo: %zu of %zu frames to do (%zu done before)\n", todo.size(), dive.frames.size(),
-               dive.frames.size() - todo.size());
-  if (todo.empty()) return;
-  const RefractiveStereo stereo(rig, options.stereo);
-  Progress progress("stereo", static_cast<long>(todo.size()));
-  std::atomic<long> valid_pixels{0}, pixels{0};
-  std::string failure;
-  const int nested = omp_get_max_active_levels();
-  omp_set_max_active_levels(1);  // the matcher inside each frame runs on its frame's thread
-  // Two frames at a time whatever the cores: each holds its matcher's
-  // workspace, 0.3 GB at 1024 x 768 and 128 disparities.
-  std::vector<MatchingWorkspace> workspaces(2);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(2)
-  for (size_t n = 0; n < todo.size(); ++n) {
-    const size_t k = todo[n];
-    try {
-      const std::filesystem::path root(options.dive);
-      const cv::Mat left = readImageFileOrThrow((root / dive.frames[k].left).string());
-      const cv::Mat right = readImageFileOrThrow((root / dive.frames[k].right).string());
-      const StereoDepth result = stereo.compute(left, right, &workspaces[omp_get_thread_num()]);
-      const std::string stem = (std::filesystem::path(options.output) / ("left_" + frameFileStem(k))).string();
-      // The confidence first (replacing one an interrupted run left), the
-      // depth last: its existence marks the frame done.
-      writeImageFile(stem + "_confidence.tiff", result.confidence, ExistingFile::kReplace);
-      writeImageFile(stem + ".tiff", result.depth, ExistingFile::kKeep);
-      valid_pixels += cv::countNonZero(result.depth > 0);
-      pixels += static_cast<long>(result.depth.total());
-    } catch (const std::exception& error) {
-#pragma omp critical
-      if (failure.empty()) failure = error.what();
-    }
-#pragma omp critical
-    progress.advance();
-  }
-  omp_set_max_active_levels(nested);
-  progress.finish();
-  if (!failure.empty()) throw InputError(failure);
-  std::printf("%s: %zu depth maps, depth for %.1f %% of the pixels\n", options.output.c_str(), todo.size(),
-              pixels > 0 ? 100.0 * valid_pixels / pixels : 0.0);
-}
-
-}  // namespace
 
 void addStereoCommands(CLI::App& app) {
-  auto dive = std::make_shared<DiveOptions>();
+  auto dive = std::make_shared<StereoDiveOptions>();
   CLI::App* stereo = app.add_subcommand(
       "stereo",
       "dense refractive stereo: the depth map of every frame of a dive (stereo DIVE --out DIR), or of one pair "
@@ -226,7 +157,7 @@ void addStereoCommands(CLI::App& app) {
   stereo->callback([stereo, dive] {
     if (!stereo->get_subcommands().empty()) return;
     if (dive->dive.empty() || dive->output.empty()) throw InputError("stereo: give a dive folder and --out, or use `stereo pair`");
-    runDive(*dive);
+    runStereoDive(*dive);
   });
   auto o = std::make_shared<PairOptions>();
   CLI::App* pair = stereo->add_subcommand(

@@ -49,6 +49,7 @@ hullmap_test(test_port_calibration_images libs/calibration/port_calibration_imag
 hullmap_test(test_calibration_board libs/simulator/calibration_board_test.cpp hullmap_simulator opencv_calib3d opencv_imgproc opencv_imgcodecs)
 hullmap_test(test_trajectory libs/dataset/trajectory_test.cpp hullmap_dataset)
 hullmap_test(test_cli cli/cli_test.cpp hullmap_commands)
+hullmap_test(test_stereo_dive cli/stereo_dive_test.cpp hullmap_commands)
 hullmap_test(test_number_checks cli/number_checks_test.cpp hullmap_commands)
 
 # The command-line program end to end: exit codes and messages.

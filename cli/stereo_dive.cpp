@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "stereo_dive.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/output_check.h"
+#include "core/progress.h"
+#include "dataset/image_file.h"
+#include "dataset/loaded_dive.h"
+
+namespace hullmap::cli {
+namespace {
+
+// Frames share a matcher while their water's indices stay within this of
+// the indices it was built for. Fresh water instead of sea water (0.0065
+// of index) moves the default rig's corner pixels by about 0.5 px, so 1e-5
+// moves them by under 0.001 px, far below what the matcher resolves.
+constexpr double kIndexTolerance = 1e-5;
+
+// Why `path` is not a whole depth or confidence map of `width` x `height`
+// as runStereoDive writes them (float32, one channel); empty when it is.
+std::string outputProblem(const std::string& path, int width, int height) {
+  std::string bytes;
+  try {
+    bytes = readFile(path);
+  } catch (const InputError&) {
+    return "cannot be read";
+  }
+  // A TIFF starts "II*\0" or "MM\0*"; anything else is not ours, and the
+  // decoder need not be asked (it would print its own complaints).
+  const bool tiff = bytes.size() >= 4 && (bytes.compare(0, 4, std::string("II*\0", 4)) == 0 ||
+                                          bytes.compare(0, 4, std::string("MM\0*", 4)) == 0);
+  if (!tiff) return "is not a TIFF file";
+  const cv::Mat image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
+  if (image.empty()) return "is not a whole TIFF image";
+  if (image.type() != CV_32FC1) return "is not a one-channel float32 image";
+  if (image.cols != width || image.rows != height) {
+    return "is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", the rig's camera " +
+           std::to_string(width) + "x" + std::to_string(height);
+  }
+  return "";
+}
+
+bool exists(const std::string& path) {
+  std::error_code error;
+  return std::filesystem::symlink_status(path, error).type() != std::filesystem::file_type::not_found;
+}
+
+}  // namespace
+
+std::string depthMapStem(const std::string& folder, size_t frame) {
+  return (std::filesystem::path(folder) / ("left_" + frameFileStem(frame))).string();
+}
+
+double largestIndexDifference(const Media& a, const Media& b) {
+  double largest = 0;
+  for (Channel channel : kAllChannels) {
+    const RefractiveIndices &x = a[channel], &y = b[channel];
+    largest = std::max({largest, std::abs(x.air - y.air), std::abs(x.port - y.port), std::abs(x.water - y.water)});
+  }
+  return largest;
+}
+
+std::vector<std::vector<size_t>> groupByWater(const std::vector<Media>& media, double tolerance) {
+  // Compared with the run's first frame, not with the previous one, so
+  // that a slow drift cannot add up beyond the tolerance within a run.
+  std::vector<std::vector<size_t>> groups;
+  for (size_t i = 0; i < media.size(); ++i) {
+    if (groups.empty() || largestIndexDifference(media[groups.back().front()], media[i]) > tolerance) {
+      groups.emplace_back();
+    }
+    groups.back().push_back(i);
+  }
+  return groups;
+}
+
+std::vector<bool> framesDone(const std::string& folder, size_t frames, int width, int height) {
+  std::vector<bool> done(frames, false);
+  std::string conflicts;
+  for (size_t k = 0; k < frames; ++k) {
+    const std::string stem = depthMapStem(folder, k);
+    const std::string depth = stem + ".tiff", confidence = stem + "_confidence.tiff";
+    const bool has_depth = exists(depth), has_confidence = exists(confidence);
+    if (!has_depth && !has_confidence) continue;
+    std::string problems;
+    if (has_depth != has_confidence) {
+      problems += "\n  " + (has_depth ? depth : confidence) + ": exists without " + (has_depth ? confidence : depth);
+    }
+    for (const std::string& path : {depth, confidence}) {
+      if (!exists(path)) continue;
+      if (const std::string problem = outputProblem(path, width, height); !problem.empty()) {
+        problems += "\n  " + path + ": " + problem;
+      }
+    }
+    if (problems.empty()) done[k] = true;
+    conflicts += problems;
+  }
+  if (!conflicts.empty()) {
+    throw InputError(folder + ": files that are no finished frame's depth and confidence maps stand where this run "
+                     "would write (remove them to compute their frames again):" + conflicts);
+  }
+  return done;
+}
+
+void runStereoDive(const StereoDiveOptions& options) {
+  const LoadedDive loaded = loadDive(options.dive);
+  printWarnings(loaded.warnings);
+  const size_t frames = loaded.dive.frames.size();
+  const ImageSize& size = loaded.rig.left.imageSize();
+  prepareOutputFolder(options.output);
+  const std::vector<bool> done = framesDone(options.output, frames, size.width, size.height);
+  std::vector<size_t> todo;
+  for (size_t k = 0; k < frames; ++k) {
+    if (!done[k]) todo.push_back(k);
+  }
+  std::fprintf(stderr, "stereo: %zu of %zu frames to do (%zu done before)\n", todo.size(), frames, frames - todo.size());
+  if (todo.empty()) return;
+
+  // Each frame's water (a CTD log gives every frame its own). A matcher
+  // takes about 0.5 s to build (pseudo-rectification and the epipolar
+  // curves' fit), as long as two or three frames' matching, so frames are
+  // grouped in time order and a new one is built only where the indices
+  // have moved beyond kIndexTolerance: a CTD log changes slowly, and a dive
+  // whose water warms by 2 K needs about 20 of them, not one per frame. A
+  // cache keyed by the indices themselves would not do: interpolated
+  // indices never repeat exactly.
+  // Only a CTD log's water is new here; the dive's own was warned about
+  // when it loaded.
+  optics::Warnings warnings;
+  std::vector<Media> media;
+  for (size_t k : todo) {
+    const std::optional<Media> water = loaded.mediaAt(k, loaded.ctd ? &warnings : nullptr);
+    media.push_back(water ? *water : loaded.rig.left.media());
+  }
+  for (std::string& warning : warnings) warning = loaded.path(loaded.dive.ctd_log) + ": " + warning;
+  printWarnings(warnings);
+  const std::vector<std::vector<size_t>> groups = groupByWater(media, kIndexTolerance);
+  if (groups.size() > 1) std::fprintf(stderr, "stereo: the water changes over the dive: %zu matchers\n", groups.size());
+
+  Progress progress("stereo", static_cast<long>(todo.size()));
+  std::atomic<long> valid_pixels{0}, pixels{0}, written{0};
+  std::vector<std::string> failures(todo.size());
+  const int nested = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);  // the matcher inside each frame runs on its frame's thread
+  // Two frames at a time whatever the cores: each holds its matcher's
+  // workspace, 0.3 GB at 1024 x 768 and 128 disparities.
+  std::vector<MatchingWorkspace> workspaces(2);
+  for (const std::vector<size_t>& group : groups) {
+    // A matcher that cannot be built (a depth range that is none, a rig
+    // that cannot be pseudo-rectified) ends the run: it is the options' or
+    // the rig's fault, not a frame's.
+    const RefractiveStereo stereo(loaded.optics ? withMedia(loaded.rig, media[group.front()]) : loaded.rig,
+                                  options.stereo);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(2)
+    for (size_t g = 0; g < group.size(); ++g) {
+      const size_t n = group[g], k = todo[n];
+      try {
+        const cv::Mat left = loaded.readImage(k, true), right = loaded.readImage(k, false);
+        const StereoDepth result = stereo.compute(left, right, &workspaces[omp_get_thread_num()]);
+        const std::string stem = depthMapStem(options.output, k);
+        // Both written whole or not at all; the two renames follow each
+        // other, and a crash between them leaves a confidence map alone,
+        // which the next run names instead of trusting.
+        writeImageFile(stem + "_confidence.tiff", result.confidence, ExistingFile::kKeep);
+        writeImageFile(stem + ".tiff", result.depth, ExistingFile::kKeep);
+        valid_pixels += cv::countNonZero(result.depth > 0);
+        pixels += static_cast<long>(result.depth.total());
+        ++written;
+      } catch (const std::exception& error) {
+        failures[n] = error.what();
+      }
+#pragma omp critical
+      progress.advance();
+    }
+  }
+  omp_set_max_active_levels(nested);
+  progress.finish();
+
+  std::string failed_frames;
+  size_t failed = 0;
+  for (size_t n = 0; n < todo.size(); ++n) {
+    if (failures[n].empty()) continue;
+    std::fprintf(stderr, "stereo: frame %zu (%s) not done: %s\n", todo[n], loaded.dive.frames[todo[n]].left.c_str(),
+                 failures[n].c_str());
+    failed_frames += (failed++ > 0 ? ", " : "") + std::to_string(todo[n]);
+  }
+  std::printf("%s: %ld depth maps written, depth for %.1f %% of their pixels", options.output.c_str(), written.load(),
+              pixels > 0 ? 100.0 * valid_pixels / pixels : 0.0);
+  if (failed > 0) std::printf("; %zu of %zu frames failed", failed, todo.size());
+  std::printf("\n");
+  if (failed > 0) {
+    throw RuntimeFailure(options.dive + ": " + std::to_string(failed) + " of " + std::to_string(todo.size()) +
+                         " frames failed (frames " + failed_frames + "); run again to retry them");
+  }
+}
+
+}  // namespace hullmap::cli

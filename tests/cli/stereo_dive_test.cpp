@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// stereo DIVE: frames grouped by their water, and resume that trusts only
+// outputs that read back whole.
+#include "stereo_dive.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "dataset/image_file.h"
+
+namespace hullmap::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+Media waterOf(double index) {
+  RefractiveIndices indices;
+  indices.water = index;
+  return Media::uniform(indices);
+}
+
+TEST(GroupByWater, ANewMatcherOnlyWhereTheIndicesMoveBeyondTheTolerance) {
+  // A slow drift of 4e-6 a frame: runs of three within 1e-5 of their first.
+  std::vector<Media> media;
+  for (int i = 0; i < 7; ++i) media.push_back(waterOf(1.34 + 4e-6 * i));
+  const std::vector<std::vector<size_t>> groups = groupByWater(media, 1e-5);
+  ASSERT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups[0], (std::vector<size_t>{0, 1, 2}));
+  EXPECT_EQ(groups[1], (std::vector<size_t>{3, 4, 5}));
+  EXPECT_EQ(groups[2], (std::vector<size_t>{6}));
+  // The same water throughout: one matcher.
+  EXPECT_EQ(groupByWater(std::vector<Media>(5, waterOf(1.34)), 1e-5).size(), 1u);
+  EXPECT_NEAR(largestIndexDifference(waterOf(1.34), waterOf(1.3401)), 1e-4, 1e-12);
+}
+
+class OutputFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char folder[] = "/tmp/hullmap-stereo-dive-XXXXXX";
+    ASSERT_NE(mkdtemp(folder), nullptr);
+    root_ = folder;
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  std::string stem(size_t frame) const { return depthMapStem(root_.string(), frame); }
+  static void writeMap(const std::string& path, int width, int height) {
+    writeImageFile(path, cv::Mat1f(height, width, 0.5f));
+  }
+  fs::path root_;
+};
+
+TEST_F(OutputFolder, AFrameIsDoneOnlyWhenBothMapsReadBackWhole) {
+  writeMap(stem(0) + ".tiff", 64, 48);
+  writeMap(stem(0) + "_confidence.tiff", 64, 48);
+  const std::vector<bool> done = framesDone(root_.string(), 2, 64, 48);
+  EXPECT_TRUE(done[0]);
+  EXPECT_FALSE(done[1]);
+}
+
+TEST_F(OutputFolder, FilesThatAreNoFinishedFrameAreNamedNotTrustedNorReplaced) {
+  // A 5-byte text file with a depth map's name; a confidence map without
+  // its depth map; a depth map of another size.
+  writeMap(stem(0) + "_confidence.tiff", 64, 48);
+  std::ofstream(stem(0) + ".tiff") << "hello";
+  writeMap(stem(1) + "_confidence.tiff", 64, 48);
+  writeMap(stem(2) + ".tiff", 32, 48);
+  writeMap(stem(2) + "_confidence.tiff", 64, 48);
+  std::string message;
+  try {
+    framesDone(root_.string(), 3, 64, 48);
+  } catch (const InputError& error) {
+    message = error.what();
+  }
+  for (const std::string& expected : {stem(0) + ".tiff: is not a TIFF file",
+                                      stem(1) + "_confidence.tiff: exists without " + stem(1) + ".tiff",
+                                      stem(2) + ".tiff: is 32x48, the rig's camera 64x48"}) {
+    EXPECT_NE(message.find(expected), std::string::npos) << "expected '" << expected << "' in\n" << message;
+  }
+  EXPECT_EQ(fs::file_size(stem(0) + ".tiff"), 5u);
+}
+
+}  // namespace
+}  // namespace hullmap::cli
