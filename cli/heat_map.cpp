@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,20 +12,48 @@
 
 namespace hullmap::cli {
 
-void writeHeatMapPng(const std::string& path, const ImageField& field, const std::string& title,
-                     const std::string& unit, ExistingFile existing) {
-  float maximum = 0;
-  for (float value : field.values) {
-    if (std::isfinite(value)) maximum = std::max(maximum, value);
+namespace {
+
+struct ColourRange {
+  float lowest = 0, highest = 0;
+};
+
+// The values at the colour map's two ends.
+ColourRange colourRange(const std::vector<float>& values, HeatMapScale scale) {
+  std::vector<float> finite;
+  for (float value : values) {
+    if (std::isfinite(value)) finite.push_back(value);
   }
-  const float scale = maximum > 0 ? 255.0f / maximum : 0.0f;
+  if (finite.empty()) return {};
+  if (scale == HeatMapScale::kFromZero) return {0, std::max(0.0f, *std::max_element(finite.begin(), finite.end()))};
+  auto percentile = [&](double fraction) {
+    const auto at = finite.begin() + static_cast<long>(fraction * (finite.size() - 1));
+    std::nth_element(finite.begin(), at, finite.end());
+    return *at;
+  };
+  return {percentile(0.05), percentile(0.95)};  // a braced list is evaluated left to right
+}
+
+std::string valueText(float value, const std::string& unit) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g %s", value, unit.c_str());
+  return text;
+}
+
+}  // namespace
+
+void writeHeatMapPng(const std::string& path, const ImageField& field, const std::string& title,
+                     const std::string& unit, ExistingFile existing, HeatMapScale scale_kind) {
+  const ColourRange range = colourRange(field.values, scale_kind);
+  const float span = range.highest - range.lowest;
+  const float scale = span > 0 ? 255.0f / span : 0.0f;
   cv::Mat1b levels(field.rows, field.columns);
   cv::Mat1b missing(field.rows, field.columns);
   for (int r = 0; r < field.rows; ++r) {
     for (int c = 0; c < field.columns; ++c) {
       const float value = field.values[static_cast<size_t>(r) * field.columns + c];
       missing(r, c) = std::isfinite(value) ? 0 : 255;
-      levels(r, c) = std::isfinite(value) ? cv::saturate_cast<uchar>(value * scale) : 0;
+      levels(r, c) = std::isfinite(value) ? cv::saturate_cast<uchar>((value - range.lowest) * scale) : 0;
     }
   }
   // One output pixel per two image pixels: big enough to read, small enough to mail.
@@ -38,7 +67,7 @@ void writeHeatMapPng(const std::string& path, const ImageField& field, const std
   cv::Mat canvas(map.rows + kHeader + kFooter, std::max(map.cols, 400), CV_8UC3, cv::Scalar(255, 255, 255));
   map.copyTo(canvas(cv::Rect(0, kHeader, map.cols, map.rows)));
   cv::putText(canvas, title, {8, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  // Scale bar: the colour map from 0 to the maximum.
+  // Scale bar: the colour map from its lowest value to its highest.
   const int bar_top = kHeader + map.rows + 10, bar_width = canvas.cols - 120;
   for (int x = 0; x < bar_width; ++x) {
     cv::Mat1b level(1, 1, static_cast<uchar>(255.0 * x / std::max(1, bar_width - 1)));
@@ -46,10 +75,9 @@ void writeHeatMapPng(const std::string& path, const ImageField& field, const std
     cv::applyColorMap(level, colour, cv::COLORMAP_TURBO);
     cv::line(canvas, {8 + x, bar_top}, {8 + x, bar_top + 14}, colour.at<cv::Vec3b>(0, 0));
   }
-  char maximum_text[64];
-  std::snprintf(maximum_text, sizeof maximum_text, "%.3g %s", maximum, unit.c_str());
-  cv::putText(canvas, "0", {8, bar_top + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(canvas, maximum_text, {bar_width - 40, bar_top + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+  const std::string lowest_text = scale_kind == HeatMapScale::kFromZero ? "0" : valueText(range.lowest, unit);
+  cv::putText(canvas, lowest_text, {8, bar_top + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::putText(canvas, valueText(range.highest, unit), {bar_width - 40, bar_top + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
               {0, 0, 0}, 1, cv::LINE_AA);
 
   std::vector<uchar> png;

@@ -125,7 +125,8 @@ void runPair(const PairOptions& options) {
   for (int v = 0; v < result.depth.rows; ++v) {
     for (int u = 0; u < result.depth.cols; ++u) field.values.push_back(result.depth(v, u) > 0 ? result.depth(v, u) : NAN);
   }
-  writeHeatMapPng(preview_path, field, "depth", "m", ExistingFile::kKeep);
+  writeHeatMapPng(preview_path, field, "depth (colours span the 5th to 95th percentile)", "m", ExistingFile::kKeep,
+                  HeatMapScale::kOwnRange);
   if (!options.ply.empty()) writePointCloud(options.ply, stereo, result.depth, left);
   std::printf("%s: depth for %.1f %% of the pixels in %.2f s (confidence %s, preview %s%s%s)\n", options.output.c_str(),
               100.0 * valid / result.depth.total(), seconds, confidence_path.c_str(), preview_path.c_str(),

@@ -51,6 +51,7 @@ hullmap_test(test_trajectory libs/dataset/trajectory_test.cpp hullmap_dataset)
 hullmap_test(test_cli cli/cli_test.cpp hullmap_commands)
 hullmap_test(test_stereo_dive cli/stereo_dive_test.cpp hullmap_commands)
 hullmap_test(test_number_checks cli/number_checks_test.cpp hullmap_commands)
+hullmap_test(test_heat_map cli/heat_map_test.cpp hullmap_commands opencv_imgcodecs)
 
 # The command-line program end to end: exit codes and messages.
 add_test(NAME cli_end_to_end
