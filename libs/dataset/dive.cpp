@@ -2,6 +2,7 @@
 #include "dataset/dive.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/atomic_file.h"
 #include "core/json_field.h"
@@ -21,6 +22,13 @@ constexpr EncodingName kEncodings[] = {
     {ImageEncoding::kBayerRggb, "bayer_rggb"}, {ImageEncoding::kBayerBggr, "bayer_bggr"},
     {ImageEncoding::kBayerGrbg, "bayer_grbg"}, {ImageEncoding::kBayerGbrg, "bayer_gbrg"},
 };
+
+// A timestamp as dive.json keeps it: to the nanosecond, the precision of
+// the TUM trajectories beside a dive (written %.9f). A time summed frame by
+// frame (0.1 + 0.1 + 0.1 is 0.30000000000000004, whose shortest exact form
+// that is) is then written 0.3, and reads back as the same number as the
+// trajectory's time of that frame. No camera clock resolves a nanosecond.
+double toNanoseconds(double time_s) { return std::round(time_s * 1e9) / 1e9; }
 
 std::string optionalPath(const JsonField& parent, const char* key) {
   return parent.has(key) ? parent.child(key).string() : std::string();
@@ -108,7 +116,7 @@ std::string diveToJson(const Dive& dive) {
   }
   if (!dive.ctd_log.empty()) document["ctd_log"] = dive.ctd_log;
   for (const StereoFrame& frame : dive.frames) {
-    document["frames"].push_back({{"timestamp_s", frame.timestamp_s}, {"left", frame.left}, {"right", frame.right}});
+    document["frames"].push_back({{"timestamp_s", toNanoseconds(frame.timestamp_s)}, {"left", frame.left}, {"right", frame.right}});
   }
   nlohmann::json navigation = nlohmann::json::object();
   if (!dive.navigation.depth_csv.empty()) navigation["depth_csv"] = dive.navigation.depth_csv;

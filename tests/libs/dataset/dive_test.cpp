@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "core/error.h"
 
 namespace hullmap {
@@ -52,6 +55,29 @@ TEST(Dive, NamesTheWrongField) {
   EXPECT_NE(message(std::string(text).replace(text.find("\"left\": \"left/000001.png\""), 6, "\"lft\"")).find("frames[1].lft: unknown key"), std::string::npos);
   EXPECT_NE(message(std::string(text).replace(text.find("hullmap-dive/1"), 14, "hullmap-dive/9")).find("format"), std::string::npos);
   EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
+}
+
+TEST(Dive, WritesTimestampsToTheNanosecond) {
+  // Times summed frame by frame, as a simulator or a logger keeps them:
+  // 0.1 + 0.1 + 0.1 is 0.30000000000000004.
+  Dive dive;
+  double time = 0;
+  for (int i = 0; i < 10; ++i, time += 0.1) {
+    dive.frames.push_back({time, "left/" + frameFileStem(i) + ".png", "right/" + frameFileStem(i) + ".png"});
+  }
+  dive.frames.push_back({1000.123456789, "left/a.png", "right/a.png"});
+  const std::string json = diveToJson(dive);
+  EXPECT_EQ(json.find("0.30000000000000004"), std::string::npos) << json;
+  EXPECT_EQ(json.find("0.7999999999999999"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"timestamp_s\": 0.3\n"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"timestamp_s\": 1000.123456789\n"), std::string::npos) << json;
+  // Read back, each is the number a trajectory's %.9f time reads as.
+  const Dive reread = parseDiveJson(json, "dive.json");
+  for (size_t i = 0; i < dive.frames.size(); ++i) {
+    char tum[32];
+    std::snprintf(tum, sizeof tum, "%.9f", dive.frames[i].timestamp_s);
+    EXPECT_EQ(reread.frames[i].timestamp_s, std::strtod(tum, nullptr)) << tum;
+  }
 }
 
 }  // namespace
