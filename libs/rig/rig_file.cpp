@@ -157,6 +157,17 @@ CameraEntry readCamera(const JsonField& field, const Media& rig_media, const Fla
                               intrinsics_field.required("fy").positive(),
                               intrinsics_field.required("cx").number(),
                               intrinsics_field.required("cy").number()};
+  // A focal length or principal point beyond a million pixels is no lens
+  // (the image is at most 100000 px); 1e308 would pass "positive".
+  constexpr double kLargestPx = 1e6;
+  for (const char* key : {"fx", "fy", "cx", "cy"}) {
+    const double value = intrinsics_field.child(key).number();
+    if (std::abs(value) > kLargestPx) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", value);
+      intrinsics_field.child(key).fail("must be within a million pixels, got " + std::string(text));
+    }
+  }
   const Distortion distortion = readDistortion(field.required("distortion"));
   const RigidTransform rig_from_camera = readTransform(field.required("rig_from_camera"));
 
