@@ -103,6 +103,13 @@ TEST_F(LoadedDiveTest, NamesEveryProblemAtOnce) {
   EXPECT_NE(refusal.find("right/000002.png: has 1 channels"), std::string::npos) << refusal;
 }
 
+TEST_F(LoadedDiveTest, RefusesACtdLogWithNothingToComputeIndicesFrom) {
+  // A rig of plain media: no environment the log's water could change.
+  writeRigFile(loadRig("default"), (dive() / "media-rig.json").string());
+  const std::string refusal = refusalAfter([](Dive& d) { d.rig = "media-rig.json"; });
+  EXPECT_NE(refusal.find("a CTD log needs an environment"), std::string::npos) << refusal;
+}
+
 TEST_F(LoadedDiveTest, ReadingAFrameChecksItsImageAgain) {
   const LoadedDive loaded = loadDive(dive().string());
   fs::remove(dive() / "left" / "000001.png");
