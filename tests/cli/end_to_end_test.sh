@@ -244,6 +244,100 @@ check "the stereo benchmark compares the three" grep -q '"sgbm_on_perspective_re
 run 2 eval depth --gt "$work/sim-depth" --est "$work/sim/ground_truth/depth"
 check "an estimate without ground truth is named" grep -q "right_000000.tiff: missing" "$work/err"
 
+# A whole dive's bad input is refused before any frame is computed, naming the problem.
+bad_dive() {  # bad_dive NAME SED-EXPRESSION: a copy of the simulated dive with dive.json edited
+  rm -rf "$work/$1"; cp -r "$work/sim" "$work/$1"
+  sed -i "$2" "$work/$1/dive.json"
+}
+bad_dive escaping 's|"left/000000.png"|"../sim/left/000000.png"|'
+run 2 stereo "$work/escaping" --out "$work/escaping-depth"
+check "a path out of the dive is refused" grep -q "escapes the dive folder" "$work/err"
+check "nothing is computed for a refused dive" test ! -e "$work/escaping-depth"
+bad_dive deep 's|"bit_depth": 8|"bit_depth": 16|'
+run 2 stereo "$work/deep" --out "$work/deep-depth"
+check "a bit depth other than declared is refused" grep -q "is 8 bit, dive.json says 16" "$work/err"
+bad_dive empty '/"frames"/,/\]/c\  "frames": [],'
+run 2 stereo "$work/empty" --out "$work/empty-depth"
+check "a dive without frames is refused" grep -q "no frames" "$work/err"
+# Resume trusts only outputs that read back whole, and replaces nothing.
+mkdir -p "$work/fake-depth" "$work/lone-depth"
+printf 'hello' >"$work/fake-depth/left_000000.tiff"
+cp "$work/sim-depth/left_000000.tiff" "$work/fake-depth/left_000000_confidence.tiff"
+run 2 stereo "$work/sim" --out "$work/fake-depth"
+check "a text file named like a depth map is not taken for one" grep -q "left_000000.tiff: is not a TIFF file" "$work/err"
+check "nor replaced" test "$(cat "$work/fake-depth/left_000000.tiff")" = hello
+cp "$work/sim-depth/left_000000_confidence.tiff" "$work/lone-depth/"
+run 2 stereo "$work/sim" --out "$work/lone-depth"
+check "a confidence map without its depth map is named" grep -q "left_000000_confidence.tiff: exists without" "$work/err"
+run 2 stereo "$work/sim" --out /proc/hullmap-depth
+check "an --out that cannot be made is found first" grep -q "/proc/hullmap-depth: cannot be made" "$work/err"
+# The CTD log gives each frame its own water: two frames 10 K apart need two matchers.
+mkdir -p "$work/ctd-dive/left" "$work/ctd-dive/right"
+cp "$work/sim/rig.json" "$work/ctd-dive/"
+for n in 000000 000001; do
+  cp "$work/sim/left/000000.png" "$work/ctd-dive/left/$n.png"
+  cp "$work/sim/right/000000.png" "$work/ctd-dive/right/$n.png"
+done
+printf 'time_s,temperature_c,salinity_psu,depth_m\n0,10,35,2\n1,20,35,2\n' >"$work/ctd-dive/ctd.csv"
+cat >"$work/ctd-dive/dive.json" <<'JSON'
+{"format": "hullmap-dive/1", "rig": "rig.json", "ctd_log": "ctd.csv", "images": {"encoding": "rgb", "bit_depth": 8},
+ "frames": [{"timestamp_s": 0, "left": "left/000000.png", "right": "right/000000.png"},
+            {"timestamp_s": 1, "left": "left/000001.png", "right": "right/000001.png"}]}
+JSON
+run 0 stereo "$work/ctd-dive" --out "$work/ctd-depth"
+check "the CTD log's water is applied per frame" grep -q "the water changes over the dive: 2 matchers" "$work/err"
+check "both frames are done" test -s "$work/ctd-depth/left_000001.tiff"
+# Every output path is checked before any work: nothing is written.
+run 2 stereo pair --rig "$work/sim/rig.json" --left "$work/sim/left/000000.png" --right "$work/sim/right/000000.png" \
+  --out "$work/p.tiff" --ply "$work/nodir/k.ply"
+check "an unwritable --ply is named" grep -q "nodir/k.ply: cannot be written" "$work/err"
+check "and nothing is written before" test ! -e "$work/p.tiff" -a ! -e "$work/p_confidence.tiff" -a ! -e "$work/p.png"
+
+# Numbers: NaN, infinity and absurd values are refused with exit 2, naming the option or field.
+for value in nan 1e308 1e-6; do
+  run 2 optics chromatic --rig default --distance-m "$value" --heat-map "$work/ca-$value.png"
+  check "--distance-m $value is named" grep -q -- "--distance-m" "$work/err"
+done
+run 2 simulate --preset tiny --standoff-m nan --out "$work/sim-nan"
+run 2 dive init --left "$work/cam0" --right "$work/cam1" --fps nan --out "$work/dive-nan"
+run 2 stereo pair --rig "$work/sim/rig.json" --left "$work/sim/left/000000.png" --right "$work/sim/right/000000.png" \
+  --out "$work/u.tiff" --uniqueness nan
+check "--uniqueness nan is named" grep -q -- "--uniqueness" "$work/err"
+sed 's/"translation_m": \[0.1207, 0, 0\]/"translation_m": [1e308, 0, 0]/' "$work/rig.json" >"$work/far-rig.json"
+run 2 rig check --rig "$work/far-rig.json"
+check "a translation of 1e308 m is named" grep -q "cameras.right.rig_from_camera.translation_m" "$work/err"
+sed 's/"distortion": {"model": "none"}/"distortion": {"model": "opencv", "k1": -5}/' "$work/rig.json" >"$work/fold-rig.json"
+run 2 camera report --rig "$work/fold-rig.json"
+check "a lens that folds inside the image gives no NaN report" grep -q "fold back inside the image" "$work/err"
+run 2 optics chromatic --rig "$work/fold-rig.json" --heat-map "$work/fold.png"
+check "nor a NaN chromatic aberration" test ! -e "$work/fold.png"
+# The same response in units of 1e308.
+printf 'wavelength_nm,red,green,blue\n400,0,0,2e307\n450,0,1e307,1e308\n500,0,6e307,5e307\n550,1e307,1e308,1e307\n600,1e308,4e307,0\n650,6e307,0,0\n700,0,0,0\n' \
+  >"$work/huge-sensor.csv"
+run 0 optics wavelengths --response "$work/sensor.csv"
+cp "$work/out" "$work/wavelengths"
+run 0 optics wavelengths --response "$work/huge-sensor.csv"
+check "responses near the largest double give the same wavelengths" cmp -s "$work/out" "$work/wavelengths"
+
+# Existing files are not replaced without --force.
+printf 'mine' >"$work/mine.json"
+run 2 camera report --rig default --json "$work/mine.json"
+check "an existing report JSON is kept" test "$(cat "$work/mine.json")" = mine
+run 2 camera report --rig default --heat-maps "$work/maps"
+check "existing heat maps are named" grep -q "already exists (use --force to replace it)" "$work/err"
+run 0 camera report --rig default --heat-maps "$work/maps" --force
+
+# Output that cannot be written exits 1.
+if [ -w /dev/full ]; then
+  for command in "camera project --rig default" "camera report --rig default" \
+                 "optics water --temperature-c 20 --salinity-psu 0 --pressure-dbar 0 --wavelength-nm 589.3"; do
+    # shellcheck disable=SC2086
+    "$hullmap" $command <"$work/points" >/dev/full 2>"$work/err"
+    check "'$command' into a full disk exits 1" test $? -eq 1
+    check "'$command' names standard output" grep -q "standard output: cannot be written" "$work/err"
+  done
+fi
+
 # In-air calibration on OpenCV's sample stereo images (Debian's opencv-doc).
 sample=/usr/share/doc/opencv-doc/examples/data
 mkdir -p "$work/cal/left" "$work/cal/right"
