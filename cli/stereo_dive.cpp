@@ -134,11 +134,11 @@ void runStereoDive(const StereoDiveOptions& options) {
   // whose water warms by 2 K needs about 20 of them, not one per frame. A
   // cache keyed by the indices themselves would not do: interpolated
   // indices never repeat exactly.
-  // Only a CTD log's water is new here; the dive's own was warned about
-  // when it loaded.
   optics::Warnings warnings;
   std::vector<Media> media;
   for (size_t k : todo) {
+    // Only a CTD log's water is new here; the dive's own was warned about
+    // when it loaded.
     const std::optional<Media> water = loaded.mediaAt(k, loaded.ctd ? &warnings : nullptr);
     media.push_back(water ? *water : loaded.rig.left.media());
   }
