@@ -2,7 +2,7 @@
 # "folder/file.h" from libs/.
 
 add_library(hullmap_core core/atomic_file.cpp core/csv.cpp core/json_field.cpp core/progress.cpp
-  core/staging_folder.cpp)
+  core/staging_folder.cpp core/output_check.cpp)
 target_include_directories(hullmap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_core PUBLIC nlohmann_json::nlohmann_json)
 
@@ -60,7 +60,8 @@ add_library(hullmap_dataset
   dataset/trajectory.cpp
   dataset/image_file.cpp
   dataset/dive_check.cpp
-  dataset/dive_init.cpp)
+  dataset/dive_init.cpp
+  dataset/loaded_dive.cpp)
 target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgcodecs)
 
 # Calibration: board detection, the lens in air, the port under water.

@@ -2,6 +2,7 @@
 #include "rig/rig_file.h"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -110,6 +111,16 @@ RigidTransform readTransform(const JsonField& field) {
                                       std::to_string(length));
   }
   rotation.normalize();
+  // A camera more than 100 m from the rig's origin is a unit mistake (or a
+  // typo), and 1e308 would make the baseline infinite.
+  constexpr double kFarthestM = 100;
+  for (double component : t) {
+    if (std::abs(component) > kFarthestM) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", component);
+      field.child("translation_m").fail("must lie within 100 m of the rig's origin, got " + std::string(value) + " m");
+    }
+  }
   return RigidTransform{rotation, Eigen::Vector3d(t[0], t[1], t[2])};
 }
 
@@ -146,6 +157,17 @@ CameraEntry readCamera(const JsonField& field, const Media& rig_media, const Fla
                               intrinsics_field.required("fy").positive(),
                               intrinsics_field.required("cx").number(),
                               intrinsics_field.required("cy").number()};
+  // A focal length or principal point beyond a million pixels is no lens
+  // (the image is at most 100000 px); 1e308 would pass "positive".
+  constexpr double kLargestPx = 1e6;
+  for (const char* key : {"fx", "fy", "cx", "cy"}) {
+    const double value = intrinsics_field.child(key).number();
+    if (std::abs(value) > kLargestPx) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", value);
+      intrinsics_field.child(key).fail("must be within a million pixels, got " + std::string(text));
+    }
+  }
   const Distortion distortion = readDistortion(field.required("distortion"));
   const RigidTransform rig_from_camera = readTransform(field.required("rig_from_camera"));
 
