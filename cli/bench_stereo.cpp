@@ -39,7 +39,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/robust_statistics.h"
-#include "dataset/dive.h"
+#include "dataset/loaded_dive.h"
 #include "dataset/image_file.h"
 #include "dense_stereo/refractive_stereo.h"
 #include "dense_stereo/search_bounds.h"
@@ -191,9 +191,12 @@ struct BenchOptions {
 };
 
 void runStereoBenchmark(const BenchOptions& options) {
-  const Dive dive = readDive(options.dive);
+  // Through the one validating reader: what `dive check` refuses is refused here too.
+  const LoadedDive loaded = loadDive(options.dive);
+  printWarnings(loaded.warnings);
+  const Dive& dive = loaded.dive;
+  const StereoRig& rig = loaded.rig;
   const fs::path root(options.dive);
-  const StereoRig rig = diveRig(options.dive, dive);
   const int frames = std::min<int>(options.frames, static_cast<int>(dive.frames.size()));
   if (frames < 1) throw InputError(options.dive + ": no frames");
   const RefractiveStereo stereo(rig, options.stereo);
@@ -219,8 +222,8 @@ void runStereoBenchmark(const BenchOptions& options) {
     return result;
   };
   for (int k = 0; k < frames; ++k) {
-    const cv::Mat left = readImageFileOrThrow((root / dive.frames[k].left).string());
-    const cv::Mat right = readImageFileOrThrow((root / dive.frames[k].right).string());
+    const cv::Mat left = loaded.readImage(k, true);
+    const cv::Mat right = loaded.readImage(k, false);
     const cv::Mat1f truth = readTruth("left", k);
     const cv::Mat1b covisible = covisibleMask(rig, truth, readTruth("right", k));
 

@@ -23,13 +23,6 @@ void addEvalCommands(CLI::App& app);
 // outside its range of validity, say) to standard error.
 hullmap::LoadedRig loadRigAndWarn(const std::string& spec);
 
-// A dive's rig (its rig file, or "default"), with the dive's own water
-// when dive.json gives an environment; the dive is loaded through loadDive
-// (dataset/loaded_dive.h), so a dive that `dive check` refuses is refused.
-// For `bench stereo`, which reads the dive itself; new stages take
-// loadDive's LoadedDive instead.
-hullmap::StereoRig diveRig(const std::string& folder, const hullmap::Dive& dive);
-
 // Each distinct warning once, on standard error.
 void printWarnings(const optics::Warnings& warnings);
 

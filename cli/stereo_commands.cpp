@@ -13,7 +13,6 @@
 #include "core/output_check.h"
 #include "dataset/dive.h"
 #include "dataset/image_file.h"
-#include "dataset/loaded_dive.h"
 #include "dense_stereo/refractive_stereo.h"
 #include "heat_map.h"
 #include "stereo_dive.h"
@@ -134,14 +133,6 @@ void runPair(const PairOptions& options) {
 }
 
 }  // namespace
-
-StereoRig diveRig(const std::string& folder, const Dive& /*dive: read by the caller, loaded again here*/) {
-  // Through the one validating reader, so that `bench stereo` refuses what
-  // `dive check` refuses too.
-  const LoadedDive loaded = loadDive(folder);
-  printWarnings(loaded.warnings);
-  return loaded.rig;
-}
 
 void addStereoCommands(CLI::App& app) {
   auto dive = std::make_shared<StereoDiveOptions>();
