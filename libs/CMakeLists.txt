@@ -81,6 +81,9 @@ target_link_libraries(hullmap_calibration
 add_library(hullmap_simulator
   simulator/hull_form.cpp
   simulator/hull_structure.cpp
+  simulator/hull_condition.cpp
+  simulator/paint_film.cpp
+  simulator/paint_damage.cpp
   simulator/fouling.cpp
   simulator/hull_appearance.cpp
   simulator/scene.cpp

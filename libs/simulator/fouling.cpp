@@ -19,7 +19,8 @@ std::optional<Organism> taller(const std::optional<Organism>& a, const std::opti
 
 }  // namespace
 
-Fouling::Fouling(std::uint64_t seed, const HullStructure& structure) : seed_(seed), structure_(structure) {
+Fouling::Fouling(std::uint64_t seed, const HullStructure& structure, HullCondition condition)
+    : seed_(seed), structure_(structure), fouled_(condition == HullCondition::kInService) {
   // Everything density() depends on: the seed and the sea chest.
   identity_ = mix64(seed);
   if (const std::optional<SeaChest>& chest = structure.sea_chest) {
@@ -105,8 +106,15 @@ double Fouling::density(double x, double s) const {
 }
 
 double Fouling::slime(double x, double s) const {
+  if (!fouled_) return 0;
   const double n = 0.6 * valueNoise(x, s, 0.35, key(1)) + 0.4 * valueNoise(x, s, 0.08, key(2));
-  return std::clamp((n - 0.35) * 2.5, 0.0, 1.0);
+  const double cover = std::clamp((n - 0.35) * 2.5, 0.0, 1.0);
+  if (cover == 0) return 0;
+  // Thicker and thinner streaks 3 cm wide, four times as long along the
+  // ship (the flow's direction), and millimetre-scale clumping.
+  const double thickness =
+      0.55 + 0.35 * valueNoise(0.25 * x, s, 0.03, key(14)) + 0.1 * valueNoise(x, s, 0.004, key(15));
+  return cover * thickness;
 }
 
 std::optional<Organism> Fouling::barnacle(double x, double s) const {
@@ -175,6 +183,7 @@ std::optional<Organism> Fouling::algae(double x, double s) const {
 }
 
 std::optional<Organism> Fouling::macrofouling(double x, double s) const {
+  if (!fouled_) return std::nullopt;
   return taller(taller(barnacle(x, s), tubeWorm(x, s)), algae(x, s));
 }
 

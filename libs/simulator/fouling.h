@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "simulator/hull_condition.h"
 #include "simulator/hull_structure.h"
 
 namespace hullmap {
@@ -17,30 +18,34 @@ struct Organism {
 };
 
 // Procedural biofouling in surface coordinates (x, s), laid out by seeded
-// noise so that it clusters the way settlement does: a slime film
-// everywhere it is dense enough, and three kinds of macrofouling, all as
+// noise so that it clusters the way settlement does: a slime film of
+// uneven thickness (streaked along the ship by the flow past it) everywhere
+// it is dense enough, and three kinds of macrofouling, all as
 // raised relief at sub-millimetre detail:
 // - barnacles, volcano-shaped shells 5 to 12 mm across with a dark
 //   orifice, at most one per 14 mm cell;
 // - tube worms (serpulids), calcareous tubes about 2 mm thick laid in
 //   arcs of 6 to 15 mm radius;
 // - algae, patchy turf about a millimetre high.
-// Niche areas (the sea chest) foul more densely. Deterministic for a seed.
+// Niche areas (the sea chest) foul more densely. A freshly painted hull
+// (HullCondition::kFreshlyPainted) has neither slime nor macrofouling.
+// Deterministic for a seed.
 class Fouling {
  public:
-  Fouling(std::uint64_t seed, const HullStructure& structure);
+  Fouling(std::uint64_t seed, const HullStructure& structure, HullCondition condition);
 
   // How strongly the spot invites settlement, 0 to 1.
   double density(double x, double s) const;
-  // Slime film cover, 0 to 1 (no relief).
+  // How much the slime film hides the paint, 0 to 1 (no relief): where
+  // it covers the hull, and how thick it is there.
   double slime(double x, double s) const;
-  std::optional<Organism> barnacle(double x, double s) const;
-  std::optional<Organism> tubeWorm(double x, double s) const;
-  std::optional<Organism> algae(double x, double s) const;
   // The tallest organism covering the point, if any.
   std::optional<Organism> macrofouling(double x, double s) const;
 
  private:
+  std::optional<Organism> barnacle(double x, double s) const;
+  std::optional<Organism> tubeWorm(double x, double s) const;
+  std::optional<Organism> algae(double x, double s) const;
   std::uint64_t key(std::uint64_t layer) const;
   // Visits the cells of an organism layer (key k, square cells of cell_m)
   // round (x, s), the one holding it and its eight neighbours, in which an
@@ -52,6 +57,7 @@ class Fouling {
   double cellDensity(std::int64_t i, std::int64_t j, std::uint64_t layer, double x, double s) const;
   std::uint64_t seed_;
   HullStructure structure_;
+  bool fouled_;
   std::uint64_t identity_;  // a hash of what density() depends on
 };
 

@@ -15,20 +15,23 @@ constexpr int kRegionSamples = 40;  // per side of a region, for its cover
 }  // namespace
 
 SurfaceDetail HullAppearance::detailAt(double x, double s) const {
-  auto noise = [&](double scale_m, std::uint64_t layer) { return valueNoise(x, s, scale_m, mix64(seed_ * 31 + layer)); };
-  // Red antifouling paint, worn to grey primer where a slow noise peaks,
-  // mottled at 1.5 and 6 mm as sprayed and weathered paint is (texture the
-  // stereo matcher needs); the recess of the sea chest is dark with grime.
-  const double wear = noise(0.5, 7) + 0.3 * noise(0.05, 8);
-  const double mottle = 0.75 + 0.4 * (0.6 * noise(0.0015, 9) + 0.4 * noise(0.006, 10));
-  Eigen::Vector3d colour = wear > 1.05 ? Eigen::Vector3d(0.38, 0.38, 0.36) : Eigen::Vector3d(0.42, 0.10, 0.07);
-  colour *= mottle;
-  if (structure_.weldDistance(x, s) < structure_.weld_half_width_m) colour *= 0.7;
-  if (structure_.inSeaChestRecess(x, s)) colour *= 0.35;
+  // Red antifouling paint with its faint texture and its runs and sags.
+  const double excess = film_.excessThickness(x, s);
+  // Where the film is thicker it is a little deeper in colour, by up to 4 %.
+  Eigen::Vector3d colour =
+      Eigen::Vector3d(0.42, 0.10, 0.07) * film_.shade(x, s) * (1 - 0.04 * excess / PaintFilm::kThickestExcessM);
+  double height = structure_.steelHeight(x, s) + excess;
+  if (condition_ == HullCondition::kInService) {
+    const PaintDamage::Sample damaged = damage_.apply(x, s, colour);
+    colour = damaged.colour;
+    height += damaged.height_m;
+    // Grime gathers along the weld beads and in the sea chest's recess.
+    if (structure_.weldDistance(x, s) < structure_.weld_half_width_m) colour *= 0.7;
+    if (structure_.inSeaChestRecess(x, s)) colour *= 0.35;
+  }
   // A brownish-green slime film over it.
   const double film = 0.7 * fouling_.slime(x, s);
   colour = (1 - film) * colour + film * Eigen::Vector3d(0.20, 0.22, 0.10);
-  double height = structure_.steelHeight(x, s);
   if (const std::optional<Organism> organism = fouling_.macrofouling(x, s)) {
     colour = organism->colour;
     height += organism->height_m;
@@ -37,8 +40,10 @@ SurfaceDetail HullAppearance::detailAt(double x, double s) const {
 }
 
 // Barnacles reach 0.55 x 6 mm, tube worms 1.6 x 1.3 mm, algae 1.5 mm, on
-// top of a weld bead at most.
-double HullAppearance::highestRelief() const { return structure_.weld_height_m + 0.0034; }
+// top of a weld bead, a run of paint and a blister at most.
+double HullAppearance::highestRelief() const {
+  return structure_.weld_height_m + PaintFilm::kThickestExcessM + PaintDamage::kHighestBlisterM + 0.0034;
+}
 double HullAppearance::lowestRelief() const { return structure_.sea_chest ? -structure_.sea_chest->recess_m : 0.0; }
 
 int HullAppearance::regionAt(double x, double s) const {

@@ -6,7 +6,10 @@
 #include <string>
 
 #include "simulator/fouling.h"
+#include "simulator/hull_condition.h"
 #include "simulator/hull_structure.h"
+#include "simulator/paint_damage.h"
+#include "simulator/paint_film.h"
 
 namespace hullmap {
 
@@ -23,13 +26,18 @@ struct SurfaceDetail {
 constexpr int kSeaChestRegion = 0;
 
 // What the hull looks like at surface coordinates (x, s) (hull_form.h): the
-// steelwork (hull_structure.h) in antifouling paint, worn through to primer
-// in places, under a slime film and macrofouling (fouling.h), with its
-// relief. Deterministic for a seed.
+// steelwork (hull_structure.h) in antifouling paint as it was applied
+// (paint_film.h), in service worn, scratched, blistered and stained
+// (paint_damage.h) and under a slime film and macrofouling (fouling.h),
+// with its relief. Deterministic for a seed.
 class HullAppearance {
  public:
-  HullAppearance(std::uint64_t seed, HullStructure structure)
-      : seed_(seed), structure_(structure), fouling_(seed, structure) {}
+  HullAppearance(std::uint64_t seed, HullStructure structure, HullCondition condition = HullCondition::kInService)
+      : structure_(structure),
+        condition_(condition),
+        film_(seed),
+        damage_(seed, structure),
+        fouling_(seed, structure, condition) {}
 
   SurfaceDetail detailAt(double x, double s) const;
   // The greatest height detailAt can give, and the lowest.
@@ -37,6 +45,7 @@ class HullAppearance {
   double lowestRelief() const;
 
   const HullStructure& structure() const { return structure_; }
+  HullCondition condition() const { return condition_; }
 
   // The region holding (x, s): kSeaChestRegion, or 1 + 100 floor(x) + floor(s)
   // for the open hull's square at (floor(x), floor(s)) metres.
@@ -55,8 +64,10 @@ class HullAppearance {
   };
   Bounds regionBounds(int region) const;
 
-  std::uint64_t seed_;
   HullStructure structure_;
+  HullCondition condition_;
+  PaintFilm film_;
+  PaintDamage damage_;
   Fouling fouling_;
 };
 

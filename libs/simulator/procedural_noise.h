@@ -27,6 +27,15 @@ inline double latticeValue(std::int64_t i, std::int64_t j, std::uint64_t key) {
   return (h >> 11) * (1.0 / 9007199254740992.0);
 }
 
+// The draws of cell (i, j) of a layer of seeded features (a run of paint,
+// a scratch): uniform values in [0, 1), one per index, so that each
+// feature's size, place and kind depend only on its cell.
+struct CellDraws {
+  std::int64_t i, j;
+  std::uint64_t key;
+  double operator()(std::uint64_t index) const { return latticeValue(i, j, key + index); }
+};
+
 // Value noise in [0, 1]: lattice values `scale_m` apart, smoothly
 // interpolated (smoothstep) between them.
 inline double valueNoise(double x, double s, double scale_m, std::uint64_t key) {
