@@ -15,6 +15,7 @@ void addSimulateCommand(CLI::App& app) {
     int frames = 0;
     double standoff_m = 0;
     std::string encoding = "rgb";
+    std::string fouling = "normal";
     double exposure_ms = 0;
   };
   auto o = std::make_shared<Options>();
@@ -26,6 +27,7 @@ void addSimulateCommand(CLI::App& app) {
       "frames), survey (20 m of side and bilge, thousands of frames), calibration (checkerboard "
       "or ChArUco images in air and under water with the true board poses).\n\n"
       "Example:\n  hullmap simulate --preset demo --out demo-dive\n"
+      "  hullmap simulate --preset demo --fouling none --out clean-hull-dive\n"
       "  hullmap simulate --preset tiny --encoding bayer_rggb --bit-depth 16 --exposure-ms 4 --out raw-dive\n"
       "  hullmap simulate --preset calibration --board charuco --out calibration-set");
   command->add_option("--preset", o->simulation.preset, "which dive")
@@ -44,6 +46,11 @@ void addSimulateCommand(CLI::App& app) {
   command->add_option("--water", o->simulation.water_type, "Jerlov water type: I IA IB II III 1C 3C 5C 7C 9C")
       ->check(CLI::IsMember(jerlovWaterTypes()))
       ->capture_default_str();
+  command->add_option("--fouling", o->fouling,
+                      "the hull's condition: normal (in service: worn, scratched, blistered and rust-stained paint "
+                      "under slime and macrofouling) or none (freshly painted: the paint's faint texture alone)")
+      ->check(CLI::IsMember(hullConditionNames()))
+      ->capture_default_str();
   command->add_option("--board", o->simulation.calibration_board,
                       "the calibration preset's board: checkerboard (9 x 6 inner corners, 4 cm) or charuco "
                       "(10 x 7 squares of 5 cm, 3.75 cm DICT_4X4_50 markers, seen in part near the image corners)")
@@ -54,6 +61,7 @@ void addSimulateCommand(CLI::App& app) {
     const std::optional<ImageEncoding> encoding = imageEncodingFromName(o->encoding);
     if (!encoding) throw InputError("--encoding: unknown encoding '" + o->encoding + "'");
     o->simulation.encoding = *encoding;
+    o->simulation.condition = *hullConditionFromName(o->fouling);
     o->simulation.exposure_s = o->exposure_ms / 1000;
     if (o->frames > 0) o->simulation.frames = o->frames;
     if (o->standoff_m > 0) o->simulation.standoff_m = o->standoff_m;

@@ -86,7 +86,7 @@ SimulationReport simulateDive(const SimulationOptions& options) {
   const RigOptics rig_optics = defaultRigOptics();
   const HullDivePlan plan = planHullDive(options, rig, rig_optics);
   const std::vector<StampedPose>& poses = plan.poses;
-  const HullAppearance appearance(options.seed, plan.structure);
+  const HullAppearance appearance(options.seed, plan.structure, options.condition);
   HullScene scene(plan.hull, appearance);
   StagingFolder staging_folder(options.output_folder);  // all or nothing
   const fs::path& staging = staging_folder.path();
@@ -134,6 +134,7 @@ SimulationReport simulateDive(const SimulationOptions& options) {
                               {"draft_m", plan.hull.draft_m},
                               {"bilge_radius_m", plan.hull.bilge_radius_m},
                               {"appearance_seed", options.seed},
+                              {"fouling", hullConditionName(options.condition)},
                               {"butt_welds", {{"x_offset_m", plan.structure.butt_offset_m},
                                               {"spacing_m", plan.structure.butt_spacing_m}}},
                               {"seam_welds", {{"spacing_m", plan.structure.seam_spacing_m}}},

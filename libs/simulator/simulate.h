@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dataset/dive.h"
+#include "simulator/hull_condition.h"
 
 namespace hullmap {
 
@@ -20,6 +21,7 @@ struct SimulationOptions {
   int bit_depth = 8;
   double exposure_s = 0;         // > 0: motion blur over this exposure
   std::string water_type = "3C"; // Jerlov's (jerlov_water.h): coastal 3C is harbour-like
+  HullCondition condition = HullCondition::kInService;  // --fouling: normal, or none for a freshly painted hull
   std::optional<std::string> calibration_board;  // the calibration preset's: checkerboard (unless told) or charuco
 };
 
@@ -35,7 +37,8 @@ std::vector<std::string> simulationPresets();
 // (README): left/ and right/ PNG images, rig.json, dive.json, and beside
 // them ground_truth/ with the left camera's world_from_camera poses (TUM),
 // a float32 depth map (TIFF, metres, camera-frame z; 0 where no hull) per
-// frame and camera, and hull.json (the hull form and the appearance seed).
+// frame and camera, and hull.json (the hull form, the appearance seed and
+// the hull's condition).
 // Assembled under a temporary name and renamed at the end. Shows progress.
 SimulationReport simulateDive(const SimulationOptions& options);
 
