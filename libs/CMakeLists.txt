@@ -94,6 +94,7 @@ add_library(hullmap_simulator
   simulator/hull_scene.cpp
   simulator/survey.cpp
   simulator/depth_render.cpp
+  simulator/marine_snow.cpp
   simulator/renderer.cpp
   simulator/image_encoding.cpp
   simulator/hull_mesh.cpp

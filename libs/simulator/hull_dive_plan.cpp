@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "simulator/jerlov_water.h"
+#include "simulator/procedural_noise.h"
 #include "simulator/survey.h"
 
 namespace hullmap {
@@ -26,6 +27,10 @@ HullDivePlan planHullDive(const SimulationOptions& options, const StereoRig& rig
   HullDivePlan plan;
   plan.hull = HullForm{30, 6, 5, 1.5};
   plan.water = jerlovWater(options.water_type, optics.wavelengths_nm);
+  // Marine snow at an assumed one particle per litre: in-situ counts of
+  // aggregates above 0.5 mm span orders of magnitude round that in coastal
+  // surface waters (Alldredge & Silver 1988 review them).
+  plan.water.marine_snow = MarineSnow{1000, mix64(options.seed ^ 0x6d61726e65ULL)};
   SurveyPlan survey;
   survey.s_start_m = 2.0;  // down the side, towards the bilge
   if (options.preset == "tiny") {

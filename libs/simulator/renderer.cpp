@@ -43,6 +43,30 @@ RigidTransform poseDuringExposure(const Exposure& exposure, double time) {
   return pose;
 }
 
+// Marine snow in front of the surfaces: a lane whose ray meets a particle
+// before the surface it hit (or where it hit none) sees the particle.
+// Most pixels have none near them, so that the test costs a table read.
+void hitSnow(const SnowInView& snow, int v, const int (&pixel_of)[kLanes], const LaneVector3& origin,
+             const LaneVector3& direction, LaneMask traced, Scene::LaneHits& hits) {
+  for (int lane = 0; lane < kLanes; ++lane) {
+    if (!traced[lane] || !snow.mayCover(pixel_of[lane], v)) continue;
+    const std::optional<SnowInView::Hit> particle =
+        snow.firstHit(pixel_of[lane], v, Eigen::Vector3d(origin.x[lane], origin.y[lane], origin.z[lane]),
+                      Eigen::Vector3d(direction.x[lane], direction.y[lane], direction.z[lane]),
+                      hits.hit[lane] ? hits.distance[lane] : INFINITY);
+    if (!particle) continue;
+    hits.hit[lane] = -1;
+    hits.distance[lane] = particle->distance;
+    hits.point.x[lane] = particle->point.x();
+    hits.point.y[lane] = particle->point.y();
+    hits.point.z[lane] = particle->point.z();
+    hits.normal.x[lane] = particle->normal.x();
+    hits.normal.y[lane] = particle->normal.y();
+    hits.normal.z[lane] = particle->normal.z();
+    for (int c = 0; c < 3; ++c) hits.albedo[c][lane] = particle->albedo[c];
+  }
+}
+
 // What the lanes' rays bring to the pixel in one channel: the light the
 // surface reflects and the water's veil, before vignetting.
 Lanes shade(const Scene::LaneHits& hits, const PoseLanes& pose, Channel channel, const WaterOptics& water,
@@ -113,6 +137,7 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
   }
   const PoseLanes still_pose = PoseLanes::uniform(rotations[0], positions[0]);
   scene.prepareFor(probeRays(camera, exposure, moving));
+  const SnowInView snow(water.marine_snow, camera, exposure.open, exposure.close);
 #pragma omp parallel
   {
     std::vector<double> sums;  // the row's pixels, three channels each
@@ -159,7 +184,9 @@ cv::Mat3f renderImage(const Scene& scene, const WaterOptics& water, const Refrac
           // No ray past the port's rim or on total internal reflection: dark.
           const LaneMask traced = in_view & camera.raysThroughPort(in_air, channel, origin, direction);
           if (!any(traced)) continue;
-          const Scene::LaneHits hits = scene.intersectLanes(pose * origin, pose.rotate(direction), traced);
+          const LaneVector3 world_origin = pose * origin, world_direction = pose.rotate(direction);
+          Scene::LaneHits hits = scene.intersectLanes(world_origin, world_direction, traced);
+          hitSnow(snow, v, pixel_of, world_origin, world_direction, traced, hits);
           // The lens' natural vignetting, cos^4 of the angle off its axis.
           const Lanes values = shade(hits, pose, channel, water, settings) * in_air.z * in_air.z * in_air.z * in_air.z;
           for (int lane = 0; lane < kLanes; ++lane) {

@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/refractive_camera.h"
+#include "simulator/marine_snow.h"
 #include "simulator/scene.h"
 #include "stereo/stereo_rig.h"
 
@@ -14,11 +15,13 @@ namespace hullmap {
 // underwater image formation model"): the signal reflected by the hull
 // decays as exp(-beta_D z) over its path z, and backscatter builds up as
 // B_inf (1 - exp(-beta_B z)) along the line of sight, both per channel.
-// All zero: clear air.
+// Marine snow (marine_snow.h), the particles large enough to be seen one by
+// one, is traced as surfaces in the water. All zero: clear air.
 struct WaterOptics {
   PerChannel<double> direct_attenuation_per_m;  // beta_D
   PerChannel<double> backscatter_per_m;         // beta_B
   PerChannel<double> veiling_light;             // B_inf, in image units 0 to 1
+  MarineSnow marine_snow;
 };
 
 struct RenderSettings {
@@ -39,7 +42,8 @@ struct Exposure {
 // colour channel at its own refractive indices (so the port's chromatic
 // aberration and distance-dependent distortion appear), each sample at its
 // own moment of the exposure (motion blur), lit by lights at the camera,
-// attenuated and veiled by the water, darkened by the lens' cos^4
+// attenuated and veiled by the water, its marine snow in front of the
+// surfaces, darkened by the lens' cos^4
 // vignetting and given Gaussian sensor noise. Linear intensity, channels in
 // Channel order (red, green, blue), unclamped. Deterministic for a frame
 // seed, whatever the threads.
