@@ -34,6 +34,8 @@ hullmap_test(test_dive_check libs/dataset/dive_check_test.cpp hullmap_dataset op
 hullmap_test(test_hull_form libs/simulator/hull_form_test.cpp hullmap_simulator)
 hullmap_test(test_survey libs/simulator/survey_test.cpp hullmap_simulator)
 hullmap_test(test_hull_scene libs/simulator/hull_scene_test.cpp hullmap_simulator)
+hullmap_test(test_paint libs/simulator/paint_test.cpp hullmap_simulator)
+hullmap_test(test_marine_snow libs/simulator/marine_snow_test.cpp hullmap_simulator hullmap_rig)
 hullmap_test(test_hull_mesh libs/simulator/hull_mesh_test.cpp hullmap_simulator)
 hullmap_test(test_image_encoding libs/simulator/image_encoding_test.cpp hullmap_simulator)
 hullmap_test(test_renderer libs/simulator/renderer_test.cpp hullmap_simulator hullmap_rig OpenMP::OpenMP_CXX)

@@ -187,7 +187,7 @@ std::optional<SnowInView::Hit> SnowInView::firstHit(int u, int v, const Eigen::V
   }
   if (!nearest) return std::nullopt;
   const Eigen::Vector3d point = origin + nearest_distance * direction;
-  return Hit{nearest_distance, point, (point - nearest->centre) / nearest->radius_m, nearest->albedo};
+  return Hit{nearest_distance, point, (point - nearest->centre).normalized(), nearest->albedo};
 }
 
 }  // namespace hullmap

@@ -140,6 +140,39 @@ TEST(HullScene, FindsTheFirstCrossingOfTheReliefAsBruteForceDoes) {
   EXPECT_GT(relief_hits, 30);  // the rays met fouling, welds and the recess, not only paint
 }
 
+TEST(HullScene, MeetsThePaintsRunsSagsAndBlistersWhereBruteForceDoes) {
+  // The paint's relief is part of the traced surface, so that the depth
+  // ground truth holds it exactly: rays aimed at thickened paint (runs and
+  // sags on a fresh hull, blisters too in service) meet the relief where a
+  // dense search along them does.
+  for (HullCondition condition : {HullCondition::kFreshlyPainted, HullCondition::kInService}) {
+    const HullStructure plating;
+    const HullAppearance appearance(3, plating, condition);
+    const HullScene scene(kHull, appearance);
+    std::vector<Eigen::Vector2d> targets;
+    for (double x = 10; x < 12 && targets.size() < 40; x += 0.0013) {
+      for (double s = 1; s < 3 && targets.size() < 40; s += 0.0017) {
+        const double paint = appearance.detailAt(x, s).height_m - plating.steelHeight(x, s);
+        if (paint > 5e-5 && paint < PaintFilm::kThickestExcessM + PaintDamage::kHighestBlisterM) targets.push_back({x, s});
+      }
+    }
+    ASSERT_EQ(targets.size(), 40u);
+    std::mt19937_64 random(6);
+    std::uniform_real_distribution<double> tilt(-0.5, 0.5);
+    for (const Eigen::Vector2d& target : targets) {
+      const Eigen::Vector3d normal = kHull.normalAt(target.y()), tangent = kHull.sectionTangentAt(target.y());
+      const Eigen::Vector3d direction =
+          (-normal + tilt(random) * Eigen::Vector3d::UnitX() + tilt(random) * tangent).normalized();
+      const Eigen::Vector3d origin = kHull.pointAt(target.x(), target.y()) - 0.5 * direction;
+      const std::optional<SurfaceSample> hit = scene.intersect(origin, direction);
+      const std::optional<double> expected = firstCrossing(kHull, scene.atlas(), origin, direction, 0.49, 0.51);
+      ASSERT_TRUE(hit && expected);
+      ASSERT_NEAR(hit->distance, *expected, 1e-7) << target.transpose();
+      EXPECT_GT(locateOnHull(kHull, hit->point).height, 1e-5);  // on the paint's relief, not under it
+    }
+  }
+}
+
 TEST(HullScene, FollowsRaysThatCrossFromAFlatPartOntoTheBilgeInsideTheRelief) {
   const HullAppearance appearance(3, HullStructure{});
   const HullScene scene(kHull, appearance);

@@ -61,7 +61,7 @@ TEST(Renderer, IsTheSameWhateverTheThreadsAndDiffersWithTheSeed) {
   const StereoRig rig = defaultRig();
   const EdgeScene scene;
   const RenderSettings settings;
-  const WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}};
+  const WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}, MarineSnow{}};
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const cv::Mat3f a = renderImage(scene, water, rig.left, Exposure::still({}), settings, 7);
@@ -78,7 +78,7 @@ TEST(Renderer, SensorNoiseIsNormalWithItsSigmaAndIndependentAcrossChannelsAndPix
   const EdgeScene scene;
   RenderSettings settings;
   settings.samples_per_axis = 1;
-  const WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}};
+  const WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}, MarineSnow{}};
   settings.noise_sigma = 0;
   const cv::Mat3f clean = renderImage(scene, water, rig.left, Exposure::still({}), settings, 3);
   settings.noise_sigma = 0.01;
@@ -127,7 +127,7 @@ TEST(Renderer, RaysThatMeetNothingSeeTheVeilingLightOrDarknessInClearAir) {
   const cv::Mat3f air = renderImage(EmptyScene{}, WaterOptics{}, rig.left, Exposure::still({}), settings, 1);
   EXPECT_TRUE(cv::checkRange(air));  // no NaN
   EXPECT_EQ(cv::norm(air, cv::NORM_INF), 0);
-  const WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}};
+  const WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}, MarineSnow{}};
   const cv::Mat3f veiled = renderImage(EmptyScene{}, water, rig.left, Exposure::still({}), settings, 1);
   // At the centre, where vignetting is nil, the full veiling light of green.
   EXPECT_NEAR(veiled(384, 512)[1], 0.1, 1e-3);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/atomic_file.h"
@@ -76,6 +77,32 @@ TEST_F(Simulation, TheSameSeedGivesTheSameBytes) {
     EXPECT_EQ(readFile((root_ / "a" / file).string()), readFile((root_ / "b" / file).string())) << file;
   }
   EXPECT_NE(readFile((root_ / "a" / "left/000000.png").string()), readFile((root_ / "c" / "left/000000.png").string()));
+}
+
+TEST_F(Simulation, AFreshlyPaintedHullHasNoMacrofoulingAndSaysSo) {
+  SimulationOptions options;
+  options.condition = HullCondition::kFreshlyPainted;
+  simulate("clean", options);
+  simulate("fouled", SimulationOptions{});
+  const nlohmann::json hull = nlohmann::json::parse(readFile((root_ / "clean" / "ground_truth" / "hull.json").string()));
+  EXPECT_EQ(hull.at("fouling"), "none");
+  EXPECT_EQ(nlohmann::json::parse(readFile((root_ / "fouled" / "ground_truth" / "hull.json").string())).at("fouling"),
+            "normal");
+  const nlohmann::json regions =
+      nlohmann::json::parse(readFile((root_ / "clean" / "ground_truth" / "regions.json").string())).at("regions");
+  ASSERT_FALSE(regions.empty());
+  for (const nlohmann::json& region : regions) {
+    EXPECT_EQ(region.at("macrofouling_cover_percent"), 0.0);
+    EXPECT_EQ(region.at("level_of_fouling"), 0);
+  }
+  // The clean hull's image is smoother: its spread of brightness is far
+  // below the fouled one's.
+  auto spread = [&](const std::string& name) {
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(cv::imread((root_ / name / "left" / "000000.png").string()), mean, deviation);
+    return deviation[2];  // red
+  };
+  EXPECT_LT(spread("clean"), spread("fouled"));
 }
 
 TEST_F(Simulation, WritesBayerAndSixteenBitImagesThatDiveCheckAccepts) {
