@@ -58,7 +58,11 @@ PaintDamage::Sample PaintDamage::apply(double x, double s, const Eigen::Vector3d
 int PaintDamage::wearDepth(double x, double s) const {
   // Slow noise peaks where the hull rubs (fenders, the quay) and on the
   // weld beads, whose edges hold the thinnest film.
-  double wear = valueNoise(x, s, 0.5, key(1)) + 0.3 * valueNoise(x, s, 0.05, key(2));
+  // The fine noise and the weld add at most 0.4: below 0.65 the slow
+  // noise alone says the paint is intact, and the rest need not be worked out.
+  double wear = valueNoise(x, s, 0.5, key(1));
+  if (wear <= 0.65) return 0;
+  wear += 0.3 * valueNoise(x, s, 0.05, key(2));
   if (structure_.weldDistance(x, s) < 1.5 * structure_.weld_half_width_m) wear += 0.1;
   if (wear > 1.17) return 2;
   return wear > 1.05 ? 1 : 0;
@@ -93,7 +97,10 @@ PaintDamage::Scratch PaintDamage::scratch(double x, double s) const {
 PaintDamage::Blister PaintDamage::blister(double x, double s) const {
   // Patches where the coating lost adhesion (osmosis, cathodic
   // disbonding), blisters thickening towards their middle.
-  const double patch = valueNoise(x, s, 0.25, key(30)) + 0.35 * valueNoise(x, s, 0.04, key(31));
+  // (The fine noise adds at most 0.35: below 0.65 there is no patch.)
+  double patch = valueNoise(x, s, 0.25, key(30));
+  if (patch <= 0.65) return {};
+  patch += 0.35 * valueNoise(x, s, 0.04, key(31));
   if (patch <= 1.0) return {};
   constexpr double kCellM = 0.007;
   const auto i = static_cast<std::int64_t>(std::floor(x / kCellM));
