@@ -80,6 +80,7 @@ SnowInView::SnowInView(const MarineSnow& snow, const RefractiveCamera& camera, c
   if (!(snow.particles_per_m3 > 0)) return;
   const bool moving = !open.translation.isApprox(close.translation, 0) || !open.rotation.isApprox(close.rotation, 0);
   const std::array<RigidTransform, 2> poses{open, close};
+  const std::array<RigidTransform, 2> cameras_from_world{open.inverse(), close.inverse()};
   const int pose_count = moving ? 2 : 1;
 
   // The world box that the image's rays sweep out to the farthest range,
@@ -120,7 +121,7 @@ SnowInView::SnowInView(const MarineSnow& snow, const RefractiveCamera& camera, c
     double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
     bool seen = true;
     for (int p = 0; p < pose_count && seen; ++p) {
-      const Eigen::Vector3d centre = poses[p].inverse() * particle.centre;
+      const Eigen::Vector3d centre = cameras_from_world[p] * particle.centre;
       if (port.normal.dot(centre) < port.distance_m + port.thickness_m + kClearOfPortM || centre.norm() > kFarthestM) {
         seen = false;
         break;
@@ -128,9 +129,10 @@ SnowInView::SnowInView(const MarineSnow& snow, const RefractiveCamera& camera, c
       // Two directions across the line of sight, for the rim.
       const Eigen::Vector3d sight = centre.normalized();
       const Eigen::Vector3d across = sight.unitOrthogonal(), up = sight.cross(across);
-      const std::optional<Eigen::Vector2d> middle = camera.projectToImagePlane(centre, Channel::kGreen);
-      const std::optional<Eigen::Vector2d> side = camera.projectToImagePlane(centre + particle.radius_m * across, Channel::kGreen);
-      const std::optional<Eigen::Vector2d> top = camera.projectToImagePlane(centre + particle.radius_m * up, Channel::kGreen);
+      auto project = [&](const Eigen::Vector3d& point) { return camera.projectToImagePlane(point, Channel::kGreen); };
+      const std::optional<Eigen::Vector2d> middle = project(centre);
+      const std::optional<Eigen::Vector2d> side = project(centre + particle.radius_m * across);
+      const std::optional<Eigen::Vector2d> top = project(centre + particle.radius_m * up);
       if (!middle || !side || !top) {
         seen = false;
         break;
@@ -146,7 +148,9 @@ SnowInView::SnowInView(const MarineSnow& snow, const RefractiveCamera& camera, c
       }
     }
     if (!seen || u1 < 0 || v1 < 0 || u0 > size.width - 1 || v0 > size.height - 1) continue;
-    auto clampTo = [](double value, int last) { return static_cast<int>(std::clamp(std::round(value), 0.0, static_cast<double>(last))); };
+    auto clampTo = [](double value, int last) {
+      return static_cast<int>(std::clamp(std::round(value), 0.0, static_cast<double>(last)));
+    };
     particles_.push_back(particle);
     footprints.push_back({clampTo(u0, size.width - 1), clampTo(u1, size.width - 1), clampTo(v0, size.height - 1),
                           clampTo(v1, size.height - 1)});

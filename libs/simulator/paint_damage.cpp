@@ -38,7 +38,8 @@ PaintDamage::Sample PaintDamage::apply(double x, double s, const Eigen::Vector3d
   if (wear == 1) colour = kPrimer;
   if (const Scratch cut = scratch(x, s); cut.cover > 0) {
     // Below the weathered skin the antifouling is about 10 % brighter.
-    const Eigen::Vector3d exposed = cut.to_primer || wear == 1 ? Eigen::Vector3d(0.9 * kPrimer) : Eigen::Vector3d(1.1 * paint);
+    const Eigen::Vector3d exposed =
+        cut.to_primer || wear == 1 ? Eigen::Vector3d(0.9 * kPrimer) : Eigen::Vector3d(1.1 * paint);
     colour = (1 - cut.cover) * colour + cut.cover * exposed;
   }
   if (wear == 0) {
@@ -88,7 +89,8 @@ PaintDamage::Scratch PaintDamage::scratch(double x, double s) const {
     const Eigen::Vector2d offset = Eigen::Vector2d(x, s) - centre;
     const double t = std::clamp(offset.dot(along), -0.5 * length, 0.5 * length);
     const double distance = (offset - t * along).norm();
-    const double cover = std::clamp((half_width + 0.5 * SurfaceAtlas::kSpacingM - distance) / SurfaceAtlas::kSpacingM, 0.0, 1.0);
+    constexpr double kGrid = SurfaceAtlas::kSpacingM;
+    const double cover = std::clamp((half_width + 0.5 * kGrid - distance) / kGrid, 0.0, 1.0);
     if (cover > found.cover) found = Scratch{cover, draw(6) < 0.4};
   }
   return found;
@@ -135,8 +137,8 @@ double PaintDamage::rustStain(double x, double s) const {
   }
   // Beside a butt weld (across the ship): sources in 30 cm cells down it,
   // each on one side of the bead.
-  const double butt = structure_.butt_offset_m +
-                      structure_.butt_spacing_m * std::round((x - structure_.butt_offset_m) / structure_.butt_spacing_m);
+  const double spacing = structure_.butt_spacing_m;
+  const double butt = structure_.butt_offset_m + spacing * std::round((x - structure_.butt_offset_m) / spacing);
   constexpr double kCellM = 0.3;
   const auto j = static_cast<std::int64_t>(std::floor(s / kCellM));
   const CellDraws draw{static_cast<std::int64_t>(std::lround(butt * 1000)), j, key(41)};
