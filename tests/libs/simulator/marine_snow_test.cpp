@@ -130,5 +130,34 @@ TEST(MarineSnow, AppearsAsFewBrightSpecksTheSameForTheSameSeed) {
   EXPECT_LT(changed, static_cast<int>(clear.total() / 100));
 }
 
+TEST(MarineSnow, LiesInDifferentPlacesInTheLeftAndTheRightImage) {
+  // The particles are near the rig, so their disparity is far larger than
+  // the wall's: the specks of the two views hardly ever coincide.
+  const StereoRig rig = defaultRig();
+  RenderSettings settings;
+  settings.samples_per_axis = 1;
+  settings.noise_sigma = 0;
+  WaterOptics water{{{0.4, 0.1, 0.2}}, {{0.4, 0.1, 0.2}}, {{0.02, 0.1, 0.1}}, MarineSnow{}};
+  const Exposure left = Exposure::still({}), right = Exposure::still(rig.right_from_left.inverse());
+  const cv::Mat3f clear_left = renderImage(WallScene{}, water, rig.left, left, settings, 1);
+  const cv::Mat3f clear_right = renderImage(WallScene{}, water, rig.right, right, settings, 2);
+  water.marine_snow = kSnow;
+  const cv::Mat3f snowy_left = renderImage(WallScene{}, water, rig.left, left, settings, 1);
+  const cv::Mat3f snowy_right = renderImage(WallScene{}, water, rig.right, right, settings, 2);
+  int in_left = 0, in_right = 0, in_both = 0;
+  for (int v = 0; v < clear_left.rows; ++v) {
+    for (int u = 0; u < clear_left.cols; ++u) {
+      const bool speck_left = snowy_left(v, u)[1] != clear_left(v, u)[1];
+      const bool speck_right = snowy_right(v, u)[1] != clear_right(v, u)[1];
+      in_left += speck_left;
+      in_right += speck_right;
+      in_both += speck_left && speck_right;
+    }
+  }
+  EXPECT_GT(in_left, 50);
+  EXPECT_GT(in_right, 50);
+  EXPECT_LT(in_both, std::min(in_left, in_right) / 5);
+}
+
 }  // namespace
 }  // namespace hullmap
