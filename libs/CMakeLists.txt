@@ -83,6 +83,9 @@ target_link_libraries(hullmap_calibration
 add_library(hullmap_simulator
   simulator/hull_form.cpp
   simulator/hull_structure.cpp
+  simulator/hull_condition.cpp
+  simulator/paint_film.cpp
+  simulator/paint_damage.cpp
   simulator/fouling.cpp
   simulator/hull_appearance.cpp
   simulator/scene.cpp
@@ -93,6 +96,7 @@ add_library(hullmap_simulator
   simulator/hull_scene.cpp
   simulator/survey.cpp
   simulator/depth_render.cpp
+  simulator/marine_snow.cpp
   simulator/renderer.cpp
   simulator/image_encoding.cpp
   simulator/hull_mesh.cpp
