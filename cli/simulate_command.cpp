@@ -22,13 +22,14 @@ void addSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(
       "simulate",
-      "simulate a dive along a ship's hull with the default rig: refractive per-channel images, "
+      "simulate a dive along a ship's hull with the default rig (or --rig): refractive per-channel images, "
       "ground truth (poses, depth maps, the hull mesh with its Level of Fouling), as a dive folder. "
       "Presets: tiny (3 frames, for tests), demo (a 1.5 m x 1.2 m patch round a sea chest, about 130 "
       "frames), survey (20 m of side and bilge, thousands of frames), calibration (checkerboard "
       "or ChArUco images in air and under water with the true board poses).\n\n"
       "Example:\n  hullmap simulate --preset demo --out demo-dive\n"
       "  hullmap simulate --preset demo --fouling none --out clean-hull-dive\n"
+      "  hullmap simulate --preset demo --frames 10 --rig tilted-port-rig.json --out tilted-port-dive\n"
       "  hullmap simulate --preset tiny --encoding bayer_rggb --bit-depth 16 --exposure-ms 4 --out raw-dive\n"
       "  hullmap simulate --preset calibration --board charuco --out calibration-set");
   command->add_option("--preset", o->simulation.preset, "which dive")
@@ -51,6 +52,10 @@ void addSimulateCommand(CLI::App& app) {
                       "the hull's condition: normal (in service: worn, scratched, blistered and rust-stained paint "
                       "under slime and macrofouling) or none (freshly painted: the paint's faint texture alone)")
       ->check(CLI::IsMember(hullConditionNames()))
+      ->capture_default_str();
+  command->add_option("--rig", o->simulation.rig,
+                      "the rig that takes the hull presets' images: 'default' or a rig file that gives an "
+                      "environment (its water's indices are computed per channel), e.g. another port or lens")
       ->capture_default_str();
   command->add_option("--board", o->simulation.calibration_board,
                       "the calibration preset's board: checkerboard (9 x 6 inner corners, 4 cm) or charuco "

@@ -20,6 +20,9 @@ inline void addStereoOptions(CLI::App* command, RefractiveStereoOptions* options
       ->check(CLI::Range(16, 512))
       ->capture_default_str();
   SemiGlobalOptions& matching = options->matching;
+  command->add_option("--blur-px", matching.prefilter_sigma_px, "sigma of the Gaussian blur before the census, px (0: none)")
+      ->check(finiteIn(0.0, 5.0, "px"))
+      ->capture_default_str();
   command->add_option("--p1", matching.p1, "penalty for a change of one disparity, census bits")
       ->check(CLI::Range(1, 60))
       ->capture_default_str();

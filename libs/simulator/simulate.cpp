@@ -12,7 +12,7 @@
 #include "core/staging_folder.h"
 #include "dataset/dive.h"
 #include "dataset/image_file.h"
-#include "rig/default_rig.h"
+#include "rig/rig_file.h"
 #include "simulator/calibration_set.h"
 #include "simulator/depth_render.h"
 #include "simulator/hull_mesh.h"
@@ -80,10 +80,19 @@ std::vector<std::string> simulationPresets() {
 }
 
 SimulationReport simulateDive(const SimulationOptions& options) {
-  if (options.preset == "calibration") return simulateCalibrationSet(options);
+  if (options.preset == "calibration") {
+    if (options.rig != "default") throw InputError("--rig applies to the hull presets only; the calibration set uses the default rig");
+    return simulateCalibrationSet(options);
+  }
   if (options.calibration_board) throw InputError("--board applies to the calibration preset only");
-  const StereoRig rig = defaultRig();
-  const RigOptics rig_optics = defaultRigOptics();
+  // The water's colours depend on the channels' wavelengths, so the rig
+  // must say what its indices are computed from, not just give them.
+  const LoadedRig loaded = loadRigWithOptics(options.rig);
+  if (!loaded.optics) {
+    throw InputError(options.rig + ": gives its media as numbers; the simulator needs an environment and wavelengths");
+  }
+  const StereoRig& rig = loaded.rig;
+  const RigOptics& rig_optics = *loaded.optics;
   const HullDivePlan plan = planHullDive(options, rig, rig_optics);
   const std::vector<StampedPose>& poses = plan.poses;
   const HullAppearance appearance(options.seed, plan.structure, options.condition);

@@ -22,6 +22,7 @@ struct SimulationOptions {
   double exposure_s = 0;         // > 0: motion blur over this exposure
   std::string water_type = "3C"; // Jerlov's (jerlov_water.h): coastal 3C is harbour-like
   HullCondition condition = HullCondition::kInService;  // --fouling: normal, or none for a freshly painted hull
+  std::string rig = "default";   // the rig that takes the hull presets' images: "default" or a rig file with an environment
   std::optional<std::string> calibration_board;  // the calibration preset's: checkerboard (unless told) or charuco
 };
 
@@ -33,7 +34,7 @@ struct SimulationReport {
 
 std::vector<std::string> simulationPresets();
 
-// Simulates a dive with the default rig and writes it as a dive folder
+// Simulates a dive with the options' rig and writes it as a dive folder
 // (README): left/ and right/ PNG images, rig.json, dive.json, and beside
 // them ground_truth/ with the left camera's world_from_camera poses (TUM),
 // a float32 depth map (TIFF, metres, camera-frame z; 0 where no hull) per

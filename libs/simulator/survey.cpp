@@ -66,7 +66,10 @@ std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan&
   const int transects = 1 + static_cast<int>(std::floor((plan.s_end_m - plan.s_start_m) / plan.transect_spacing_m + 1e-9));
   const int frames_per_transect = 1 + static_cast<int>(std::floor((plan.x_end_m - plan.x_start_m) / step + 1e-9));
   std::vector<StampedPose> poses;
-  double time = 0;
+  // Each frame's time from counts, not summed frame after frame: a sum of
+  // 0.2 s steps drifts off the decimal times (0.6000000000000001 s), which
+  // dive.json and the TUM files would then carry.
+  double turns_s = 0;  // the time spent turning between transects so far
   for (int transect = 0; transect < transects; ++transect) {
     const double s = plan.s_start_m + transect * plan.transect_spacing_m;
     const Eigen::Vector3d normal = hull.normalAt(s);
@@ -81,6 +84,7 @@ std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan&
       const double along = frame * step + plan.speed_m_s * time_offset_s;
       const double x = transect % 2 == 0 ? plan.x_start_m + along : plan.x_end_m - along;
       // Wobble about the camera's own axes: pitch about x, yaw about y, roll about z.
+      const double time = turns_s + static_cast<double>(poses.size()) / plan.frame_rate_hz;
       const double moment = time + time_offset_s;
       const Eigen::Matrix3d wobble =
           (Eigen::AngleAxisd(pitch.at(moment), Eigen::Vector3d::UnitX()) *
@@ -91,9 +95,8 @@ std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan&
       world_from_camera.rotation = Eigen::Quaterniond(level * wobble).normalized();
       world_from_camera.translation = hull.pointAt(x, s) + plan.standoff_m * normal;
       poses.push_back({time, world_from_camera});
-      time += 1 / plan.frame_rate_hz;
     }
-    time += plan.transect_spacing_m / plan.speed_m_s;  // the turn to the next transect
+    turns_s += plan.transect_spacing_m / plan.speed_m_s;  // the turn to the next transect
   }
   return poses;
 }

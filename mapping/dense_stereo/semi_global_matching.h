@@ -29,22 +29,23 @@ namespace hullmap {
 //   varies over the disparities by `least_cost_contrast` bits at least),
 //   and belongs to a region of consistent disparity larger than
 //   `speckle_px` pixels.
-// The defaults were chosen on the simulator's demo dive (3 frames, `hullmap
-// bench stereo`): with P2 = 84, 200 px speckles and 3 bits of texture, 39 %
-// of the pixels had depth and 14 % of those were more than 1 % off; with
-// these, 46 % and 20 % (SGBM: 41 to 42 %, 72 %). The speckles' 300 px:
-// over all 130 frames of the flat-painted demo dive (`hullmap eval depth`,
-// with the search bounds of search_bounds.h), 100 px left 0.66 % of the
-// estimates more than 5 % off and a mean error 2.9 times the median, 200 px
-// 0.37 % and 1.9 times, 300 px 0.32 % and 1.8 times, for 1.4 points of
-// completeness.
+// The defaults were chosen on the simulator's demo dive with realistic
+// paint (a fresh coat's texture 1.3 to 1.7 % of its brightness), over 22
+// of its frames and then all 130 (`hullmap eval depth --rig`): with the
+// earlier P1 = 7, P2 = 120, 5 % uniqueness, 42 % of the covisible pixels
+// had depth, 16.7 % of them more than 1 % off; with P1 = 14, P2 = 250 and
+// 8 % uniqueness, 50 % and 15.8 %. The stronger smoothness carries the
+// disparity across the paint's faint stretches. The speckles' 300 px: on
+// the older flat-painted dive, 100 px left 0.66 % of the estimates more
+// than 5 % off and a mean error 2.9 times the median, 300 px 0.32 % and
+// 1.8 times, for 1.4 points of completeness.
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;
   double prefilter_sigma_px = 1.0;  // a Gaussian blur before the census (0: none)
-  int p1 = 7;                     // penalties, in census bits
-  int p2 = 120;
-  double uniqueness = 0.05;       // the best at least this fraction below the next best
+  int p1 = 14;                    // penalties, in census bits
+  int p2 = 250;
+  double uniqueness = 0.08;       // the best at least this fraction below the next best
   int least_cost_contrast = 2;    // bits between the best and the mean cost
   int speckle_px = 300;           // smaller islands of disparity are dropped
   double speckle_step = 1.5;      // disparities differing by more start another island

@@ -78,14 +78,15 @@ SemiGlobalOptions smallRange() {
 }
 
 // The sub-disparity fit leans towards whole disparities ("pixel
-// locking", a known trait of SGM): 0.15 px at a fraction of 0.3 here,
-// 0.1 % of the depth at 0.6 m behind the default rig.
+// locking", a known trait of SGM, stronger with stronger smoothness):
+// 0.20 px at a fraction of 0.3 here with the default P1 = 14 (0.15 px
+// with P1 = 7), under 0.2 % of the depth at 0.6 m behind the default rig.
 TEST(SemiGlobalMatching, FindsAConstantSubpixelDisparityOnRows) {
   const auto [left, right] = shiftedPair(23.3, 0);
   const DisparityMap map = matchSemiGlobal(left, right, nullptr, smallRange());
   const Accuracy accuracy = accuracyOf(map, 23.3, 8);
   EXPECT_GT(accuracy.completeness, 0.95);
-  EXPECT_LT(accuracy.median_error, 0.2);
+  EXPECT_LT(accuracy.median_error, 0.22);
   EXPECT_GT(accuracy.within_half_px, 0.98);
   // Confidence where valid, none where not.
   EXPECT_GT(map.confidence(120, 200), 0);
