@@ -11,14 +11,15 @@ if [ ! -d "$dive" ]; then
 fi
 ./build/hullmap dive check "$dive"
 mkdir -p "$dive/report"
-./build/hullmap camera report --rig "$dive/rig.json" --json "$dive/report/camera.json" --heat-maps "$dive/report"
+# --force: this script's own report of the rig, written anew each run.
+./build/hullmap camera report --rig "$dive/rig.json" --json "$dive/report/camera.json" --heat-maps "$dive/report" --force
 # Dense stereo: every frame's depth map (resumable: frames done are
 # skipped), their errors against the ground truth, and the first frame's
 # point cloud with its heat map.
 ./build/hullmap stereo "$dive" --out "$dive/stereo/depth"
 if [ ! -e "$dive/report/depth_errors.json" ]; then
   rm -f "$dive/report/depth_error_map.png"  # left by a run stopped between the two
-  ./build/hullmap eval depth --gt "$dive/ground_truth/depth" --est "$dive/stereo/depth" \
+  ./build/hullmap eval depth --gt "$dive/ground_truth/depth" --est "$dive/stereo/depth" --rig "$dive/rig.json" \
     --error-map "$dive/report/depth_error_map.png" > "$dive/report/depth_errors.json.partial"
   mv "$dive/report/depth_errors.json.partial" "$dive/report/depth_errors.json"
 fi

@@ -35,9 +35,17 @@ RefractiveStereo::RefractiveStereo(const StereoRig& rig, const RefractiveStereoO
   matching_.min_disparity = std::max(0, static_cast<int>(std::floor(centre.x() - far->x())) - 4);
   if (!curves_.areRows()) bends_ = curves_.bendTable(matching_.min_disparity, matching_.disparities);
   for (Side side : {Side::kLeft, Side::kRight}) {
-    // OpenCV's channel order is blue, green, red.
-    for (const auto& [index, channel] : {std::pair{0, Channel::kBlue}, std::pair{1, Channel::kGreen}, std::pair{2, Channel::kRed}}) {
-      maps_[side == Side::kLeft ? 0 : 1][index] = rectification_.remapTables(side, channel);
+    auto& side_maps = maps_[side == Side::kLeft ? 0 : 1];
+    const RefractiveCamera& camera = side == Side::kLeft ? rig.left : rig.right;
+    const RefractiveIndices& green = camera.media()[Channel::kGreen];
+    // OpenCV's channel order is blue, green, red. A channel that meets the
+    // indices green meets (in air, every one) shares green's tables: each
+    // is an exact projection per pixel, most of this constructor's time.
+    side_maps[1] = rectification_.remapTables(side, Channel::kGreen);
+    for (const auto& [index, channel] : {std::pair{0, Channel::kBlue}, std::pair{2, Channel::kRed}}) {
+      const RefractiveIndices& own = camera.media()[channel];
+      const bool as_green = own.air == green.air && own.port == green.port && own.water == green.water;
+      side_maps[index] = as_green ? side_maps[1] : rectification_.remapTables(side, channel);
     }
   }
   const ImageSize& size = rig.left.imageSize();
