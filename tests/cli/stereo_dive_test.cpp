@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "dataset/image_file.h"
+#include "support/temporary_folder.h"
 
 namespace hullmap::cli {
 namespace {
@@ -37,19 +38,12 @@ TEST(GroupByWater, ANewMatcherOnlyWhereTheIndicesMoveBeyondTheTolerance) {
   EXPECT_NEAR(largestIndexDifference(waterOf(1.34), waterOf(1.3401)), 1e-4, 1e-12);
 }
 
-class OutputFolder : public ::testing::Test {
+class OutputFolder : public testing_support::TemporaryFolderTest {
  protected:
-  void SetUp() override {
-    char folder[] = "/tmp/hullmap-stereo-dive-XXXXXX";
-    ASSERT_NE(mkdtemp(folder), nullptr);
-    root_ = folder;
-  }
-  void TearDown() override { fs::remove_all(root_); }
   std::string stem(size_t frame) const { return depthMapStem(root_.string(), frame); }
   static void writeMap(const std::string& path, int width, int height) {
     writeImageFile(path, cv::Mat1f(height, width, 0.5f));
   }
-  fs::path root_;
 };
 
 TEST_F(OutputFolder, AFrameIsDoneOnlyWhenBothMapsReadBackWhole) {

@@ -9,20 +9,15 @@
 #include <functional>
 
 #include "core/error.h"
+#include "support/temporary_folder.h"
 
 namespace hullmap {
 namespace {
 
 namespace fs = std::filesystem;
 
-class OutputCheck : public ::testing::Test {
+class OutputCheck : public testing_support::TemporaryFolderTest {
  protected:
-  void SetUp() override {
-    char folder[] = "/tmp/hullmap-output-check-XXXXXX";
-    ASSERT_NE(mkdtemp(folder), nullptr);
-    root_ = folder;
-  }
-  void TearDown() override { fs::remove_all(root_); }
   std::string messageOf(const std::function<void()>& check) {
     try {
       check();
@@ -31,7 +26,6 @@ class OutputCheck : public ::testing::Test {
     }
     return "(accepted)";
   }
-  fs::path root_;
 };
 
 TEST_F(OutputCheck, ANewFileMustNotExistAndItsFolderMustTakeFiles) {

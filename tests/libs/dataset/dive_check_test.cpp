@@ -12,18 +12,17 @@
 #include "dataset/dive.h"
 #include "dataset/dive_check.h"
 #include "dataset/dive_init.h"
+#include "support/temporary_folder.h"
 
 namespace hullmap {
 namespace {
 
 namespace fs = std::filesystem;
 
-class DiveFolder : public ::testing::Test {
+class DiveFolder : public testing_support::TemporaryFolderTest {
  protected:
   void SetUp() override {
-    char folder[] = "/tmp/hullmap-dive-XXXXXX";
-    ASSERT_NE(mkdtemp(folder), nullptr);
-    root_ = folder;
+    TemporaryFolderTest::SetUp();
     fs::create_directories(root_ / "cam0");
     fs::create_directories(root_ / "cam1");
     for (int i = 0; i < 3; ++i) {
@@ -39,7 +38,6 @@ class DiveFolder : public ::testing::Test {
     options.output_folder = dive().string();
     report_ = initDive(options);
   }
-  void TearDown() override { fs::remove_all(root_); }
 
   static void writeImage(const fs::path& path, int width, int height, int type) {
     fs::create_directories(path.parent_path());
@@ -59,7 +57,6 @@ class DiveFolder : public ::testing::Test {
     return text;
   }
 
-  fs::path root_;
   DiveInitReport report_;
 };
 

@@ -14,18 +14,17 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "dataset/dive_init.h"
+#include "support/temporary_folder.h"
 
 namespace hullmap {
 namespace {
 
 namespace fs = std::filesystem;
 
-class LoadedDiveTest : public ::testing::Test {
+class LoadedDiveTest : public testing_support::TemporaryFolderTest {
  protected:
   void SetUp() override {
-    char folder[] = "/tmp/hullmap-loaded-dive-XXXXXX";
-    ASSERT_NE(mkdtemp(folder), nullptr);
-    root_ = folder;
+    TemporaryFolderTest::SetUp();
     for (const char* side : {"cam0", "cam1"}) {
       for (int i = 0; i < 3; ++i) writeImage(root_ / side / ("frame" + std::to_string(i) + ".png"), CV_8UC3);
     }
@@ -38,7 +37,6 @@ class LoadedDiveTest : public ::testing::Test {
     options.output_folder = dive().string();
     initDive(options);
   }
-  void TearDown() override { fs::remove_all(root_); }
 
   static void writeImage(const fs::path& path, int type) {
     fs::create_directories(path.parent_path());
@@ -61,7 +59,6 @@ class LoadedDiveTest : public ::testing::Test {
     return "(loaded)";
   }
 
-  fs::path root_;
 };
 
 TEST_F(LoadedDiveTest, GivesEveryFrameTheWaterOfItsTime) {

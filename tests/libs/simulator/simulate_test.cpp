@@ -15,20 +15,15 @@
 #include "rig/default_rig.h"
 #include "simulator/depth_render.h"
 #include "simulator/hull_scene.h"
+#include "support/temporary_folder.h"
 
 namespace hullmap {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Simulation : public ::testing::Test {
+class Simulation : public testing_support::TemporaryFolderTest {
  protected:
-  void SetUp() override {
-    char folder[] = "/tmp/hullmap-simulate-XXXXXX";
-    ASSERT_NE(mkdtemp(folder), nullptr);
-    root_ = folder;
-  }
-  void TearDown() override { fs::remove_all(root_); }
 
   SimulationReport simulate(const std::string& name, std::uint64_t seed) {
     SimulationOptions options;
@@ -41,7 +36,6 @@ class Simulation : public ::testing::Test {
     options.frames = 1;
     return simulateDive(options);
   }
-  fs::path root_;
 };
 
 TEST_F(Simulation, WritesASoundDiveWithItsGroundTruth) {
