@@ -2,28 +2,21 @@
 #include "rig/opencv_calibration.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <opencv2/core.hpp>
 
 #include "core/error.h"
 #include "rig/default_rig.h"
+#include "support/temporary_folder.h"
 
 namespace hullmap {
 namespace {
 
-class OpenCvImport : public ::testing::Test {
+class OpenCvImport : public testing_support::TemporaryFolderTest {
  protected:
-  void SetUp() override {
-    char folder[] = "/tmp/hullmap-opencv-XXXXXX";
-    ASSERT_NE(mkdtemp(folder), nullptr);
-    folder_ = folder;
-  }
-  void TearDown() override { std::system(("rm -rf " + folder_).c_str()); }
-
   // A calibration as cv::stereoCalibrate writes it, T in millimetres.
   std::string write(const std::function<void(cv::FileStorage&)>& extra = nullptr, bool with_m2 = true) {
-    const std::string path = folder_ + "/stereo.yml";
+    const std::string path = root_.string() + "/stereo.yml";
     cv::FileStorage storage(path, cv::FileStorage::WRITE);
     storage << "M1" << (cv::Mat_<double>(3, 3) << 430.1, 0, 511.2, 0, 430.9, 383.4, 0, 0, 1);
     storage << "D1" << (cv::Mat_<double>(1, 5) << -0.1, 0.02, 0.001, -0.002, 0.003);
@@ -35,8 +28,6 @@ class OpenCvImport : public ::testing::Test {
     if (extra) extra(storage);
     return path;
   }
-
-  std::string folder_;
 };
 
 TEST_F(OpenCvImport, TakesTheInAirPartAndKeepsTheTemplatePorts) {
@@ -81,13 +72,13 @@ TEST_F(OpenCvImport, NamesWhatIsWrong) {
   OpenCvImportOptions fisheye = millimetres;
   fisheye.distortion_model = DistortionModel::kFisheye;
   EXPECT_NE(message(write(), fisheye).find("D1: the fisheye model needs 4"), std::string::npos);
-  EXPECT_NE(message(folder_ + "/missing.yml", millimetres).find("missing.yml"), std::string::npos);
+  EXPECT_NE(message(root_.string() + "/missing.yml", millimetres).find("missing.yml"), std::string::npos);
   // Not a camera matrix, and a distortion that is no matrix at all.
   const std::string scaled = write([](cv::FileStorage& s) {
     s << "M2" << (cv::Mat_<double>(3, 3) << 431.0, 0, 509.0, 7, 431.5, 385.0, 0, 0, 2);
   }, false);
   EXPECT_NE(message(scaled, millimetres).find("M2: not a camera matrix"), std::string::npos);
-  const std::string sequence = folder_ + "/sequence.yml";
+  const std::string sequence = root_.string() + "/sequence.yml";
   {
     cv::FileStorage storage(sequence, cv::FileStorage::WRITE);
     storage << "R" << cv::Mat::eye(3, 3, CV_64F);
