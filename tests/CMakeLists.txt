@@ -45,6 +45,7 @@ hullmap_test(test_renderer libs/simulator/renderer_test.cpp hullmap_simulator hu
 hullmap_test(test_jerlov_water libs/simulator/jerlov_water_test.cpp hullmap_simulator)
 hullmap_test(test_simulate libs/simulator/simulate_test.cpp hullmap_simulator opencv_imgcodecs)
 hullmap_test(test_board libs/calibration/board_test.cpp hullmap_calibration opencv_aruco)
+hullmap_test(test_board_detection libs/calibration/board_detection_test.cpp hullmap_calibration)
 hullmap_test(test_air_calibration libs/calibration/air_calibration_test.cpp hullmap_calibration)
 hullmap_test(test_port_calibration libs/calibration/port_calibration_test.cpp hullmap_calibration hullmap_rig)
 hullmap_test(test_wavelength_calibration libs/calibration/wavelength_calibration_test.cpp hullmap_calibration hullmap_rig)

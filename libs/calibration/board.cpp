@@ -84,12 +84,14 @@ BoardGeometry parseBoardSpec(const std::string& spec, double square_m, double ma
   if (columns < 3 || rows < 3 || columns > 100 || rows > 100) {
     throw InputError("--board '" + spec + "': a checkerboard needs 3 to 100 inner corners a side");
   }
-  // With one count odd and the other even, the squares' colours tell the
-  // board's two ends apart; otherwise it looks the same turned half round
-  // and a detector could number its corners from either end.
-  if ((columns + rows) % 2 == 0) {
-    throw InputError("--board '" + spec + "': a board whose inner corner counts are both odd or both even looks "
-                     "the same turned half round; use one with an odd and an even count (e.g. 9x6)");
+  // A board with both counts even or both odd looks the same turned half
+  // round, and the detector may number its corners from either end: the
+  // detection numbers such boards alike (numberHalfTurnedBoardsAlike). A
+  // square one looks the same turned a quarter round too, which nothing
+  // in its views can resolve.
+  if (columns == rows) {
+    throw InputError("--board '" + spec + "': a square board looks the same turned a quarter round; use one with "
+                     "two different counts (e.g. 9x6 or 8x6)");
   }
   return board;
 }

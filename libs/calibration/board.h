@@ -27,6 +27,11 @@ struct BoardGeometry {
   std::string dictionary;  // ChArUco: one of OpenCV's predefined dictionaries, e.g. "DICT_4X4_50"
 
   int cornerCount() const { return inner_columns * inner_rows; }
+  // A checkerboard whose inner counts are both even or both odd: its
+  // squares' colours do not tell its two ends apart.
+  bool looksAlikeTurnedHalfRound() const {
+    return kind == BoardKind::kCheckerboard && (inner_columns + inner_rows) % 2 == 0;
+  }
   // "9 x 6 checkerboard" or "10 x 7 ChArUco board" (squares, as ChArUco boards are named).
   std::string description() const;
 };

@@ -2,6 +2,7 @@
 #include "calibration/board_detection.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
@@ -210,6 +211,27 @@ std::optional<BoardView> findBoard(const cv::Mat& grey, const BoardGeometry& boa
   return view;
 }
 
+void numberHalfTurnedBoardsAlike(std::vector<std::optional<BoardView>>& views, const BoardGeometry& board) {
+  if (!board.looksAlikeTurnedHalfRound()) return;
+  const double steep = std::cos(60.0 * M_PI / 180);  // rows within 30 degrees of the vertical
+  std::optional<Eigen::Vector2d> previous_row;
+  for (std::optional<BoardView>& view : views) {
+    if (!view) continue;
+    // The first row, from the first corner to the last one of the row.
+    const Eigen::Vector2d row = view->corners[board.inner_columns - 1] - view->corners[0];
+    bool turn;
+    if (std::abs(row.x()) >= steep * row.norm()) {
+      turn = row.x() < 0;
+    } else {
+      turn = previous_row ? row.dot(*previous_row) < 0 : row.y() < 0;
+    }
+    // A checkerboard's corners are all there, in order of id: half round,
+    // corner k is corner n - 1 - k.
+    if (turn) std::reverse(view->corners.begin(), view->corners.end());
+    previous_row = turn ? Eigen::Vector2d(-row) : row;
+  }
+}
+
 BoardDetections detectBoards(const std::string& folder, const BoardGeometry& board,
                              const std::optional<ImageSize>& expected_size, Channel channel) {
   const std::vector<std::filesystem::path> images = listImageFiles(folder);
@@ -266,6 +288,7 @@ BoardDetections detectBoards(const std::string& folder, const BoardGeometry& boa
   for (size_t k = 0; k < images.size(); ++k) {
     if (!problems[k].empty()) detections.skipped.push_back({images[k].string(), problems[k]});
   }
+  numberHalfTurnedBoardsAlike(detections.views, board);
   return detections;
 }
 

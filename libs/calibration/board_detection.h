@@ -59,6 +59,16 @@ struct BoardDetections {
 inline constexpr int kMinimumCharucoCorners = 8;
 std::optional<BoardView> findBoard(const cv::Mat& grey, const BoardGeometry& board);
 
+// A board that looks alike turned half round (board.h) may be numbered
+// from either end, and then the two views of a stereo pair, or its colour
+// channels, would disagree about the board's pose. Each view of such a
+// board is numbered so that its first row runs left to right in the image;
+// a view whose rows stand within 30 degrees of the vertical, where that
+// rule is ill-conditioned, is numbered as the view before it in the
+// sequence runs (the first such view: its first row running down). Views
+// of other boards are left as they are.
+void numberHalfTurnedBoardsAlike(std::vector<std::optional<BoardView>>& views, const BoardGeometry& board);
+
 // Whether corners with these ids are enough, and spread widely enough
 // over the board, to fix its pose: the rule above.
 bool cornersFixAPose(const BoardGeometry& board, const std::vector<int>& ids);
@@ -67,7 +77,8 @@ bool cornersFixAPose(const BoardGeometry& board, const std::vector<int>& ids);
 // parallel). Images that cannot be read, are not `expected_size` (when
 // given), or show no board are listed in `skipped` with the reason; never
 // fatal. Colour images are searched in one channel, 16-bit ones scaled to
-// 8 bits.
+// 8 bits. Boards that look alike turned half round are numbered alike
+// (numberHalfTurnedBoardsAlike).
 // Stereo images pair up by their order in the two folders: throws
 // InputError naming both counts when they differ.
 void requireOnePairPerImage(size_t left_images, size_t right_images);

@@ -23,9 +23,12 @@ TEST(Checkerboard, ParsesBoardSpecsAndNamesWhatIsWrong) {
   EXPECT_EQ(board.inner_columns, 9);
   EXPECT_EQ(board.inner_rows, 6);
   EXPECT_DOUBLE_EQ(board.square_m, 0.025);
-  for (const char* bad : {"chessboard:9x6", "checkerboard:9", "checkerboard:2x6", "checkerboard:7x7", "checkerboard:8x6"}) {
+  for (const char* bad : {"chessboard:9x6", "checkerboard:9", "checkerboard:2x6", "checkerboard:7x7", "checkerboard:8x8"}) {
     EXPECT_THROW(parseBoardSpec(bad, 0.025), InputError) << bad;
   }
+  // Both counts even (or both odd): the detection numbers its views alike.
+  EXPECT_TRUE(parseBoardSpec("checkerboard:8x6", 0.025).looksAlikeTurnedHalfRound());
+  EXPECT_FALSE(parseBoardSpec("checkerboard:9x6", 0.025).looksAlikeTurnedHalfRound());
   EXPECT_THROW(parseBoardSpec("checkerboard:9x6", 0), InputError);
   EXPECT_THROW(parseBoardSpec("checkerboard:9x6", NAN), InputError);
 }
