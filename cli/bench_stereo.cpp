@@ -80,7 +80,7 @@ cv::Ptr<cv::StereoSGBM> openCvMatcher(int min_disparity, int disparities) {
 // images are made) and the way back from raw left pixels.
 struct PerspectiveRectification {
   // [side][channel], OpenCV's order (blue, green, red)
-  std::array<std::array<std::pair<cv::Mat, cv::Mat>, 3>, 2> maps;
+  std::array<ColourRemapTables, 2> maps;
   std::array<cv::Mat1b, 2> matchable;  // left, right: the rectified pixels that can be matched (search_bounds.h)
   cv::Mat q;               // disparity -> rectified 3D
   cv::Matx33d left_from_rectified;
@@ -130,19 +130,7 @@ struct PerspectiveRectification {
   // A raw image rectified as RefractiveStereo::pseudoRectified makes its
   // images: each colour through its own channel's map, then averaged.
   cv::Mat rectified(Side side, const cv::Mat& raw) const {
-    const auto& side_maps = maps[side == Side::kLeft ? 0 : 1];
-    auto remapped = [&](int channel, int map) {
-      cv::Mat out;
-      cv::remap(eightBitChannel(raw, channel), out, side_maps[map].first, side_maps[map].second, cv::INTER_LINEAR,
-                cv::BORDER_CONSTANT, cv::Scalar(0));
-      return out;
-    };
-    if (raw.channels() < 3) return remapped(0, 1);
-    cv::Mat sum(raw.rows, raw.cols, CV_16UC1, cv::Scalar(0));
-    for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_16U);
-    cv::Mat luminance;
-    sum.convertTo(luminance, CV_8U, 1.0 / 3);
-    return luminance;
+    return remappedLuminance(raw, maps[side == Side::kLeft ? 0 : 1]);
   }
 
   // Depth in the raw left pixels (0 where invalid) from a disparity map

@@ -25,6 +25,21 @@ PseudoRectificationOptions workingRange(const RefractiveStereoOptions& options) 
 
 }  // namespace
 
+cv::Mat remappedLuminance(const cv::Mat& raw, const ColourRemapTables& tables) {
+  auto remapped = [&](int channel, int table) {
+    cv::Mat out;
+    cv::remap(eightBitChannel(raw, channel), out, tables[table].first, tables[table].second, cv::INTER_LINEAR,
+              cv::BORDER_CONSTANT, cv::Scalar(0));
+    return out;
+  };
+  if (raw.channels() < 3) return remapped(0, 1);  // grey: the green channel's geometry
+  cv::Mat sum(raw.rows, raw.cols, CV_16UC1, cv::Scalar(0));
+  for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_16U);
+  cv::Mat luminance;
+  sum.convertTo(luminance, CV_8U, 1.0 / 3);
+  return luminance;
+}
+
 RefractiveStereo::RefractiveStereo(const StereoRig& rig, const RefractiveStereoOptions& options)
     : rectification_(rig, workingRange(options)), curves_(rectification_), matching_(options.matching) {
   // Search from the far end's disparity at the image centre, a few
@@ -72,19 +87,7 @@ double RefractiveStereo::nearestDepthM() const {
 }
 
 cv::Mat RefractiveStereo::pseudoRectified(Side side, const cv::Mat& raw) const {
-  const auto& maps = maps_[side == Side::kLeft ? 0 : 1];
-  auto remapped = [&](int channel, int map) {
-    cv::Mat out;
-    cv::remap(eightBitChannel(raw, channel), out, maps[map].first, maps[map].second, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-              cv::Scalar(0));
-    return out;
-  };
-  if (raw.channels() < 3) return remapped(0, 1);  // grey: the green channel's geometry
-  cv::Mat sum(raw.rows, raw.cols, CV_16UC1, cv::Scalar(0));
-  for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_16U);
-  cv::Mat luminance;
-  sum.convertTo(luminance, CV_8U, 1.0 / 3);
-  return luminance;
+  return remappedLuminance(raw, maps_[side == Side::kLeft ? 0 : 1]);
 }
 
 StereoDepth RefractiveStereo::compute(const cv::Mat& left, const cv::Mat& right, MatchingWorkspace* workspace) const {

@@ -22,6 +22,15 @@ namespace hullmap {
 //    position, through the curves' depth model (exact to 0.1 %).
 // The disparities searched start at the far end of the depth range; with
 // `disparities` levels the near end may be cut (nearestDepthM says where).
+// cv::remap's tables (x, y) for each colour, in OpenCV's order: blue, green, red.
+using ColourRemapTables = std::array<std::pair<cv::Mat, cv::Mat>, 3>;
+
+// A raw image (colour BGR or grey, 8 or 16 bit) remapped as the matcher
+// sees it (8-bit): each colour through its own channel's tables, then
+// averaged to luminance; a grey image through green's. Outside the raw
+// image: black.
+cv::Mat remappedLuminance(const cv::Mat& raw, const ColourRemapTables& tables);
+
 struct RefractiveStereoOptions {
   double min_depth_m = 0.3;
   double max_depth_m = 3.0;
@@ -73,7 +82,7 @@ class RefractiveStereo {
   SemiGlobalOptions matching_;
   BendTable bends_;
   // pseudo -> raw, per side and colour (OpenCV's order: blue, green, red)
-  std::array<std::array<std::pair<cv::Mat, cv::Mat>, 3>, 2> maps_;
+  std::array<ColourRemapTables, 2> maps_;
   cv::Mat raw_to_pseudo_x_, raw_to_pseudo_y_;          // raw left -> pseudo (green)
   std::array<cv::Mat1b, 2> matchable_;
 };
