@@ -171,7 +171,7 @@ SnowInView::SnowInView(const MarineSnow& snow, const RefractiveCamera& camera, c
   }
 }
 
-std::optional<SnowInView::Hit> SnowInView::firstHit(int u, int v, const Eigen::Vector3d& origin,
+std::optional<SurfaceSample> SnowInView::firstHit(int u, int v, const Eigen::Vector3d& origin,
                                                     const Eigen::Vector3d& direction, double before) const {
   const int bin = binOf(u, v);
   const SnowParticle* nearest = nullptr;
@@ -191,7 +191,7 @@ std::optional<SnowInView::Hit> SnowInView::firstHit(int u, int v, const Eigen::V
   }
   if (!nearest) return std::nullopt;
   const Eigen::Vector3d point = origin + nearest_distance * direction;
-  return Hit{nearest_distance, point, (point - nearest->centre).normalized(), nearest->albedo};
+  return SurfaceSample{nearest_distance, point, (point - nearest->centre).normalized(), nearest->albedo};
 }
 
 }  // namespace hullmap

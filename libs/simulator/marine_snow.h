@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "camera/refractive_camera.h"
+#include "simulator/scene.h"
 #include "stereo/stereo_rig.h"
 
 namespace hullmap {
@@ -53,14 +54,10 @@ class SnowInView {
     const int bin = binOf(u, v);
     return bin_start_[bin] != bin_start_[bin + 1];
   }
-  struct Hit {
-    double distance;
-    Eigen::Vector3d point, normal;  // world frame; the normal points out of the particle
-    Eigen::Vector3f albedo;
-  };
   // The nearest particle that a ray of a sample of pixel (u, v) (world
-  // frame, unit direction) meets closer than `before`.
-  std::optional<Hit> firstHit(int u, int v, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+  // frame, unit direction) meets closer than `before`, as a surface the
+  // ray hits (its normal pointing out of the particle).
+  std::optional<SurfaceSample> firstHit(int u, int v, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                               double before) const;
   std::size_t particleCount() const { return particles_.size(); }
 

@@ -50,20 +50,11 @@ void hitSnow(const SnowInView& snow, int v, const int (&pixel_of)[kLanes], const
              const LaneVector3& direction, LaneMask traced, Scene::LaneHits& hits) {
   for (int lane = 0; lane < kLanes; ++lane) {
     if (!traced[lane] || !snow.mayCover(pixel_of[lane], v)) continue;
-    const std::optional<SnowInView::Hit> particle =
+    const std::optional<SurfaceSample> particle =
         snow.firstHit(pixel_of[lane], v, Eigen::Vector3d(origin.x[lane], origin.y[lane], origin.z[lane]),
                       Eigen::Vector3d(direction.x[lane], direction.y[lane], direction.z[lane]),
                       hits.hit[lane] ? hits.distance[lane] : INFINITY);
-    if (!particle) continue;
-    hits.hit[lane] = -1;
-    hits.distance[lane] = particle->distance;
-    hits.point.x[lane] = particle->point.x();
-    hits.point.y[lane] = particle->point.y();
-    hits.point.z[lane] = particle->point.z();
-    hits.normal.x[lane] = particle->normal.x();
-    hits.normal.y[lane] = particle->normal.y();
-    hits.normal.z[lane] = particle->normal.z();
-    for (int c = 0; c < 3; ++c) hits.albedo[c][lane] = particle->albedo[c];
+    if (particle) Scene::writeLane(lane, particle, hits);
   }
 }
 

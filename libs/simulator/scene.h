@@ -52,8 +52,7 @@ class Scene {
   // whatever is still missing.
   virtual void prepareFor(const std::vector<ProbeRay>& probes) const { (void)probes; }
 
- protected:
-  // Puts one lane's result into `hits`.
+  // Puts one lane's result into `hits` (the renderer's marine snow too).
   static void writeLane(int lane, const std::optional<SurfaceSample>& sample, LaneHits& hits);
 };
 

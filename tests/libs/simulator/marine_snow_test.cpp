@@ -76,7 +76,7 @@ TEST(MarineSnow, ItsBinsMissNoParticleThatARayMeets) {
         const double discriminant = b * b - (to_origin.squaredNorm() - other.radius_m * other.radius_m);
         if (discriminant >= 0 && -b - std::sqrt(discriminant) > 0) nearest = std::min(nearest, -b - std::sqrt(discriminant));
       }
-      const std::optional<SnowInView::Hit> hit =
+      const std::optional<SurfaceSample> hit =
           view.firstHit(static_cast<int>(u), static_cast<int>(v), ray->origin, ray->direction, INFINITY);
       ++rays;
       ASSERT_EQ(hit.has_value(), std::isfinite(nearest)) << "pixel " << u << " " << v;
