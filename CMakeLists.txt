@@ -63,6 +63,7 @@ add_compile_options(-ffp-contract=off -Wno-psabi)
 
 add_subdirectory(libs)
 add_subdirectory(mapping)
+add_subdirectory(meshing)
 add_subdirectory(cli)
 
 if(HULLMAP_BUILD_TESTS)

@@ -19,13 +19,16 @@ add_library(hullmap_commands
   calibration_report.cpp
   stereo_commands.cpp
   stereo_dive.cpp
+  fuse_command.cpp
+  mesh_command.cpp
+  eval_mesh_command.cpp
   number_checks.cpp
   eval_commands.cpp
   depth_errors.cpp
   exit_codes.cpp)
 target_include_directories(hullmap_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_commands
-  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping CLI11::CLI11
+  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgcodecs opencv_imgproc)
 
 add_executable(hullmap main.cpp)

@@ -18,6 +18,10 @@ void addSimulateCommand(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
 void addStereoCommands(CLI::App& app);
 void addEvalCommands(CLI::App& app);
+void addFuseCommand(CLI::App& app);
+void addMeshCommand(CLI::App& app);
+// `eval mesh`, under `eval`.
+void addEvalMeshCommand(CLI::App& eval);
 
 // Loads a rig (file or "default") and prints its warnings (a formula used
 // outside its range of validity, say) to standard error.

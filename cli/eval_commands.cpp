@@ -108,6 +108,7 @@ void addEvalCommands(CLI::App& app) {
   depth->add_option("--error-map", o->error_map, "PNG heat map of the error to write (must not exist)");
   depth->add_option("--rig", o->rig, "the rig that took the images (file or 'default'), for the covisible pixels");
   depth->callback([o] { runEval(*o); });
+  addEvalMeshCommand(*eval);
 }
 
 }  // namespace hullmap::cli

@@ -55,6 +55,8 @@ int runHullmap(int argc, char** argv) {
   addSimulateCommand(app);
   addCalibrateCommands(app);
   addStereoCommands(app);
+  addFuseCommand(app);
+  addMeshCommand(app);
   addEvalCommands(app);
   addBenchCommands(app);
   try {

@@ -8,13 +8,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
+#include "camera/media_groups.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/output_check.h"
 #include "core/progress.h"
+#include "dataset/depth_map_file.h"
 #include "dataset/image_file.h"
 #include "dataset/loaded_dive.h"
 
@@ -27,62 +28,12 @@ namespace {
 // moves them by under 0.001 px, far below what the matcher resolves.
 constexpr double kIndexTolerance = 1e-5;
 
-// Why `path` is not a whole depth or confidence map of `width` x `height`
-// as runStereoDive writes them (float32, one channel); empty when it is.
-std::string outputProblem(const std::string& path, int width, int height) {
-  std::string bytes;
-  try {
-    bytes = readFile(path);
-  } catch (const InputError&) {
-    return "cannot be read";
-  }
-  // A TIFF starts "II*\0" or "MM\0*"; anything else is not ours, and the
-  // decoder need not be asked (it would print its own complaints).
-  const bool tiff = bytes.size() >= 4 && (bytes.compare(0, 4, std::string("II*\0", 4)) == 0 ||
-                                          bytes.compare(0, 4, std::string("MM\0*", 4)) == 0);
-  if (!tiff) return "is not a TIFF file";
-  const cv::Mat image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
-  if (image.empty()) return "is not a whole TIFF image";
-  if (image.type() != CV_32FC1) return "is not a one-channel float32 image";
-  if (image.cols != width || image.rows != height) {
-    return "is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", the rig's camera " +
-           std::to_string(width) + "x" + std::to_string(height);
-  }
-  return "";
-}
-
 bool exists(const std::string& path) {
   std::error_code error;
   return std::filesystem::symlink_status(path, error).type() != std::filesystem::file_type::not_found;
 }
 
 }  // namespace
-
-std::string depthMapStem(const std::string& folder, size_t frame) {
-  return (std::filesystem::path(folder) / ("left_" + frameFileStem(frame))).string();
-}
-
-double largestIndexDifference(const Media& a, const Media& b) {
-  double largest = 0;
-  for (Channel channel : kAllChannels) {
-    const RefractiveIndices &x = a[channel], &y = b[channel];
-    largest = std::max({largest, std::abs(x.air - y.air), std::abs(x.port - y.port), std::abs(x.water - y.water)});
-  }
-  return largest;
-}
-
-std::vector<std::vector<size_t>> groupByWater(const std::vector<Media>& media, double tolerance) {
-  // Compared with the run's first frame, not with the previous one, so
-  // that a slow drift cannot add up beyond the tolerance within a run.
-  std::vector<std::vector<size_t>> groups;
-  for (size_t i = 0; i < media.size(); ++i) {
-    if (groups.empty() || largestIndexDifference(media[groups.back().front()], media[i]) > tolerance) {
-      groups.emplace_back();
-    }
-    groups.back().push_back(i);
-  }
-  return groups;
-}
 
 std::vector<bool> framesDone(const std::string& folder, size_t frames, int width, int height) {
   std::vector<bool> done(frames, false);
@@ -98,7 +49,7 @@ std::vector<bool> framesDone(const std::string& folder, size_t frames, int width
     }
     for (const std::string& path : {depth, confidence}) {
       if (!exists(path)) continue;
-      if (const std::string problem = outputProblem(path, width, height); !problem.empty()) {
+      if (const std::string problem = depthMapFileProblem(path, width, height); !problem.empty()) {
         problems += "\n  " + path + ": " + problem;
       }
     }

@@ -23,15 +23,6 @@ struct StereoDiveOptions {
 // with a summary and throws if any failed.
 void runStereoDive(const StereoDiveOptions& options);
 
-// The largest difference between two media's indices (air, port and water
-// of every channel).
-double largestIndexDifference(const Media& a, const Media& b);
-
-// Runs of consecutive frames that can share one matcher: a run ends where
-// a frame's indices differ from its run's first frame's by more than
-// `tolerance`. Each run is a list of positions in `media`.
-std::vector<std::vector<size_t>> groupByWater(const std::vector<Media>& media, double tolerance);
-
 // Which of a dive's `frames` frames have their depth map and confidence map
 // in `folder` already, each read back whole as this command writes them
 // (float32, one channel, `width` x `height`). A file that stands alone or
@@ -39,9 +30,5 @@ std::vector<std::vector<size_t>> groupByWater(const std::vector<Media>& media, d
 // user's with the same name) is never replaced: InputError naming every
 // such file, before any work.
 std::vector<bool> framesDone(const std::string& folder, size_t frames, int width, int height);
-
-// "DIR/left_000012": the stem of frame 12's outputs (the names of the
-// simulator's ground truth).
-std::string depthMapStem(const std::string& folder, size_t frame);
 
 }  // namespace hullmap::cli

@@ -15,7 +15,8 @@ add_library(hullmap_camera
   camera/refractive_camera.cpp
   camera/perspective_approximation.cpp
   camera/batch_projection.cpp
-  camera/gauss_newton_projection.cpp)
+  camera/gauss_newton_projection.cpp
+  camera/media_groups.cpp)
 target_link_libraries(hullmap_camera
   PUBLIC hullmap_core Eigen3::Eigen
   PRIVATE Ceres::ceres OpenMP::OpenMP_CXX)
@@ -61,7 +62,11 @@ add_library(hullmap_dataset
   dataset/image_file.cpp
   dataset/dive_check.cpp
   dataset/dive_init.cpp
-  dataset/loaded_dive.cpp)
+  dataset/loaded_dive.cpp
+  dataset/depth_map_file.cpp
+  dataset/ply_file.cpp
+  dataset/fused_cloud.cpp
+  dataset/triangle_mesh.cpp)
 target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgcodecs)
 
 # Calibration: board detection, the lens in air, the port under water.

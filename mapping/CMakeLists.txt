@@ -1,4 +1,4 @@
-# The mapping stage: dense refractive stereo (later: depth-map fusion, coverage).
+# The mapping stage: dense refractive stereo and depth-map fusion (later: coverage).
 add_library(hullmap_mapping
   dense_stereo/census.cpp
   dense_stereo/semi_global_matching.cpp
@@ -29,3 +29,24 @@ else()
 endif()
 set_property(SOURCE dense_stereo/semi_global_matching.cpp APPEND PROPERTY
   COMPILE_DEFINITIONS HULLMAP_WIDEST_VECTOR_VERSION=${HULLMAP_WIDEST_VECTOR_VERSION})
+
+# Depth-map fusion. PCL only in cloud_filters.cpp: its headers take long to
+# compile, and no other file needs them.
+# Debian's PCL config looks for VTK (an optional dependency of its 2d
+# module, which features pulls in), and VTK's config then fails for want of
+# MPI: fusion needs neither, so VTK is not looked for.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features filters)
+add_library(hullmap_fusion
+  fusion/pixel_rays.cpp
+  fusion/fusion_frame.cpp
+  fusion/multi_view_fusion.cpp
+  fusion/voxel_merge.cpp
+  fusion/cloud_filters.cpp
+  fusion/dive_fusion.cpp)
+target_include_directories(hullmap_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hullmap_fusion
+  PUBLIC hullmap_stereo opencv_core
+  PRIVATE hullmap_dataset opencv_imgproc OpenMP::OpenMP_CXX ${PCL_LIBRARIES})
+target_include_directories(hullmap_fusion SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(hullmap_fusion PRIVATE ${PCL_DEFINITIONS})

@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "mesh" "eval mesh"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -246,6 +246,51 @@ run 0 bench stereo --dive "$work/sim" --frames 1
 check "the stereo benchmark compares the three" grep -q '"sgbm_on_perspective_rectification"' "$work/out"
 run 2 eval depth --gt "$work/sim-depth" --est "$work/sim/ground_truth/depth"
 check "an estimate without ground truth is named" grep -q "right_000000.tiff: missing" "$work/err"
+
+# Fusion, meshing and their evaluation on the tiny dive's three frames
+# (4 mm voxels keep it quick), and their refusals.
+run 0 simulate --preset tiny --out "$work/sim3f"
+run 0 stereo "$work/sim3f" --out "$work/sim3f-depth"
+poses3=$work/sim3f/ground_truth/poses.tum
+run 0 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m 0.004 --out "$work/cloud3.ply"
+check "the fused cloud is a binary PLY with the fused properties" \
+  grep -aq "property float confidence" "$work/cloud3.ply"
+check "fusion prints its summary" grep -q '"points_kept"' "$work/out"
+run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m 0.004 --out "$work/cloud3.ply"
+check "an existing cloud is not overwritten" grep -q "cloud3.ply" "$work/err"
+head -3 "$poses3" >"$work/poses-short.tum"
+run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$work/poses-short.tum" --out "$work/cloud-x.ply"
+check "a frame without a pose is named" grep -q "no pose within 1 ms of 1 of the dive's 3 frames (frames 2)" "$work/err"
+sed '3s/ [0-9.-]* / nan /' "$poses3" >"$work/poses-nan.tum"
+run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$work/poses-nan.tum" --out "$work/cloud-x.ply"
+check "a NaN pose is refused" grep -q "poses-nan.tum: line 3" "$work/err"
+cp -r "$work/sim3f-depth" "$work/depth-bad"
+printf 'hello' >"$work/depth-bad/left_000001.tiff"
+run 2 fuse "$work/sim3f" --depth "$work/depth-bad" --poses "$poses3" --out "$work/cloud-y.ply"
+check "a depth map that is no TIFF is named" grep -q "left_000001.tiff: is not a TIFF file" "$work/err"
+rm "$work/depth-bad/left_000001.tiff"
+run 2 fuse "$work/sim3f" --depth "$work/depth-bad" --poses "$poses3" --out "$work/cloud-y.ply"
+check "a missing depth map is named" grep -q "left_000001.tiff" "$work/err"
+check "nothing is written for refused fusion" test ! -e "$work/cloud-x.ply" -a ! -e "$work/cloud-y.ply"
+run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/no-such-folder/cloud.ply"
+check "an unwritable cloud is named" grep -q "no-such-folder" "$work/err"
+run 0 mesh "$work/cloud3.ply" --out "$work/mesh3.ply"
+check "the mesh is a binary PLY with per-face views" grep -aq "property ushort views" "$work/mesh3.ply"
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n' \
+  >"$work/empty.ply"
+run 2 mesh "$work/empty.ply" --out "$work/mesh-x.ply"
+check "an empty cloud is named" grep -q "empty.ply: 0 points" "$work/err"
+head -c 2000 "$work/cloud3.ply" >"$work/cut.ply"
+run 2 mesh "$work/cut.ply" --out "$work/mesh-x.ply"
+check "a truncated cloud is named" grep -q "cut.ply: PLY file shorter than its header says" "$work/err"
+check "nothing is written for a refused mesh" test ! -e "$work/mesh-x.ply"
+run 0 eval mesh --gt "$work/sim3f/ground_truth/hull_mesh.ply" --est "$work/mesh3.ply" --samples 20000 \
+  --seen-by "$work/sim3f/ground_truth/depth" --poses "$poses3" --rig "$work/sim3f/rig.json" --error-map "$work/mesh-error.png"
+check "the mesh evaluation has the Tanks and Temples figures" grep -q '"f_score_2mm"' "$work/out"
+check "and the uncropped ones" grep -q '"uncropped"' "$work/out"
+check "the mesh error map" test -s "$work/mesh-error.png"
+run 0 eval mesh --gt "$work/sim3f/ground_truth/hull_mesh.ply" --est "$work/cloud3.ply" --samples 20000
+check "a cloud is evaluated too" grep -q '"precision_1mm"' "$work/out"
 
 # A whole dive's bad input is refused before any frame is computed, naming the problem.
 bad_dive() {  # bad_dive NAME SED-EXPRESSION: a copy of the simulated dive with dive.json edited

@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// stereo DIVE: frames grouped by their water, and resume that trusts only
-// outputs that read back whole.
+// stereo DIVE: resume that trusts only outputs that read back whole.
 #include "stereo_dive.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +9,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "dataset/depth_map_file.h"
 #include "dataset/image_file.h"
 #include "support/temporary_folder.h"
 
@@ -17,26 +17,6 @@ namespace hullmap::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-Media waterOf(double index) {
-  RefractiveIndices indices;
-  indices.water = index;
-  return Media::uniform(indices);
-}
-
-TEST(GroupByWater, ANewMatcherOnlyWhereTheIndicesMoveBeyondTheTolerance) {
-  // A slow drift of 4e-6 a frame: runs of three within 1e-5 of their first.
-  std::vector<Media> media;
-  for (int i = 0; i < 7; ++i) media.push_back(waterOf(1.34 + 4e-6 * i));
-  const std::vector<std::vector<size_t>> groups = groupByWater(media, 1e-5);
-  ASSERT_EQ(groups.size(), 3u);
-  EXPECT_EQ(groups[0], (std::vector<size_t>{0, 1, 2}));
-  EXPECT_EQ(groups[1], (std::vector<size_t>{3, 4, 5}));
-  EXPECT_EQ(groups[2], (std::vector<size_t>{6}));
-  // The same water throughout: one matcher.
-  EXPECT_EQ(groupByWater(std::vector<Media>(5, waterOf(1.34)), 1e-5).size(), 1u);
-  EXPECT_NEAR(largestIndexDifference(waterOf(1.34), waterOf(1.3401)), 1e-4, 1e-12);
-}
 
 class OutputFolder : public testing_support::TemporaryFolderTest {
  protected:

@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/output_check.h"
+#include "dataset/trajectory.h"
+#include "dataset/triangle_mesh.h"
+#include "evaluation/mesh_evaluation.h"
+#include "evaluation/seen_surface.h"
+#include "heat_map.h"
+#include "number_checks.h"
+
+namespace hullmap::cli {
+namespace {
+
+struct EvalMeshOptions {
+  std::string truth, estimate, error_map;
+  std::string seen_by, poses, rig = "default";
+  int min_frames = 2;
+  MeshEvaluationOptions evaluation;
+};
+
+std::string millimetres(double metres) {
+  return std::to_string(static_cast<int>(std::lround(metres * 1000))) + "mm";
+}
+
+nlohmann::json recallJson(const RecallFigures& figures) {
+  nlohmann::json json = {{"completeness_mean_m", figures.completeness_mean_m},
+                         {"completeness_median_m", figures.completeness_median_m},
+                         {"area_m2", figures.area_m2}};
+  for (size_t t = 0; t < kEvaluationThresholdsM.size(); ++t) {
+    json["recall_" + millimetres(kEvaluationThresholdsM[t])] = figures.recall[t];
+    json["f_score_" + millimetres(kEvaluationThresholdsM[t])] = figures.f_score[t];
+  }
+  return json;
+}
+
+// The estimate's faces seen from straight above their mean plane (the
+// plane of its two largest principal axes: for a hull side or bottom, the
+// plate itself), each 2 mm cell coloured by the mean error of the faces
+// whose centres fall in it.
+void writeErrorMap(const std::string& path, const TriangleMesh& mesh, const std::vector<float>& face_error_m) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : mesh.positions) centre += p.cast<double>();
+  centre /= static_cast<double>(mesh.positions.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3f& p : mesh.positions) {
+    const Eigen::Vector3d d = p.cast<double>() - centre;
+    covariance += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  const Eigen::Vector3d across = solver.eigenvectors().col(2), down = solver.eigenvectors().col(1);
+  constexpr double kCellM = 0.002;
+  double u_min = INFINITY, u_max = -INFINITY, v_min = INFINITY, v_max = -INFINITY;
+  std::vector<Eigen::Vector2d> at(mesh.faces.size());
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& face = mesh.faces[f];
+    const Eigen::Vector3d c =
+        (mesh.positions[face[0]] + mesh.positions[face[1]] + mesh.positions[face[2]]).cast<double>() / 3 - centre;
+    at[f] = {c.dot(across), c.dot(down)};
+    u_min = std::min(u_min, at[f].x()), u_max = std::max(u_max, at[f].x());
+    v_min = std::min(v_min, at[f].y()), v_max = std::max(v_max, at[f].y());
+  }
+  ImageField field;
+  field.columns = std::min(4096, static_cast<int>((u_max - u_min) / kCellM) + 1);
+  field.rows = std::min(4096, static_cast<int>((v_max - v_min) / kCellM) + 1);
+  std::vector<double> sum(static_cast<size_t>(field.columns) * field.rows, 0);
+  std::vector<int> count(sum.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!std::isfinite(face_error_m[f])) continue;
+    const int x = std::min(field.columns - 1, static_cast<int>((at[f].x() - u_min) / kCellM));
+    const int y = std::min(field.rows - 1, static_cast<int>((at[f].y() - v_min) / kCellM));
+    sum[static_cast<size_t>(y) * field.columns + x] += face_error_m[f] * 1000;
+    ++count[static_cast<size_t>(y) * field.columns + x];
+  }
+  field.values.resize(sum.size());
+  // Errors beyond 5 mm (the largest threshold) take the end colour.
+  for (size_t i = 0; i < sum.size(); ++i) field.values[i] = count[i] > 0 ? std::min(5.0, sum[i] / count[i]) : NAN;
+  writeHeatMapPng(path, field, "distance to the true surface, 2 mm cells, seen square to the mesh's mean plane", "mm",
+                  ExistingFile::kKeep);
+}
+
+void runEvalMesh(const EvalMeshOptions& options) {
+  if (!options.error_map.empty()) checkNewFile(options.error_map);
+  if (options.seen_by.empty() != options.poses.empty()) {
+    throw InputError("eval mesh: --seen-by and --poses go together (the true depth maps and the poses they were taken from)");
+  }
+  const TriangleMesh truth = readTriangleMesh(options.truth);
+  const TriangleMesh estimate = readTriangleMesh(options.estimate, false);
+  if (estimate.positions.empty()) throw InputError(options.estimate + ": no points");
+  if (!options.error_map.empty() && estimate.faces.empty()) {
+    throw InputError(options.estimate + ": a cloud without faces has no faces to map (leave out --error-map)");
+  }
+  std::vector<bool> region;
+  if (!options.seen_by.empty()) {
+    const std::vector<StampedPose> stamped = parseTum(readFile(options.poses), options.poses);
+    std::vector<RigidTransform> poses;
+    for (const StampedPose& pose : stamped) poses.push_back(pose.world_from_camera);
+    const LoadedRig rig = loadRigAndWarn(options.rig);
+    region = facesSeenByFrames(truth, options.seen_by, poses, rig.rig.left, options.min_frames);
+  }
+  const MeshEvaluation evaluation = evaluateMesh(truth, region, estimate, options.evaluation);
+  nlohmann::json report = {{"ground_truth", options.truth},
+                           {"estimate", options.estimate},
+                           {"accuracy_mean_m", evaluation.accuracy_mean_m},
+                           {"accuracy_median_m", evaluation.accuracy_median_m},
+                           {"estimate_samples", evaluation.estimate_samples},
+                           {"truth_samples", evaluation.truth_samples}};
+  for (size_t t = 0; t < kEvaluationThresholdsM.size(); ++t) {
+    report["precision_" + millimetres(kEvaluationThresholdsM[t])] = evaluation.precision[t];
+  }
+  // The cropped figures at the top level, as Tanks and Temples reports them.
+  report.update(recallJson(evaluation.cropped));
+  report["cropped"] = !region.empty();
+  report["uncropped"] = recallJson(evaluation.uncropped);
+  if (!options.error_map.empty()) writeErrorMap(options.error_map, estimate, evaluation.face_error_m);
+  std::printf("%s\n", report.dump(2).c_str());
+}
+
+}  // namespace
+
+void addEvalMeshCommand(CLI::App& eval) {
+  auto o = std::make_shared<EvalMeshOptions>();
+  CLI::App* mesh = eval.add_subcommand(
+      "mesh",
+      "a mesh (or a cloud) against a true surface, as Tanks and Temples measures them: both sampled uniformly "
+      "over their area (a cloud's points are its samples), distances taken both ways to the other's surface. "
+      "Prints JSON: accuracy_mean_m and accuracy_median_m (estimate to truth), completeness_mean_m (truth to "
+      "estimate), precision_Xmm, recall_Xmm and f_score_Xmm for X = 1, 2 and 5. With --seen-by and --poses the "
+      "recall counts only the true surface that at least --min-frames frames' true depth maps see (the figures "
+      "at the top level; those over the whole truth under \"uncropped\"). --error-map writes each face's "
+      "distance to the truth as a PNG.\n\n"
+      "Example:\n  hullmap eval mesh --gt demo-dive/ground_truth/hull_mesh.ply --est demo-dive/mesh/mesh.ply "
+      "--seen-by demo-dive/ground_truth/depth --poses demo-dive/ground_truth/poses.tum --rig demo-dive/rig.json "
+      "--error-map demo-dive/mesh/error.png");
+  mesh->add_option("--gt", o->truth, "the true surface (PLY mesh; the simulator's hull_mesh.ply)")->required()->check(CLI::ExistingFile);
+  mesh->add_option("--est", o->estimate, "the mesh or cloud to measure (PLY)")->required()->check(CLI::ExistingFile);
+  mesh->add_option("--error-map", o->error_map, "PNG of each face's distance to the truth (must not exist)");
+  mesh->add_option("--seen-by", o->seen_by, "folder of true depth maps (left_FRAME.tiff) that bound the recall")
+      ->check(CLI::ExistingDirectory);
+  mesh->add_option("--poses", o->poses, "TUM poses of those frames, one a frame in frame order");
+  mesh->add_option("--rig", o->rig, "the rig that took them (file or 'default')")->capture_default_str();
+  mesh->add_option("--min-frames", o->min_frames, "frames that must see a part of the truth for it to count")
+      ->capture_default_str()
+      ->check(finiteIn(1, 1000));
+  mesh->add_option("--samples", o->evaluation.samples, "samples on each surface")
+      ->capture_default_str()
+      ->check(finiteIn(1000, 1e9));
+  mesh->callback([o] { runEvalMesh(*o); });
+}
+
+}  // namespace hullmap::cli

@@ -1,0 +1,18 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace hullmap {
+
+// Each point moved onto the quadric fitted to its `neighbours` nearest
+// (CGAL's jet_smooth_point_set, Cazals and Pouget 2005), on every core.
+// Advancing front interpolates its points: on a fused cloud a millimetre
+// thick it would spend most of its time (and its triangles) on the noise,
+// growing and abandoning fronts through it; on the smoothed cloud it
+// follows the surface. A quadric keeps the bilge's curvature, where a
+// plane fit would flatten it.
+void jetSmooth(std::vector<Eigen::Vector3f>& points, int neighbours);
+
+}  // namespace hullmap

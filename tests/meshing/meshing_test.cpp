@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Meshing: advancing front on a sampled plate keeps what was not seen open,
+// the cleanup fills small holes, removes crumbs and decimates flat plates.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "cleanup/mesh_cleanup.h"
+#include "reconstruction/advancing_front.h"
+
+namespace hullmap {
+namespace {
+
+// A 10 cm plate z = 0 sampled every millimetre (jittered by 0.1 mm in the
+// plane, as fused points are never on a grid), without a disc of
+// `hole_radius_m` round its centre.
+std::vector<Eigen::Vector3f> plate(double hole_radius_m) {
+  std::mt19937 random(5);
+  std::uniform_real_distribution<float> jitter(-0.0001f, 0.0001f);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i <= 100; ++i) {
+    for (int j = 0; j <= 100; ++j) {
+      const Eigen::Vector3f p(0.001f * i + jitter(random), 0.001f * j + jitter(random), 0);
+      if ((p - Eigen::Vector3f(0.05f, 0.05f, 0)).norm() >= hole_radius_m) points.push_back(p);
+    }
+  }
+  return points;
+}
+
+double areaOf(const std::vector<Eigen::Vector3f>& positions, const std::vector<std::array<std::uint32_t, 3>>& faces) {
+  double area = 0;
+  for (const auto& f : faces) {
+    area += 0.5 * (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]).cast<double>().norm();
+  }
+  return area;
+}
+
+TEST(AdvancingFront, CoversAPlateAndLeavesWhatWasNotSeenOpen) {
+  const std::vector<Eigen::Vector3f> points = plate(0.015);
+  const auto faces = advancingFrontSurface(points, AdvancingFrontOptions{});
+  const double hole = M_PI * 0.015 * 0.015;
+  // The plate less the hole, within a few per cent (the jittered border).
+  EXPECT_NEAR(areaOf(points, faces), 0.01 - hole, 0.03 * 0.01);
+  for (const auto& f : faces) {
+    for (std::uint32_t v : f) ASSERT_LT(v, points.size());
+  }
+}
+
+TEST(MeshCleanup, FillsSmallHolesKeepsLargeOnesAndDecimatesAFlatPlate) {
+  const std::vector<Eigen::Vector3f> points = plate(0.004);
+  const auto faces = advancingFrontSurface(points, AdvancingFrontOptions{});
+  const double before = areaOf(points, faces);
+  MeshCleanupOptions options;
+  options.max_error_m = 0;  // first without decimation
+  MeshCleanupCounts counts;
+  const CleanMesh filled = cleanMesh(points, faces, options, counts);
+  EXPECT_EQ(counts.faces_not_manifold, 0);
+  EXPECT_GE(counts.holes_filled, 1);  // the 8 mm hole
+  EXPECT_NEAR(areaOf(filled.positions, filled.faces), 0.01, 0.01 * 0.01);
+  EXPECT_GT(areaOf(filled.positions, filled.faces), before);
+  // A hole larger than fill_holes_m stays.
+  options.fill_holes_m = 0.005;
+  MeshCleanupCounts kept_counts;
+  cleanMesh(points, faces, options, kept_counts);
+  EXPECT_EQ(kept_counts.holes_filled, 0);
+  // Decimation: a flat plate needs few triangles inside its (kept) boundary.
+  options = MeshCleanupOptions{};
+  MeshCleanupCounts decimated_counts;
+  const CleanMesh decimated = cleanMesh(points, faces, options, decimated_counts);
+  EXPECT_LT(decimated.faces.size(), faces.size() / 20);
+  EXPECT_NEAR(areaOf(decimated.positions, decimated.faces), 0.01, 0.01 * 0.01);
+  for (const Eigen::Vector3f& p : decimated.positions) ASSERT_NEAR(p.z(), 0, 1e-6);
+  // A crumb of two triangles far away is removed.
+  std::vector<Eigen::Vector3f> with_crumb = points;
+  const std::uint32_t first = static_cast<std::uint32_t>(with_crumb.size());
+  for (const Eigen::Vector3f& p : {Eigen::Vector3f(1, 1, 1), Eigen::Vector3f(1.001f, 1, 1), Eigen::Vector3f(1, 1.001f, 1)}) {
+    with_crumb.push_back(p);
+  }
+  auto faces_with_crumb = faces;
+  faces_with_crumb.push_back({first, first + 1, first + 2});
+  MeshCleanupCounts crumb_counts;
+  cleanMesh(with_crumb, faces_with_crumb, options, crumb_counts);
+  EXPECT_EQ(crumb_counts.components_removed, 1);
+}
+
+}  // namespace
+}  // namespace hullmap
