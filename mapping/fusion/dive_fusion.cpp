@@ -34,6 +34,10 @@ constexpr double kIndexTolerance = 1e-5;
 // footprint, which is then widened by kFootprintSlackM for what lies between.
 constexpr int kFootprintStep = 8;
 constexpr double kFootprintSlackM = 0.01;
+// Frames kept loaded between tiles: about 12 MB each at 1024 x 768 (depth,
+// smoothed depth, confidence, colour), 1.2 GB in all, whatever the dive's
+// length.
+constexpr size_t kFramesKept = 100;
 
 std::vector<RigidTransform> posesOfFrames(const LoadedDive& loaded, const std::string& path) {
   const std::vector<StampedPose> poses = parseTum(readFile(path), path);
@@ -207,9 +211,13 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   fusion.covered_voxel_m = options.voxel_m;
   FusedCloudWriter writer(options.output, {"hullmap fused cloud: world frame, metres",
                                            "dive " + options.dive + ", poses " + options.poses});
-  std::map<size_t, FusionFrame> loaded_frames;  // those of the tile at hand, kept for the next where it shares them
+  // Frames stay loaded from tile to tile (neighbouring tiles share most of
+  // theirs) up to kFramesKept; beyond it those unused longest go.
+  std::map<size_t, FusionFrame> loaded_frames;
+  std::map<size_t, size_t> last_used;  // frame -> the last tile that needed it
   Progress progress("fuse: tiles", static_cast<long>(cells.size()));
-  for (const Eigen::Vector3i& cell : cells) {
+  for (size_t tile_index = 0; tile_index < cells.size(); ++tile_index) {
+    const Eigen::Vector3i& cell = cells[tile_index];
     const auto tile_start = std::chrono::steady_clock::now();
     const Eigen::Vector3f low = (cell.cast<double>() * options.tile_m).cast<float>();
     const Eigen::AlignedBox3f core(low, low + Eigen::Vector3f::Constant(static_cast<float>(options.tile_m)));
@@ -218,8 +226,20 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
     for (size_t k = 0; k < frame_count; ++k) {
       if (footprints[k].intersects(core)) seeing.push_back(k);
     }
-    for (auto it = loaded_frames.begin(); it != loaded_frames.end();) {
-      it = std::binary_search(seeing.begin(), seeing.end(), it->first) ? std::next(it) : loaded_frames.erase(it);
+    size_t to_load = 0;
+    for (size_t k : seeing) {
+      last_used[k] = tile_index;
+      to_load += loaded_frames.count(k) == 0 ? 1 : 0;
+    }
+    while (loaded_frames.size() + to_load > kFramesKept) {
+      // The loaded frame this tile does not need that was needed longest ago.
+      auto oldest = loaded_frames.end();
+      for (auto it = loaded_frames.begin(); it != loaded_frames.end(); ++it) {
+        if (last_used[it->first] == tile_index) continue;
+        if (oldest == loaded_frames.end() || last_used[it->first] < last_used[oldest->first]) oldest = it;
+      }
+      if (oldest == loaded_frames.end()) break;
+      loaded_frames.erase(oldest);
     }
     std::vector<const FusionFrame*> frames;
     std::vector<Eigen::AlignedBox3f> frame_footprints;
