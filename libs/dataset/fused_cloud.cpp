@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dataset/fused_cloud.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -87,6 +88,13 @@ void FusedCloudWriter::finish() {
   if (!written) {
     std::remove(whole_path.c_str());
     throw RuntimeFailure(path_ + ": cannot write the cloud (disk full?)");
+  }
+  // mkstemp made the file for its owner alone; a new file gets what the umask allows.
+  const mode_t mask = umask(0);
+  umask(mask);
+  if (::chmod(whole_path.c_str(), 0666 & ~mask) != 0) {
+    std::remove(whole_path.c_str());
+    throw RuntimeFailure(path_ + ": cannot set its permissions");
   }
   // link, not rename: fails if the user made `path` meanwhile, instead of replacing it.
   const bool linked = ::link(whole_path.c_str(), path_.c_str()) == 0;

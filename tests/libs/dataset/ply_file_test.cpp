@@ -4,6 +4,7 @@
 #include "dataset/ply_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -48,6 +49,10 @@ TEST_F(PlyFiles, AFusedCloudReadsBackAsWritten) {
   writer.append({points[1], points[2]});
   EXPECT_FALSE(fs::exists(path));  // nothing appears before the end
   writer.finish();
+  // Readable by others as any new file is (the umask's), not its owner's alone.
+  const mode_t mask = umask(0);
+  umask(mask);
+  EXPECT_EQ(static_cast<unsigned>(fs::status(path).permissions()) & 0777u, 0666u & ~mask);
   const std::vector<FusedPoint> read = readFusedCloud(path);
   ASSERT_EQ(read.size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
