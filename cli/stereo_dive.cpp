@@ -22,12 +22,6 @@
 namespace hullmap::cli {
 namespace {
 
-// Frames share a matcher while their water's indices stay within this of
-// the indices it was built for. Fresh water instead of sea water (0.0065
-// of index) moves the default rig's corner pixels by about 0.5 px, so 1e-5
-// moves them by under 0.001 px, far below what the matcher resolves.
-constexpr double kIndexTolerance = 1e-5;
-
 bool exists(const std::string& path) {
   std::error_code error;
   return std::filesystem::symlink_status(path, error).type() != std::filesystem::file_type::not_found;
@@ -81,7 +75,7 @@ void runStereoDive(const StereoDiveOptions& options) {
   // takes about 0.5 s to build (pseudo-rectification and the epipolar
   // curves' fit), as long as two or three frames' matching, so frames are
   // grouped in time order and a new one is built only where the indices
-  // have moved beyond kIndexTolerance: a CTD log changes slowly, and a dive
+  // have moved beyond kSharedModelIndexTolerance: a CTD log changes slowly, and a dive
   // whose water warms by 2 K needs about 20 of them, not one per frame. A
   // cache keyed by the indices themselves would not do: interpolated
   // indices never repeat exactly.
@@ -95,7 +89,7 @@ void runStereoDive(const StereoDiveOptions& options) {
   }
   for (std::string& warning : warnings) warning = loaded.path(loaded.dive.ctd_log) + ": " + warning;
   printWarnings(warnings);
-  const std::vector<std::vector<size_t>> groups = groupByWater(media, kIndexTolerance);
+  const std::vector<std::vector<size_t>> groups = groupByWater(media, kSharedModelIndexTolerance);
   if (groups.size() > 1) std::fprintf(stderr, "stereo: the water changes over the dive: %zu matchers\n", groups.size());
 
   Progress progress("stereo", static_cast<long>(todo.size()));

@@ -44,6 +44,31 @@ mode_t permissionsFor(const std::string& path) {
   return 0666 & ~mask;
 }
 
+// Moves a finished temporary file to `path` (a link that fails if `path`
+// exists, for kKeep), removing the temporary in every case, and flushes
+// the folder's new entry.
+void linkOrRename(const std::string& temporary, const std::string& path, ExistingFile existing) {
+  if (existing == ExistingFile::kKeep) {
+    const bool linked = ::link(temporary.c_str(), path.c_str()) == 0;
+    const int error = errno;
+    std::remove(temporary.c_str());
+    if (!linked) {
+      if (error == EEXIST) throw InputError(path + ": already exists");
+      fail(path, "cannot create", error);
+    }
+  } else if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temporary.c_str());
+    fail(path, "cannot replace", error);
+  }
+  // Make the new directory entry itself survive a crash.
+  const int folder = ::open(folderOf(path).c_str(), O_RDONLY | O_DIRECTORY);
+  if (folder >= 0) {
+    ::fsync(folder);
+    ::close(folder);
+  }
+}
+
 }  // namespace
 
 void writeFileAtomically(const std::string& path, const std::string& content,
@@ -75,25 +100,24 @@ void writeFileAtomically(const std::string& path, const std::string& content,
     std::remove(temporary.c_str());
     fail(path, "cannot write", error);
   }
-  if (existing == ExistingFile::kKeep) {
-    const bool linked = ::link(temporary.c_str(), path.c_str()) == 0;
+  linkOrRename(temporary, path, existing);
+}
+
+void publishFileAtomically(const std::string& temporary, const std::string& path, ExistingFile existing) {
+  const int fd = ::open(temporary.c_str(), O_RDONLY);
+  if (fd < 0) {
     const int error = errno;
     std::remove(temporary.c_str());
-    if (!linked) {
-      if (error == EEXIST) throw InputError(path + ": already exists");
-      fail(path, "cannot create", error);
-    }
-  } else if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const int error = errno;
+    fail(path, "cannot write", error);
+  }
+  const bool settled = ::fchmod(fd, permissionsFor(path)) == 0 && ::fsync(fd) == 0;
+  const int error = errno;
+  ::close(fd);
+  if (!settled) {
     std::remove(temporary.c_str());
-    fail(path, "cannot replace", error);
+    fail(path, "cannot flush", error);
   }
-  // Make the new directory entry itself survive a crash.
-  const int folder = ::open(folderOf(path).c_str(), O_RDONLY | O_DIRECTORY);
-  if (folder >= 0) {
-    ::fsync(folder);
-    ::close(folder);
-  }
+  linkOrRename(temporary, path, existing);
 }
 
 std::string readFile(const std::string& path) {

@@ -18,6 +18,13 @@ enum class ExistingFile { kReplace, kKeep };
 void writeFileAtomically(const std::string& path, const std::string& content,
                          ExistingFile existing = ExistingFile::kReplace);
 
+// The end of writeFileAtomically for a file written whole elsewhere (too
+// large to hold, or streamed): `temporary`, beside `path` on the same file
+// system, gets the permissions writeFileAtomically would give, is flushed,
+// and is linked (kKeep) or renamed to `path`. `temporary` is gone afterwards
+// in every case; errors as writeFileAtomically's.
+void publishFileAtomically(const std::string& temporary, const std::string& path, ExistingFile existing);
+
 // The whole content of a file; InputError naming the file if it cannot be read.
 std::string readFile(const std::string& path);
 

@@ -7,11 +7,16 @@
 
 namespace hullmap {
 
-inline double median(std::vector<double> values) {
+// The middle value, or the mean of the two middle ones; NaN for none. In
+// linear time (a partial sort), for the millions of distances of a surface.
+template <typename T>
+double median(std::vector<T> values) {
   if (values.empty()) return NAN;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  const size_t middle = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + middle, values.end());
+  if (values.size() % 2 == 1) return values[middle];
+  const T lower = *std::max_element(values.begin(), values.begin() + middle);
+  return 0.5 * (static_cast<double>(lower) + static_cast<double>(values[middle]));
 }
 
 // Which of these RMS residuals (one per image or pair) are outliers: above

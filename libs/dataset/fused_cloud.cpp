@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dataset/fused_cloud.h"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/output_check.h"
 #include "dataset/ply_file.h"
@@ -17,10 +17,6 @@ namespace hullmap {
 namespace {
 
 constexpr size_t kBytesPerPoint = 6 * sizeof(float) + 3 + sizeof(float) + sizeof(std::uint16_t);
-
-void appendBytes(std::string& out, const void* value, size_t size) {
-  out.append(static_cast<const char*>(value), size);
-}
 
 // A unique hidden file beside `path` (mkstemp), closed; its name.
 std::string hiddenFileBeside(const std::string& path, const char* purpose) {
@@ -56,11 +52,11 @@ void FusedCloudWriter::append(const std::vector<FusedPoint>& points) {
   std::string bytes;
   bytes.reserve(points.size() * kBytesPerPoint);
   for (const FusedPoint& point : points) {
-    appendBytes(bytes, point.position.data(), 3 * sizeof(float));
-    appendBytes(bytes, point.normal.data(), 3 * sizeof(float));
-    appendBytes(bytes, point.rgb.data(), 3);
-    appendBytes(bytes, &point.confidence, sizeof(float));
-    appendBytes(bytes, &point.views, sizeof(std::uint16_t));
+    appendPlyBytes(bytes, point.position.data(), 3 * sizeof(float));
+    appendPlyBytes(bytes, point.normal.data(), 3 * sizeof(float));
+    appendPlyBytes(bytes, point.rgb.data(), 3);
+    appendPlyBytes(bytes, &point.confidence, sizeof(float));
+    appendPlyBytes(bytes, &point.views, sizeof(std::uint16_t));
   }
   body_.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (!body_) throw RuntimeFailure(path_ + ": cannot write the points (disk full?)");
@@ -89,29 +85,12 @@ void FusedCloudWriter::finish() {
     std::remove(whole_path.c_str());
     throw RuntimeFailure(path_ + ": cannot write the cloud (disk full?)");
   }
-  // mkstemp made the file for its owner alone; a new file gets what the umask allows.
-  const mode_t mask = umask(0);
-  umask(mask);
-  if (::chmod(whole_path.c_str(), 0666 & ~mask) != 0) {
-    std::remove(whole_path.c_str());
-    throw RuntimeFailure(path_ + ": cannot set its permissions");
-  }
-  // link, not rename: fails if the user made `path` meanwhile, instead of replacing it.
-  const bool linked = ::link(whole_path.c_str(), path_.c_str()) == 0;
-  const int error = errno;
-  std::remove(whole_path.c_str());
-  if (!linked) throw InputError(path_ + ": cannot write: " + std::strerror(error));
-}
-
-void writeFusedCloud(const std::string& path, const std::vector<FusedPoint>& points,
-                     const std::vector<std::string>& comments) {
-  FusedCloudWriter writer(path, comments);
-  writer.append(points);
-  writer.finish();
+  // kKeep: fails if the user made `path` meanwhile, instead of replacing it.
+  publishFileAtomically(whole_path, path_, ExistingFile::kKeep);
 }
 
 std::vector<FusedPoint> readFusedCloud(const std::string& path) {
-  const PlyContent ply = readPly(path, PlyReadOptions{false, false});
+  const PlyContent ply = readPly(path, PlyReadOptions{false, {}});
   const auto column = [&](const char* name) -> const std::vector<float>* {
     return ply.hasVertexProperty(name) ? &ply.vertex_properties.at(name) : nullptr;
   };

@@ -49,10 +49,6 @@ class FusedCloudWriter {
   size_t count_ = 0;
 };
 
-// Writes a whole cloud at once (FusedCloudWriter).
-void writeFusedCloud(const std::string& path, const std::vector<FusedPoint>& points,
-                     const std::vector<std::string>& comments);
-
 // Reads a fused cloud; also any binary PLY with x y z (and nx ny nz, red
 // green blue, confidence, views where it has them; else zero normals,
 // grey, confidence 1, one view). InputError naming the file otherwise.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dataset/ply_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -187,7 +188,8 @@ void readFaces(const Element& element, ElementReader& reader, PlyContent& conten
     for (const Property& property : element.properties) {
       if (!property.is_list) {
         reader.read(bytes, sizeOf(property.type));
-        if (options.face_properties) {
+        if (std::find(options.face_properties.begin(), options.face_properties.end(), property.name) !=
+            options.face_properties.end()) {
           scalars.emplace_back(&content.face_properties[property.name], static_cast<float>(valueAt(bytes, property.type)));
         }
         continue;

@@ -17,7 +17,8 @@ struct PlyContent {
   size_t vertex_count = 0;
   std::map<std::string, std::vector<float>> vertex_properties;  // "x", "nx", "red", ...
   std::vector<std::array<std::uint32_t, 3>> triangles;          // polygons split into fans
-  // Every scalar face property, one value per triangle (a polygon's for each of its triangles).
+  // The scalar face properties asked for, one value per triangle (a
+  // polygon's for each of its triangles).
   std::map<std::string, std::vector<float>> face_properties;
 
   bool hasVertexProperty(const std::string& name) const { return vertex_properties.count(name) > 0; }
@@ -26,8 +27,11 @@ struct PlyContent {
 };
 
 struct PlyReadOptions {
-  bool faces = true;             // read the faces (else skipped, for a reader of points)
-  bool face_properties = false;  // keep the faces' scalar properties
+  bool faces = true;  // read the faces (else skipped, for a reader of points)
+  // The faces' scalar properties to keep, where the file has them (the
+  // simulator's hull mesh carries three the measures need not hold for its
+  // 12 million faces).
+  std::vector<std::string> face_properties;
 };
 
 // Reads a binary little-endian PLY. InputError naming the file and the
@@ -35,6 +39,12 @@ struct PlyReadOptions {
 // not one of PLY's, no x y z, a face index out of range, a file shorter
 // than its header promises, NaN or infinite coordinates.
 PlyContent readPly(const std::string& path, const PlyReadOptions& options = {});
+
+// Appends `size` bytes of a binary PLY's row as they lie in memory
+// (little-endian on every CPU hullmap builds for, as the header says).
+inline void appendPlyBytes(std::string& out, const void* bytes, size_t size) {
+  out.append(static_cast<const char*>(bytes), size);
+}
 
 // The start of a binary little-endian PLY header up to the vertex element's
 // count: "ply", the format line and `comments` one per line.

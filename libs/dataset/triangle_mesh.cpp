@@ -8,13 +8,6 @@
 #include "dataset/ply_file.h"
 
 namespace hullmap {
-namespace {
-
-void appendBytes(std::string& out, const void* value, size_t size) {
-  out.append(static_cast<const char*>(value), size);
-}
-
-}  // namespace
 
 std::vector<double> TriangleMesh::faceAreas() const {
   std::vector<double> areas(faces.size());
@@ -41,25 +34,25 @@ void writeTriangleMesh(const std::string& path, const TriangleMesh& mesh, const 
   content += "end_header\n";
   content.reserve(content.size() + mesh.positions.size() * 27 + mesh.faces.size() * 15);
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    appendBytes(content, mesh.positions[i].data(), 3 * sizeof(float));
-    if (normals) appendBytes(content, mesh.normals[i].data(), 3 * sizeof(float));
-    if (colours) appendBytes(content, mesh.colours[i].data(), 3);
+    appendPlyBytes(content, mesh.positions[i].data(), 3 * sizeof(float));
+    if (normals) appendPlyBytes(content, mesh.normals[i].data(), 3 * sizeof(float));
+    if (colours) appendPlyBytes(content, mesh.colours[i].data(), 3);
   }
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const std::uint8_t three = 3;
-    appendBytes(content, &three, 1);
+    appendPlyBytes(content, &three, 1);
     for (std::uint32_t index : mesh.faces[f]) {
       const std::int32_t value = static_cast<std::int32_t>(index);
-      appendBytes(content, &value, sizeof(value));
+      appendPlyBytes(content, &value, sizeof(value));
     }
-    if (views) appendBytes(content, &mesh.face_views[f], sizeof(std::uint16_t));
+    if (views) appendPlyBytes(content, &mesh.face_views[f], sizeof(std::uint16_t));
   }
   writeFileAtomically(path, content, ExistingFile::kKeep);
 }
 
 TriangleMesh readTriangleMesh(const std::string& path, bool faces_required) {
   PlyReadOptions options;
-  options.face_properties = true;
+  options.face_properties = {"views"};
   const PlyContent ply = readPly(path, options);
   if (faces_required && ply.triangles.empty()) throw InputError(path + ": PLY without faces: not a mesh");
   TriangleMesh mesh;

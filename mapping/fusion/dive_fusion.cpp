@@ -27,9 +27,6 @@ namespace {
 // A pose belongs to a frame when their times differ by less than this: a
 // tenth of the time between frames at 100 frames a second.
 constexpr double kPoseTimeTolerance = 1e-3;
-// Frames share one table of rays while their indices stay within this of
-// the table's (as `hullmap stereo` shares matchers: under 0.001 px).
-constexpr double kIndexTolerance = 1e-5;
 // Every this many pixels in each direction are placed to find a frame's
 // footprint, which is then widened by kFootprintSlackM for what lies between.
 constexpr int kFootprintStep = 8;
@@ -167,7 +164,7 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   }
   std::vector<std::shared_ptr<const RefractiveCamera>> camera_of(frame_count);
   std::vector<std::shared_ptr<const PixelRays>> rays_of(frame_count);
-  for (const std::vector<size_t>& group : groupByWater(media, kIndexTolerance)) {
+  for (const std::vector<size_t>& group : groupByWater(media, kSharedModelIndexTolerance)) {
     auto camera = std::make_shared<const RefractiveCamera>(
         loaded.optics ? withMedia(loaded.rig, media[group.front()]).left : loaded.rig.left);
     auto rays = std::make_shared<const PixelRays>(*camera, Channel::kGreen);
@@ -178,7 +175,6 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   }
   const auto frameWithDepth = [&](size_t k) {
     FusionFrame frame;
-    frame.index = k;
     frame.world_from_camera = poses[k];
     frame.camera_from_world = poses[k].inverse();
     frame.camera = camera_of[k];
@@ -286,15 +282,7 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
     writer.append(points);
     tile.kept = static_cast<long>(points.size());
     tile.seconds = since(tile_start);
-    summary.counts.seeds += counts.seeds;
-    summary.counts.covered += counts.covered;
-    summary.counts.fused += counts.fused;
-    summary.counts.pixels_fused += counts.pixels_fused;
-    summary.counts.too_few_views += counts.too_few_views;
-    summary.counts.projections += counts.projections;
-    summary.counts.taken += counts.taken;
-    summary.counts.depth_differs += counts.depth_differs;
-    summary.counts.normal_differs += counts.normal_differs;
+    summary.counts += counts;
     summary.tiles.push_back(tile);
     progress.advance();
   }

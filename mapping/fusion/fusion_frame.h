@@ -15,7 +15,6 @@ namespace hullmap {
 // One frame as fusion sees it: the left camera's depth and confidence maps,
 // its image, its pose and its camera in the frame's own water.
 struct FusionFrame {
-  size_t index = 0;  // in the dive
   RigidTransform world_from_camera;
   RigidTransform camera_from_world;
   std::shared_ptr<const RefractiveCamera> camera;  // the left camera, in this frame's water

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/robust_statistics.h"
 #include "fusion/voxel_occupancy.h"
 
 namespace hullmap {
@@ -15,7 +16,6 @@ struct Observation {
   int u = 0, v = 0;
   Eigen::Vector3f world_point;
   Eigen::Vector3f world_normal;
-  float depth = 0;
   float confidence = 0;
   float weight = 0;
 };
@@ -44,14 +44,6 @@ std::optional<float> sampleChannel(const cv::Mat3b& image, const Eigen::Vector2d
   return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x0 + 1)) + fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
 }
 
-float median(std::vector<float>& values) {
-  const size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + middle, values.end());
-  if (values.size() % 2 == 1) return values[middle];
-  const float upper = values[middle];
-  return 0.5f * (upper + *std::max_element(values.begin(), values.begin() + middle));
-}
-
 // Each channel's colour where that channel's own projection of `world`
 // lands, in the best-weighted observations' frames: the median over them.
 std::array<float, 3> sampleColour(const std::vector<const FusionFrame*>& frames,
@@ -78,7 +70,7 @@ std::array<float, 3> sampleColour(const std::vector<const FusionFrame*>& frames,
       const Observation& best = observations.front();
       samples.push_back(frames[best.frame]->colour(best.v, best.u)[kBgrIndex[c]]);
     }
-    rgb[c] = median(samples);
+    rgb[c] = static_cast<float>(median(samples));
   }
   return rgb;
 }
@@ -127,6 +119,19 @@ std::vector<std::vector<size_t>> framesByDistance(const std::vector<const Fusion
 
 }  // namespace
 
+FusionCounts& FusionCounts::operator+=(const FusionCounts& other) {
+  seeds += other.seeds;
+  covered += other.covered;
+  fused += other.fused;
+  pixels_fused += other.pixels_fused;
+  too_few_views += other.too_few_views;
+  projections += other.projections;
+  taken += other.taken;
+  depth_differs += other.depth_differs;
+  normal_differs += other.normal_differs;
+  return *this;
+}
+
 std::vector<MergedObservation> fuseRegion(const std::vector<const FusionFrame*>& frames,
                                           const std::vector<Eigen::AlignedBox3f>& footprints,
                                           std::vector<cv::Mat1b>& used, const Eigen::AlignedBox3f& seed_box,
@@ -163,7 +168,7 @@ std::vector<MergedObservation> fuseRegion(const std::vector<const FusionFrame*>&
                                                               : Eigen::Vector3f::Zero();
         observations.clear();
         const float seed_confidence = seed_frame.confidence(v, u);
-        observations.push_back({f, u, v, seed_world, seed_world_normal, seed_point->z(), seed_confidence,
+        observations.push_back({f, u, v, seed_world, seed_world_normal, seed_confidence,
                                 weightOf(seed_confidence, seed_point->z())});
         int frames_tried = 0;
         for (size_t g : neighbours[f]) {
@@ -199,7 +204,7 @@ std::vector<MergedObservation> fuseRegion(const std::vector<const FusionFrame*>&
           if (!other_point) continue;
           const float other_confidence = other.confidence(y, x);
           observations.push_back({g, x, y, toWorld(other.world_from_camera, *other_point), other_world_normal,
-                                  other_depth, other_confidence, weightOf(other_confidence, other_depth)});
+                                  other_confidence, weightOf(other_confidence, other_depth)});
         }
         if (static_cast<int>(observations.size()) < options.min_views) {
           ++counts.too_few_views;

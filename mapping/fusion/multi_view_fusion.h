@@ -55,6 +55,8 @@ struct FusionCounts {
   long taken = 0;            // on a pixel another point had taken, or one without depth
   long depth_differs = 0;
   long normal_differs = 0;
+
+  FusionCounts& operator+=(const FusionCounts& other);
 };
 
 // Multi-view consistent fusion after COLMAP's stereo_fusion (Schoenberger

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/robust_statistics.h"
 #include "evaluation/surface_distance.h"
 #include "evaluation/surface_sampling.h"
 
@@ -14,13 +15,6 @@ double mean(const std::vector<float>& values) {
   double sum = 0;
   for (float value : values) sum += value;
   return values.empty() ? 0 : sum / values.size();
-}
-
-double median(std::vector<float> values) {
-  if (values.empty()) return 0;
-  const size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + middle, values.end());
-  return values[middle];
 }
 
 double shareWithin(const std::vector<float>& distances, double threshold) {
@@ -41,7 +35,7 @@ RecallFigures recallOf(const TriangleMesh& truth, const std::vector<bool>& regio
   *samples = truth_samples.points.size();
   const std::vector<float> distances = to_estimate.distances(truth_samples.points);
   figures.completeness_mean_m = mean(distances);
-  figures.completeness_median_m = median(distances);
+  figures.completeness_median_m = distances.empty() ? 0.0 : median(distances);
   for (size_t t = 0; t < kEvaluationThresholdsM.size(); ++t) {
     figures.recall[t] = shareWithin(distances, kEvaluationThresholdsM[t]);
     figures.f_score[t] = fScore(precision[t], figures.recall[t]);
@@ -69,7 +63,7 @@ MeshEvaluation evaluateMesh(const TriangleMesh& truth, const std::vector<bool>& 
     const SurfaceDistance to_truth(truth);
     const std::vector<float> distances = to_truth.distances(estimate_samples.points);
     evaluation.accuracy_mean_m = mean(distances);
-    evaluation.accuracy_median_m = median(distances);
+    evaluation.accuracy_median_m = distances.empty() ? 0.0 : median(distances);
     for (size_t t = 0; t < kEvaluationThresholdsM.size(); ++t) {
       evaluation.precision[t] = shareWithin(distances, kEvaluationThresholdsM[t]);
     }
