@@ -2,13 +2,15 @@
 # (OpenMesh). Each library only in the file that needs it: CGAL's headers
 # alone take most of a minute to compile.
 find_package(CGAL 5.5 REQUIRED)
-# Point smoothing runs on every core through TBB, as CGAL's parallel tag asks.
-find_package(TBB REQUIRED)
 # CGAL ships a FindOpenMesh module that would shadow OpenMesh's own config.
 find_package(OpenMesh CONFIG REQUIRED)
 add_library(hullmap_meshing
   reconstruction/point_smoothing.cpp
   reconstruction/advancing_front.cpp
+  reconstruction/scale_space.cpp
+  reconstruction/surface_reconstruction.cpp
+  tiling/cloud_tiles.cpp
+  tiling/tiled_reconstruction.cpp
   cleanup/mesh_cleanup.cpp
   hull_meshing.cpp
   evaluation/surface_sampling.cpp
@@ -18,11 +20,9 @@ add_library(hullmap_meshing
 target_include_directories(hullmap_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_meshing
   PUBLIC hullmap_dataset hullmap_camera Eigen3::Eigen
-  PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL TBB::tbb OpenMeshCore OpenMeshTools)
+  PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL OpenMeshCore OpenMeshTools)
 # OpenMesh's headers use M_PI without asking for it.
 target_compile_definitions(hullmap_meshing PRIVATE _USE_MATH_DEFINES)
-# CGAL_LINKED_WITH_TBB is what CGAL's parallel algorithms test for.
-set_property(SOURCE reconstruction/point_smoothing.cpp APPEND PROPERTY COMPILE_DEFINITIONS CGAL_LINKED_WITH_TBB)
 # CGAL's jet fitting instantiates the same dynamic-size Eigen kernels
 # (products, Householder QR, Jacobi SVD) as Debian's static Ceres, which is
 # built for plain x86-64. The linker keeps one copy of each; a copy built

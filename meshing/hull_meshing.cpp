@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hull_meshing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,39 +16,6 @@ namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Unit normals of the faces (zero for a degenerate one).
-std::vector<Eigen::Vector3f> faceNormals(const TriangleMesh& mesh) {
-  std::vector<Eigen::Vector3f> normals(mesh.faces.size());
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const auto& face = mesh.faces[f];
-    const Eigen::Vector3f n = (mesh.positions[face[1]] - mesh.positions[face[0]])
-                                  .cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
-    normals[f] = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f::Zero();
-  }
-  return normals;
-}
-
-// The reconstruction's orientation is consistent but arbitrary: where most
-// faces turn away from their vertices' normals (which face the cameras),
-// every face is turned over.
-void faceTheCameras(TriangleMesh& mesh, const std::vector<Eigen::Vector3f>& point_normals,
-                    const std::vector<std::int64_t>& source) {
-  const std::vector<Eigen::Vector3f> normals = faceNormals(mesh);
-  long agree = 0, disagree = 0;
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    Eigen::Vector3f expected = Eigen::Vector3f::Zero();
-    for (std::uint32_t vertex : mesh.faces[f]) {
-      if (source[vertex] >= 0) expected += point_normals[source[vertex]];
-    }
-    const float dot = normals[f].dot(expected);
-    agree += dot > 0 ? 1 : 0;
-    disagree += dot < 0 ? 1 : 0;
-  }
-  if (disagree > agree) {
-    for (auto& face : mesh.faces) std::swap(face[1], face[2]);
-  }
 }
 
 // Area-weighted mean of the normals of the faces round each vertex.
@@ -85,26 +53,26 @@ HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   const auto step = [](const char* what, size_t count, std::chrono::steady_clock::time_point since) {
     std::fprintf(stderr, "mesh: %s (%zu) after %.1f s\n", what, count, secondsSince(since));
   };
-  step("smoothing the points", cloud.size(), start);
-  const auto smoothing_start = std::chrono::steady_clock::now();
-  jetSmooth(positions, options.smooth_neighbours);
-  step("advancing front over the points", cloud.size(), start);
-  summary.seconds_smoothing = secondsSince(smoothing_start);
+  step(("reconstructing the surface by " + methodName(options.reconstruction.method)).c_str(), cloud.size(), start);
   const auto reconstruction_start = std::chrono::steady_clock::now();
-  const std::vector<std::array<std::uint32_t, 3>> triangles = advancingFrontSurface(positions, options.advancing_front);
-  summary.faces_reconstructed = static_cast<long>(triangles.size());
+  const TiledSurface surface = reconstructTiles(positions, point_normals, options.reconstruction, options.tiling);
+  summary.tiles = static_cast<long>(surface.tile_seconds.size());
+  summary.tiles_without_surface = surface.tiles_without_surface;
+  for (double seconds : surface.tile_seconds) summary.seconds_slowest_tile = std::max(summary.seconds_slowest_tile, seconds);
+  summary.faces_reconstructed = static_cast<long>(surface.triangles.size());
   summary.seconds_reconstruction = secondsSince(reconstruction_start);
-  if (triangles.empty()) throw InputError(options.cloud + ": the points make no surface");
+  if (surface.triangles.empty()) throw InputError(options.cloud + ": the points make no surface");
 
-  step("cleaning and decimating the triangles", triangles.size(), start);
+  step("cleaning and decimating the triangles", surface.triangles.size(), start);
   const auto cleanup_start = std::chrono::steady_clock::now();
-  const CleanMesh clean = cleanMesh(positions, triangles, options.cleanup, summary.cleanup);
+  const CleanMesh clean = cleanMesh(surface.positions, surface.triangles, options.cleanup, summary.cleanup);
+  // The point each vertex is (-1: one added to fill a hole).
+  const std::vector<std::int64_t>& point_of = clean.source;
   summary.seconds_cleanup = secondsSince(cleanup_start);
 
   TriangleMesh mesh;
   mesh.positions = clean.positions;
   mesh.faces = clean.faces;
-  faceTheCameras(mesh, point_normals, clean.source);
   mesh.normals = vertexNormals(mesh);
   // Colours and views of the points; a vertex added to fill a hole takes
   // the mean of its neighbours' (every such vertex has only original
@@ -113,17 +81,17 @@ HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   std::vector<float> views(mesh.positions.size(), 0), neighbours(mesh.positions.size(), 0);
   std::vector<float> views_sum(mesh.positions.size(), 0);
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    if (clean.source[v] < 0) continue;
-    const FusedPoint& point = cloud[clean.source[v]];
+    if (point_of[v] < 0) continue;
+    const FusedPoint& point = cloud[point_of[v]];
     colour_sum[v] = Eigen::Vector3f(point.rgb[0], point.rgb[1], point.rgb[2]);
     views[v] = point.views;
     neighbours[v] = 1;
   }
   for (const auto& face : mesh.faces) {
     for (std::uint32_t v : face) {
-      if (clean.source[v] >= 0) continue;
+      if (point_of[v] >= 0) continue;
       for (std::uint32_t w : face) {
-        if (clean.source[w] < 0) continue;
+        if (point_of[w] < 0) continue;
         colour_sum[v] += colour_sum[w];
         views_sum[v] += views[w];
         neighbours[v] += 1;
@@ -132,7 +100,7 @@ HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   }
   mesh.colours.resize(mesh.positions.size());
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    if (clean.source[v] < 0 && neighbours[v] > 0) views[v] = views_sum[v] / neighbours[v];
+    if (point_of[v] < 0 && neighbours[v] > 0) views[v] = views_sum[v] / neighbours[v];
     const Eigen::Vector3f colour = neighbours[v] > 0 ? Eigen::Vector3f(colour_sum[v] / neighbours[v]) : Eigen::Vector3f(128, 128, 128);
     for (int c = 0; c < 3; ++c) mesh.colours[v][c] = static_cast<std::uint8_t>(std::lround(std::clamp(colour[c], 0.0f, 255.0f)));
   }

@@ -4,33 +4,34 @@
 #include <string>
 
 #include "cleanup/mesh_cleanup.h"
-#include "reconstruction/advancing_front.h"
-#include "reconstruction/point_smoothing.h"
+#include "reconstruction/surface_reconstruction.h"
+#include "tiling/tiled_reconstruction.h"
 
 namespace hullmap {
 
 struct HullMeshingOptions {
   std::string cloud;   // the fused cloud (hullmap fuse's PLY)
   std::string output;  // the mesh's PLY (must not exist)
-  int smooth_neighbours = 24;  // jetSmooth before reconstruction; 0: none
-  AdvancingFrontOptions advancing_front;
+  ReconstructionOptions reconstruction;
+  TilingOptions tiling;
   MeshCleanupOptions cleanup;
 };
 
 struct HullMeshingSummary {
   long points = 0;
+  long tiles = 0;
+  long tiles_without_surface = 0;
+  double seconds_slowest_tile = 0;
   long faces_reconstructed = 0;
   MeshCleanupCounts cleanup;
   long vertices = 0, faces = 0;
   double area_m2 = 0;
-  double seconds_smoothing = 0, seconds_reconstruction = 0, seconds_cleanup = 0, seconds = 0;
+  double seconds_reconstruction = 0, seconds_cleanup = 0, seconds = 0;
 };
 
-// `hullmap mesh`: the fused cloud smoothed (reconstruction/point_smoothing.h),
-// its surface by advancing front
-// (reconstruction/advancing_front.h), cleaned and decimated
-// (cleanup/mesh_cleanup.h), its faces turned to face the cameras, each
-// vertex with its point's colour and each face with the views of its
+// `hullmap mesh`: the fused cloud's surface by the chosen method, tile by
+// tile (tiling/tiled_reconstruction.h, which turns the faces towards the
+// cameras), cleaned and decimated (cleanup/mesh_cleanup.h), each vertex with its point's colour and each face with the views of its
 // vertices (their mean, rounded), vertex normals from the faces
 // round them; written as a binary PLY (triangle_mesh.h). InputError, before
 // any work, for a cloud that cannot be read or is empty and an output

@@ -15,7 +15,6 @@ packages=(
   opencv-doc           # real stereo checkerboard images with OpenCV's reference calibration (a test)
   libpcl-dev           # depth-map fusion: normals, outlier removal, k-d trees
   libcgal-dev          # surface reconstruction (GPL: the reason hullmap is GPL-3.0-or-later)
-  libtbb-dev           # CGAL's parallel point smoothing
   libopenmesh-dev      # mesh cleanup and quadric decimation
   python3-open3d       # the meshing peer that bench mesh runs beside hullmap
 )

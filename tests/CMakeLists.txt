@@ -78,3 +78,5 @@ hullmap_test(test_cloud_filters mapping/fusion/cloud_filters_test.cpp hullmap_fu
 # The meshing stage.
 hullmap_test(test_meshing meshing/meshing_test.cpp hullmap_meshing)
 hullmap_test(test_mesh_evaluation meshing/mesh_evaluation_test.cpp hullmap_meshing)
+hullmap_test(test_cloud_tiles meshing/tiling/cloud_tiles_test.cpp hullmap_meshing)
+hullmap_test(test_tiled_reconstruction meshing/tiling/tiled_reconstruction_test.cpp hullmap_meshing)

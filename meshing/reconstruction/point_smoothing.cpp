@@ -12,7 +12,7 @@ void jetSmooth(std::vector<Eigen::Vector3f>& points, int neighbours) {
   std::vector<Kernel::Point_3> cgal_points;
   cgal_points.reserve(points.size());
   for (const Eigen::Vector3f& p : points) cgal_points.emplace_back(p.x(), p.y(), p.z());
-  CGAL::jet_smooth_point_set<CGAL::Parallel_if_available_tag>(cgal_points, static_cast<unsigned int>(neighbours));
+  CGAL::jet_smooth_point_set<CGAL::Sequential_tag>(cgal_points, static_cast<unsigned int>(neighbours));
   for (size_t i = 0; i < points.size(); ++i) {
     points[i] = Eigen::Vector3f(static_cast<float>(cgal_points[i].x()), static_cast<float>(cgal_points[i].y()),
                                 static_cast<float>(cgal_points[i].z()));

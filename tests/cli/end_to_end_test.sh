@@ -276,6 +276,10 @@ run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$w
 check "an unwritable cloud is named" grep -q "no-such-folder" "$work/err"
 run 0 mesh "$work/cloud3.ply" --out "$work/mesh3.ply"
 check "the mesh is a binary PLY with per-face views" grep -aq "property ushort views" "$work/mesh3.ply"
+run 0 mesh "$work/cloud3.ply" --out "$work/mesh3-scale-space.ply" --method scale-space --tile-m 0.1
+check "scale space meshes the same cloud in 10 cm tiles" grep -q '"method": "scale-space"' "$work/out"
+run 2 mesh "$work/cloud3.ply" --out "$work/mesh-x.ply" --method poisson
+check "an unknown method is named" grep -q -- "--method" "$work/err"
 printf 'ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n' \
   >"$work/empty.ply"
 run 2 mesh "$work/empty.ply" --out "$work/mesh-x.ply"

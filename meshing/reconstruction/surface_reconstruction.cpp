@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "reconstruction/surface_reconstruction.h"
+
+#include "reconstruction/point_smoothing.h"
+
+namespace hullmap {
+
+std::string methodName(ReconstructionMethod method) {
+  switch (method) {
+    case ReconstructionMethod::AdvancingFront: return "advancing-front";
+    case ReconstructionMethod::ScaleSpace: return "scale-space";
+  }
+  return "";
+}
+
+SurfacePiece reconstructSurface(const std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options) {
+  switch (options.method) {
+    case ReconstructionMethod::ScaleSpace: return scaleSpaceSurface(points, options.scale_space);
+    case ReconstructionMethod::AdvancingFront: break;
+  }
+  SurfacePiece piece;
+  piece.positions = points;
+  jetSmooth(piece.positions, options.smooth_neighbours);
+  piece.triangles = advancingFrontSurface(piece.positions, options.advancing_front);
+  return piece;
+}
+
+}  // namespace hullmap

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "tiling/tiled_reconstruction.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+
+#include "core/progress.h"
+#include "tiling/cloud_tiles.h"
+
+namespace hullmap {
+namespace {
+
+// The methods orient their triangles arbitrarily: advancing front
+// consistently but differently from tile to tile, scale space's alpha
+// shape by the side of the sheet each triangle bounds. Each triangle is
+// turned towards its points' normals (which face the cameras), so that
+// pieces meet along their seams with opposite edges.
+void faceTheCameras(SurfacePiece& piece, const std::vector<Eigen::Vector3f>& normals) {
+  for (auto& t : piece.triangles) {
+    const Eigen::Vector3f normal =
+        (piece.positions[t[1]] - piece.positions[t[0]]).cross(piece.positions[t[2]] - piece.positions[t[0]]);
+    if (normal.dot(normals[t[0]] + normals[t[1]] + normals[t[2]]) < 0) std::swap(t[1], t[2]);
+  }
+}
+
+// CGAL's advancing front emits the same triangles in an order (and a
+// rotation of each) that depends on memory addresses: it breaks ties
+// between candidates by pointer. Each rotated to start at its lowest
+// vertex, and sorted, the triangles come out the same on every run.
+void sortTriangles(std::vector<std::array<std::uint32_t, 3>>& triangles) {
+  for (auto& t : triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  std::sort(triangles.begin(), triangles.end());
+}
+
+struct TileContribution {
+  std::vector<std::array<std::uint32_t, 3>> triangles;  // numbered as in the cloud
+  double seconds = 0;
+};
+
+// Meshes one tile: returns its triangles (those whose centroids lie in its
+// cube) and places the points it owns in `positions`.
+TileContribution meshTile(const CloudTile& tile, int tile_index, const std::vector<int>& owner,
+                          const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                          const ReconstructionOptions& reconstruction, std::vector<Eigen::Vector3f>& positions) {
+  std::vector<Eigen::Vector3f> tile_points, tile_normals;
+  tile_points.reserve(tile.points.size());
+  tile_normals.reserve(tile.points.size());
+  for (std::uint32_t i : tile.points) {
+    tile_points.push_back(points[i]);
+    tile_normals.push_back(normals[i]);
+  }
+  SurfacePiece piece = reconstructSurface(tile_points, reconstruction);
+  faceTheCameras(piece, tile_normals);
+  // The points outside the cube have their full neighbourhood in their
+  // own tile: that one places them.
+  for (size_t v = 0; v < tile.points.size(); ++v) {
+    if (owner[tile.points[v]] == tile_index) positions[tile.points[v]] = piece.positions[v];
+  }
+  TileContribution contribution;
+  for (const auto& triangle : piece.triangles) {
+    // The centroid of the points as they are in the cloud decides: the
+    // same in every tile that makes this triangle.
+    const Eigen::Vector3f centroid = (tile_points[triangle[0]] + tile_points[triangle[1]] + tile_points[triangle[2]]) / 3;
+    if (!tile.core.contains(centroid)) continue;
+    contribution.triangles.push_back(
+        {tile.points[triangle[0]], tile.points[triangle[1]], tile.points[triangle[2]]});
+  }
+  sortTriangles(contribution.triangles);
+  return contribution;
+}
+
+}  // namespace
+
+TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                              const ReconstructionOptions& reconstruction, const TilingOptions& tiling) {
+  const std::vector<CloudTile> tiles = cutIntoTiles(points, tiling.tile_m, tiling.overlap_m);
+  const TileOwnership ownership(tiles, tiling.tile_m);
+  std::vector<int> owner(points.size());
+  for (size_t i = 0; i < points.size(); ++i) owner[i] = ownership.ownerOf(points[i]);
+
+  TiledSurface surface;
+  surface.positions = points;
+  std::vector<TileContribution> contributions(tiles.size());
+  Progress progress("mesh: tiles", static_cast<long>(tiles.size()));
+  // The mesh must not depend on the schedule: each tile's triangles go to
+  // its own slot, joined in the tiles' order afterwards.
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long t = 0; t < static_cast<long>(tiles.size()); ++t) {
+    const auto start = std::chrono::steady_clock::now();
+    contributions[t] =
+        meshTile(tiles[t], static_cast<int>(t), owner, points, normals, reconstruction, surface.positions);
+    contributions[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+#pragma omp critical(tile_progress)
+    progress.advance();
+  }
+  progress.finish();
+
+  for (TileContribution& contribution : contributions) {
+    surface.triangles.insert(surface.triangles.end(), contribution.triangles.begin(), contribution.triangles.end());
+    surface.tile_seconds.push_back(contribution.seconds);
+    surface.tiles_without_surface += contribution.triangles.empty() ? 1 : 0;
+    contribution = TileContribution();
+  }
+  return surface;
+}
+
+}  // namespace hullmap
