@@ -12,6 +12,8 @@ add_library(hullmap_commands
   bench_projection.cpp
   bench_render.cpp
   bench_stereo.cpp
+  bench_mesh.cpp
+  child_process.cpp
   rig_commands.cpp
   dive_commands.cpp
   simulate_command.cpp
@@ -20,6 +22,7 @@ add_library(hullmap_commands
   stereo_commands.cpp
   stereo_dive.cpp
   fuse_command.cpp
+  points_command.cpp
   mesh_command.cpp
   eval_mesh_command.cpp
   number_checks.cpp
@@ -30,6 +33,9 @@ target_include_directories(hullmap_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_commands
   PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgcodecs opencv_imgproc)
+
+# bench mesh runs the Open3D peer script from the source tree.
+set_property(SOURCE bench_mesh.cpp APPEND PROPERTY COMPILE_DEFINITIONS HULLMAP_PEERS_DIR="${PROJECT_SOURCE_DIR}/scripts/peers")
 
 add_executable(hullmap main.cpp)
 target_link_libraries(hullmap PRIVATE hullmap_commands)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "bench_mesh.h"
 #include "bench_render.h"
 #include "bench_stereo.h"
 #include "camera/batch_projection.h"
@@ -177,6 +178,7 @@ void addBenchCommands(CLI::App& app) {
   });
   addBenchRenderCommand(*bench);
   addBenchStereoCommand(*bench);
+  addBenchMeshCommand(*bench);
 }
 
 }  // namespace hullmap::cli

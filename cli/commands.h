@@ -19,6 +19,7 @@ void addCalibrateCommands(CLI::App& app);
 void addStereoCommands(CLI::App& app);
 void addEvalCommands(CLI::App& app);
 void addFuseCommand(CLI::App& app);
+void addPointsCommand(CLI::App& app);
 void addMeshCommand(CLI::App& app);
 // `eval mesh`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -44,7 +45,8 @@ nlohmann::json recallJson(const RecallFigures& figures) {
 // The estimate's faces seen from straight above their mean plane (the
 // plane of its two largest principal axes: for a hull side or bottom, the
 // plate itself), each 2 mm cell coloured by the mean error of the faces
-// whose centres fall in it.
+// that cover its centre there (a face smaller than a cell: the cell of its
+// centre), so that a decimated plate's large triangles fill their area.
 void writeErrorMap(const std::string& path, const TriangleMesh& mesh, const std::vector<float>& face_error_m) {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3f& p : mesh.positions) centre += p.cast<double>();
@@ -57,27 +59,49 @@ void writeErrorMap(const std::string& path, const TriangleMesh& mesh, const std:
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   const Eigen::Vector3d across = solver.eigenvectors().col(2), down = solver.eigenvectors().col(1);
   constexpr double kCellM = 0.002;
+  std::vector<Eigen::Vector2d> at(mesh.positions.size());
   double u_min = INFINITY, u_max = -INFINITY, v_min = INFINITY, v_max = -INFINITY;
-  std::vector<Eigen::Vector2d> at(mesh.faces.size());
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const auto& face = mesh.faces[f];
-    const Eigen::Vector3d c =
-        (mesh.positions[face[0]] + mesh.positions[face[1]] + mesh.positions[face[2]]).cast<double>() / 3 - centre;
-    at[f] = {c.dot(across), c.dot(down)};
-    u_min = std::min(u_min, at[f].x()), u_max = std::max(u_max, at[f].x());
-    v_min = std::min(v_min, at[f].y()), v_max = std::max(v_max, at[f].y());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Eigen::Vector3d d = mesh.positions[v].cast<double>() - centre;
+    at[v] = {d.dot(across), d.dot(down)};
+    u_min = std::min(u_min, at[v].x()), u_max = std::max(u_max, at[v].x());
+    v_min = std::min(v_min, at[v].y()), v_max = std::max(v_max, at[v].y());
   }
   ImageField field;
   field.columns = std::min(4096, static_cast<int>((u_max - u_min) / kCellM) + 1);
   field.rows = std::min(4096, static_cast<int>((v_max - v_min) / kCellM) + 1);
   std::vector<double> sum(static_cast<size_t>(field.columns) * field.rows, 0);
   std::vector<int> count(sum.size(), 0);
+  const auto cellOf = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2i(std::clamp(static_cast<int>((p.x() - u_min) / kCellM), 0, field.columns - 1),
+                           std::clamp(static_cast<int>((p.y() - v_min) / kCellM), 0, field.rows - 1));
+  };
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     if (!std::isfinite(face_error_m[f])) continue;
-    const int x = std::min(field.columns - 1, static_cast<int>((at[f].x() - u_min) / kCellM));
-    const int y = std::min(field.rows - 1, static_cast<int>((at[f].y() - v_min) / kCellM));
-    sum[static_cast<size_t>(y) * field.columns + x] += face_error_m[f] * 1000;
-    ++count[static_cast<size_t>(y) * field.columns + x];
+    const double error_mm = face_error_m[f] * 1000;
+    const Eigen::Vector2d &a = at[mesh.faces[f][0]], &b = at[mesh.faces[f][1]], &c = at[mesh.faces[f][2]];
+    const Eigen::Vector2i low = cellOf(a.cwiseMin(b).cwiseMin(c)), high = cellOf(a.cwiseMax(b).cwiseMax(c));
+    // Twice the signed area, and the same for each cell centre's sub-triangles.
+    const auto cross = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+      return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+    };
+    const double area = cross(a, b, c);
+    bool covered = false;
+    for (int y = low.y(); area != 0 && y <= high.y(); ++y) {
+      for (int x = low.x(); x <= high.x(); ++x) {
+        const Eigen::Vector2d p(u_min + (x + 0.5) * kCellM, v_min + (y + 0.5) * kCellM);
+        const double wa = cross(b, c, p) / area, wb = cross(c, a, p) / area, wc = cross(a, b, p) / area;
+        if (wa < 0 || wb < 0 || wc < 0) continue;
+        sum[static_cast<size_t>(y) * field.columns + x] += error_mm;
+        ++count[static_cast<size_t>(y) * field.columns + x];
+        covered = true;
+      }
+    }
+    if (!covered) {
+      const Eigen::Vector2i cell = cellOf((a + b + c) / 3);
+      sum[static_cast<size_t>(cell.y()) * field.columns + cell.x()] += error_mm;
+      ++count[static_cast<size_t>(cell.y()) * field.columns + cell.x()];
+    }
   }
   field.values.resize(sum.size());
   // Errors beyond 5 mm (the largest threshold) take the end colour.

@@ -56,6 +56,7 @@ int runHullmap(int argc, char** argv) {
   addCalibrateCommands(app);
   addStereoCommands(app);
   addFuseCommand(app);
+  addPointsCommand(app);
   addMeshCommand(app);
   addEvalCommands(app);
   addBenchCommands(app);

@@ -14,7 +14,7 @@ void addMeshCommand(CLI::App& app) {
   auto o = std::make_shared<HullMeshingOptions>();
   CLI::App* mesh = app.add_subcommand(
       "mesh",
-      "meshes a fused cloud, tile by tile (--tile-m cubes, each with the points within --tile-overlap-m round it; the pieces "
+      "meshes a fused cloud: its points averaged in --spacing-m cubes, then tile by tile (--tile-m cubes, each with the points within --tile-overlap-m round it; the pieces "
       "share the points along their seams), by --method: advancing-front (the points jet-smoothed, then CGAL's advancing "
       "front reconstruction, which interpolates them and keeps the boundaries of what was seen) or scale-space (CGAL's "
       "scale-space reconstruction: an alpha shape of the points smoothed at a coarse scale, interpolating the points). "
@@ -31,6 +31,11 @@ void addMeshCommand(CLI::App& app) {
   mesh->add_option("--method", o->reconstruction.method, "the surface reconstruction")
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case))
       ->default_str(methodName(o->reconstruction.method));
+  mesh->add_option("--spacing-m", o->spacing_m,
+                   "the points in each cube of this side averaged into one before meshing: interpolating methods "
+                   "need points noisier by less than their spacing (0: as they are)")
+      ->capture_default_str()
+      ->check(finiteIn(0, 0.1, "m"));
   mesh->add_option("--tile-m", o->tiling.tile_m, "the side of the cubes meshed one at a time")
       ->capture_default_str()
       ->check(finiteIn(0.01, 100, "m"));
@@ -63,6 +68,7 @@ void addMeshCommand(CLI::App& app) {
     const nlohmann::json report = {{"mesh", o->output},
                                    {"method", methodName(o->reconstruction.method)},
                                    {"points", s.points},
+                                   {"points_thinned", s.points_thinned},
                                    {"tiles", s.tiles},
                                    {"tiles_without_surface", s.tiles_without_surface},
                                    {"seconds_slowest_tile", s.seconds_slowest_tile},

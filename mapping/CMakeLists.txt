@@ -43,10 +43,12 @@ add_library(hullmap_fusion
   fusion/multi_view_fusion.cpp
   fusion/voxel_merge.cpp
   fusion/cloud_filters.cpp
-  fusion/dive_fusion.cpp)
+  fusion/dive_frames.cpp
+  fusion/dive_fusion.cpp
+  fusion/depth_points.cpp)
 target_include_directories(hullmap_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_fusion
-  PUBLIC hullmap_stereo opencv_core
-  PRIVATE hullmap_dataset opencv_imgproc OpenMP::OpenMP_CXX ${PCL_LIBRARIES})
+  PUBLIC hullmap_stereo hullmap_dataset opencv_core
+  PRIVATE opencv_imgproc OpenMP::OpenMP_CXX ${PCL_LIBRARIES})
 target_include_directories(hullmap_fusion SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(hullmap_fusion PRIVATE ${PCL_DEFINITIONS})

@@ -5,6 +5,7 @@ find_package(CGAL 5.5 REQUIRED)
 # CGAL ships a FindOpenMesh module that would shadow OpenMesh's own config.
 find_package(OpenMesh CONFIG REQUIRED)
 add_library(hullmap_meshing
+  reconstruction/point_thinning.cpp
   reconstruction/point_smoothing.cpp
   reconstruction/advancing_front.cpp
   reconstruction/scale_space.cpp

@@ -37,12 +37,14 @@ std::vector<Eigen::Vector3f> vertexNormals(const TriangleMesh& mesh) {
 HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   checkNewFile(options.output);
-  const std::vector<FusedPoint> cloud = readFusedCloud(options.cloud);
-  if (cloud.size() < 3) {
-    throw InputError(options.cloud + ": " + std::to_string(cloud.size()) + " points: too few to mesh");
+  const std::vector<FusedPoint> read = readFusedCloud(options.cloud);
+  if (read.size() < 3) {
+    throw InputError(options.cloud + ": " + std::to_string(read.size()) + " points: too few to mesh");
   }
   HullMeshingSummary summary;
-  summary.points = static_cast<long>(cloud.size());
+  summary.points = static_cast<long>(read.size());
+  const std::vector<FusedPoint> cloud = thinToSpacing(read, options.spacing_m);
+  summary.points_thinned = static_cast<long>(cloud.size());
   std::vector<Eigen::Vector3f> positions(cloud.size()), point_normals(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) {
     positions[i] = cloud[i].position;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cleanup/mesh_cleanup.h"
+#include "reconstruction/point_thinning.h"
 #include "reconstruction/surface_reconstruction.h"
 #include "tiling/tiled_reconstruction.h"
 
@@ -12,6 +13,7 @@ namespace hullmap {
 struct HullMeshingOptions {
   std::string cloud;   // the fused cloud (hullmap fuse's PLY)
   std::string output;  // the mesh's PLY (must not exist)
+  double spacing_m = 0.003;  // the points averaged in cubes of this side first (point_thinning.h); 0: none
   ReconstructionOptions reconstruction;
   TilingOptions tiling;
   MeshCleanupOptions cleanup;
@@ -19,6 +21,7 @@ struct HullMeshingOptions {
 
 struct HullMeshingSummary {
   long points = 0;
+  long points_thinned = 0;  // after averaging to spacing_m
   long tiles = 0;
   long tiles_without_surface = 0;
   double seconds_slowest_tile = 0;
@@ -29,7 +32,7 @@ struct HullMeshingSummary {
   double seconds_reconstruction = 0, seconds_cleanup = 0, seconds = 0;
 };
 
-// `hullmap mesh`: the fused cloud's surface by the chosen method, tile by
+// `hullmap mesh`: the fused cloud averaged to spacing_m, its surface by the chosen method, tile by
 // tile (tiling/tiled_reconstruction.h, which turns the faces towards the
 // cameras), cleaned and decimated (cleanup/mesh_cleanup.h), each vertex with its point's colour and each face with the views of its
 // vertices (their mean, rounded), vertex normals from the faces

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: set up, build, simulate the demo dive
 # (once: about 11 minutes on 2 cores, with progress), check it, and run every
-# stage that exists on it (stereo and fusion, with their evaluations),
+# stage that exists on it (stereo, fusion and meshing, with their evaluations),
 # printing where the outputs are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,11 +28,9 @@ if [ ! -e "$dive/stereo/000000.tiff" ]; then
   ./build/hullmap stereo pair --rig "$dive/rig.json" --left "$dive/left/000000.png" --right "$dive/right/000000.png" \
     --out "$dive/stereo/000000.tiff" --ply "$dive/stereo/000000.ply"
 fi
-# Fusion with the simulator's true poses (until SLAM gives a dive its own),
-# evaluated against the true hull. Each step is done once: its output is
-# written whole or not at all. Meshing is not run here: on the demo dive's
-# 7.3 million fused points advancing front had not finished after 45
-# minutes (README, "Fusion and meshing").
+# Fusion with the simulator's true poses (until SLAM gives a dive its own)
+# and meshing, each evaluated against the true hull. Each step is done
+# once: its output is written whole or not at all.
 mkdir -p "$dive/fusion"
 poses=$dive/ground_truth/poses.tum
 if [ ! -e "$dive/fusion/cloud.ply" ]; then
@@ -45,7 +43,20 @@ if [ ! -e "$dive/report/cloud_errors.json" ]; then
     --seen-by "$dive/ground_truth/depth" --poses "$poses" --rig "$dive/rig.json" > "$dive/report/cloud_errors.json.partial"
   mv "$dive/report/cloud_errors.json.partial" "$dive/report/cloud_errors.json"
 fi
+mkdir -p "$dive/mesh"
+if [ ! -e "$dive/mesh/mesh.ply" ]; then
+  ./build/hullmap mesh "$dive/fusion/cloud.ply" --out "$dive/mesh/mesh.ply" > "$dive/mesh/summary.json.partial"
+  mv "$dive/mesh/summary.json.partial" "$dive/mesh/summary.json"
+fi
+if [ ! -e "$dive/report/mesh_errors.json" ]; then
+  rm -f "$dive/report/mesh_error_map.png"  # left by a run stopped between the two
+  ./build/hullmap eval mesh --gt "$dive/ground_truth/hull_mesh.ply" --est "$dive/mesh/mesh.ply" \
+    --seen-by "$dive/ground_truth/depth" --poses "$poses" --rig "$dive/rig.json" \
+    --error-map "$dive/report/mesh_error_map.png" > "$dive/report/mesh_errors.json.partial"
+  mv "$dive/report/mesh_errors.json.partial" "$dive/report/mesh_errors.json"
+fi
 echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth and cloud errors JSON, heat maps)," \
   "$dive/stereo/depth (every frame's depth and confidence TIFFs)," \
   "$dive/stereo (frame 000000: depth TIFF, confidence, heat map PNG, point cloud PLY)," \
-  "$dive/fusion/cloud.ply (the fused cloud: open it in MeshLab or CloudCompare)"
+  "$dive/fusion/cloud.ply (the fused cloud), $dive/mesh/mesh.ply (the hull mesh: open it in MeshLab or CloudCompare)," \
+  "$dive/report/mesh_errors.json and mesh_error_map.png (the mesh against the true hull)"

@@ -7,26 +7,18 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <opencv2/imgproc.hpp>
 
-#include "camera/media_groups.h"
-#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/output_check.h"
 #include "core/progress.h"
-#include "dataset/depth_map_file.h"
 #include "dataset/fused_cloud.h"
-#include "dataset/loaded_dive.h"
-#include "dataset/trajectory.h"
 #include "fusion/cloud_filters.h"
+#include "fusion/dive_frames.h"
 #include "fusion/voxel_merge.h"
 
 namespace hullmap {
 namespace {
 
-// A pose belongs to a frame when their times differ by less than this: a
-// tenth of the time between frames at 100 frames a second.
-constexpr double kPoseTimeTolerance = 1e-3;
 // Every this many pixels in each direction are placed to find a frame's
 // footprint, which is then widened by kFootprintSlackM for what lies between.
 constexpr int kFootprintStep = 8;
@@ -35,75 +27,6 @@ constexpr double kFootprintSlackM = 0.01;
 // smoothed depth, confidence, colour), 1.2 GB in all, whatever the dive's
 // length.
 constexpr size_t kFramesKept = 100;
-
-std::vector<RigidTransform> posesOfFrames(const LoadedDive& loaded, const std::string& path) {
-  const std::vector<StampedPose> poses = parseTum(readFile(path), path);
-  std::vector<RigidTransform> world_from_camera;
-  std::string missing;
-  size_t missing_count = 0;
-  for (size_t k = 0; k < loaded.dive.frames.size(); ++k) {
-    const double t = loaded.dive.frames[k].timestamp_s;
-    const auto after = std::lower_bound(poses.begin(), poses.end(), t,
-                                        [](const StampedPose& pose, double time) { return pose.timestamp_s < time; });
-    const StampedPose* nearest = nullptr;
-    for (auto candidate : {after, after == poses.begin() ? after : after - 1}) {
-      if (candidate == poses.end()) continue;
-      if (!nearest || std::abs(candidate->timestamp_s - t) < std::abs(nearest->timestamp_s - t)) nearest = &*candidate;
-    }
-    if (!nearest || std::abs(nearest->timestamp_s - t) > kPoseTimeTolerance) {
-      if (missing_count++ < 10) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
-      continue;
-    }
-    const RigidTransform& pose = nearest->world_from_camera;
-    if (!pose.translation.allFinite() || !pose.rotation.coeffs().allFinite()) {
-      throw InputError(path + ": the pose of frame " + std::to_string(k) + " is not finite");
-    }
-    world_from_camera.push_back(pose);
-  }
-  if (missing_count > 0) {
-    throw InputError(path + ": no pose within 1 ms of " + std::to_string(missing_count) + " of the dive's " +
-                     std::to_string(loaded.dive.frames.size()) + " frames (frames " + missing +
-                     (missing_count > 10 ? ", ..." : "") + ")");
-  }
-  return world_from_camera;
-}
-
-// Every frame's depth and confidence map exists; InputError listing those missing.
-void checkDepthMapsPresent(const std::string& folder, size_t frames) {
-  std::string missing;
-  size_t count = 0;
-  for (size_t k = 0; k < frames; ++k) {
-    const std::string stem = depthMapStem(folder, k);
-    for (const std::string& path : {stem + ".tiff", stem + "_confidence.tiff"}) {
-      std::FILE* file = std::fopen(path.c_str(), "rb");
-      if (file) {
-        std::fclose(file);
-        continue;
-      }
-      if (count++ < 10) missing += "\n  " + path;
-    }
-  }
-  if (count > 0) {
-    throw InputError(folder + ": " + std::to_string(count) + " depth or confidence maps missing (run `hullmap stereo` "
-                     "for their frames):" + missing + (count > 10 ? "\n  ..." : ""));
-  }
-}
-
-// The left image of a frame as 8-bit BGR: Bayer raw demosaiced, grey repeated.
-cv::Mat3b colourImage(const LoadedDive& loaded, size_t frame) {
-  cv::Mat raw = loaded.readImage(frame, true);
-  if (raw.depth() == CV_16U) raw.convertTo(raw, CV_8U, 1.0 / 257);
-  cv::Mat3b colour;
-  switch (loaded.dive.encoding) {
-    case ImageEncoding::kRgb: colour = raw; break;
-    case ImageEncoding::kMono: cv::cvtColor(raw, colour, cv::COLOR_GRAY2BGR); break;
-    case ImageEncoding::kBayerRggb: cv::cvtColor(raw, colour, cv::COLOR_BayerRGGB2BGR); break;
-    case ImageEncoding::kBayerBggr: cv::cvtColor(raw, colour, cv::COLOR_BayerBGGR2BGR); break;
-    case ImageEncoding::kBayerGrbg: cv::cvtColor(raw, colour, cv::COLOR_BayerGRBG2BGR); break;
-    case ImageEncoding::kBayerGbrg: cv::cvtColor(raw, colour, cv::COLOR_BayerGBRG2BGR); break;
-  }
-  return colour;
-}
 
 // The world's tiles that hold some frame's footprint, in order.
 std::vector<Eigen::Vector3i> occupiedTiles(const std::vector<Eigen::AlignedBox3f>& footprints, double tile_m) {
@@ -149,40 +72,9 @@ void checkOptions(const DiveFusionOptions& options) {
 DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   checkOptions(options);
-  const LoadedDive loaded = loadDive(options.dive);
-  const size_t frame_count = loaded.dive.frames.size();
-  const std::vector<RigidTransform> poses = posesOfFrames(loaded, options.poses);
-  checkDepthMapsPresent(options.depth_folder, frame_count);
+  const DiveFrames dive(options.dive, options.depth_folder, options.poses);
+  const size_t frame_count = dive.size();
   checkNewFile(options.output);
-  const ImageSize& size = loaded.rig.left.imageSize();
-
-  // One camera and table of rays per run of frames in alike water.
-  std::vector<Media> media;
-  for (size_t k = 0; k < frame_count; ++k) {
-    const std::optional<Media> water = loaded.mediaAt(k, nullptr);
-    media.push_back(water ? *water : loaded.rig.left.media());
-  }
-  std::vector<std::shared_ptr<const RefractiveCamera>> camera_of(frame_count);
-  std::vector<std::shared_ptr<const PixelRays>> rays_of(frame_count);
-  for (const std::vector<size_t>& group : groupByWater(media, kSharedModelIndexTolerance)) {
-    auto camera = std::make_shared<const RefractiveCamera>(
-        loaded.optics ? withMedia(loaded.rig, media[group.front()]).left : loaded.rig.left);
-    auto rays = std::make_shared<const PixelRays>(*camera, Channel::kGreen);
-    for (size_t k : group) {
-      camera_of[k] = camera;
-      rays_of[k] = rays;
-    }
-  }
-  const auto frameWithDepth = [&](size_t k) {
-    FusionFrame frame;
-    frame.world_from_camera = poses[k];
-    frame.camera_from_world = poses[k].inverse();
-    frame.camera = camera_of[k];
-    frame.rays = rays_of[k];
-    const std::string stem = depthMapStem(options.depth_folder, k);
-    frame.depth = readDepthMapFile(stem + ".tiff", size.width, size.height);
-    return frame;
-  };
 
   DiveFusionSummary summary;
   summary.frames = frame_count;
@@ -191,7 +83,7 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   {
     Progress progress("fuse: footprints", static_cast<long>(frame_count));
     for (size_t k = 0; k < frame_count; ++k) {
-      const FusionFrame frame = frameWithDepth(k);
+      const FusionFrame frame = dive.withDepth(k);
       summary.depth_pixels += cv::countNonZero(frame.depth > 0);
       footprints[k] = worldFootprint(frame, kFootprintStep);
       if (!footprints[k].isEmpty()) {
@@ -243,16 +135,13 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
     for (size_t k : seeing) {
       auto found = loaded_frames.find(k);
       if (found == loaded_frames.end()) {
-        FusionFrame frame = frameWithDepth(k);
-        frame.confidence = readDepthMapFile(depthMapStem(options.depth_folder, k) + "_confidence.tiff", size.width,
-                                            size.height);
-        frame.colour = colourImage(loaded, k);
+        FusionFrame frame = dive.complete(k);
         smoothDepthForNormals(frame, options.fusion.normal_radius_px);
         found = loaded_frames.emplace(k, std::move(frame)).first;
       }
       frames.push_back(&found->second);
       frame_footprints.push_back(footprints[k]);
-      used.emplace_back(size.height, size.width, static_cast<unsigned char>(0));
+      used.emplace_back(found->second.depth.rows, found->second.depth.cols, static_cast<unsigned char>(0));
     }
 
     TileSummary tile;

@@ -145,7 +145,8 @@ CleanMesh cleanMesh(const std::vector<Eigen::Vector3f>& points, const std::vecto
     mesh.property(source, vertex_of[i]) = static_cast<std::int64_t>(i);
   }
   counts.faces_in = static_cast<long>(faces.size());
-  // Faces refused below are counted, not each reported on standard error.
+  // Faces refused below (and fans of a hole fill that would break the
+  // manifold) are counted, not each reported on standard error.
   ::omerr().disable();
   for (const auto& face : faces) {
     // OpenMesh refuses (and reports on standard error) a face that would
@@ -161,7 +162,6 @@ CleanMesh cleanMesh(const std::vector<Eigen::Vector3f>& points, const std::vecto
     }
     if (!manifold || !mesh.add_face(a, b, c).is_valid()) ++counts.faces_not_manifold;
   }
-  ::omerr().enable();
   // Points no face uses go; the rest keep their source numbers.
   for (Mesh::VertexHandle vertex : mesh.vertices()) {
     if (mesh.is_isolated(vertex)) mesh.delete_vertex(vertex, false);
@@ -170,6 +170,7 @@ CleanMesh cleanMesh(const std::vector<Eigen::Vector3f>& points, const std::vecto
   removeDegenerateFaces(mesh, counts);
   removeSmallComponents(mesh, options.min_component_m2, counts);
   if (options.fill_holes_m > 0) fillSmallHoles(mesh, options.fill_holes_m, source, counts);
+  ::omerr().enable();
   if (options.max_error_m > 0) decimate(mesh, options.max_error_m);
 
   CleanMesh clean;

@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "mesh" "eval mesh"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -295,6 +295,22 @@ check "and the uncropped ones" grep -q '"uncropped"' "$work/out"
 check "the mesh error map" test -s "$work/mesh-error.png"
 run 0 eval mesh --gt "$work/sim3f/ground_truth/hull_mesh.ply" --est "$work/cloud3.ply" --samples 20000
 check "a cloud is evaluated too" grep -q '"precision_1mm"' "$work/out"
+# The unfused depth points lie on the true hull: nine in ten within 5 mm
+# (a pinhole back projection would put the image's edges centimetres off).
+run 0 points "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/points3.ply" --stride 4
+check "points prints its summary" grep -q '"points"' "$work/out"
+run 0 eval mesh --gt "$work/sim3f/ground_truth/hull_mesh.ply" --est "$work/points3.ply" --samples 20000
+check "the depth points lie on the hull" awk '/"precision_5mm"/ { gsub(/,/, "", $2); found = 1; if ($2 < 0.9) exit 1 } END { exit !found }' "$work/out"
+run 2 points "$work/sim3f" --depth "$work/sim3f-depth" --poses "$work/poses-short.tum" --out "$work/points-x.ply"
+check "points names a frame without a pose" grep -q "no pose within 1 ms" "$work/err"
+check "nothing is written for refused points" test ! -e "$work/points-x.ply"
+# The meshing benchmark beside Open3D, on the tiny dive (a few seconds a method).
+run 0 bench mesh --dive "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/bench-mesh" \
+  --stride 4 --poisson-depth 8
+check "bench mesh compares three methods" test "$(grep -c '"method"' "$work/bench-mesh/bench_mesh.json")" -eq 3
+check "with their figures" grep -q '"f_score_1mm"' "$work/bench-mesh/bench_mesh.json"
+run 2 bench mesh --dive "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/bench-mesh"
+check "bench mesh does not write into an existing folder" grep -q "bench-mesh: exists" "$work/err"
 
 # A whole dive's bad input is refused before any frame is computed, naming the problem.
 bad_dive() {  # bad_dive NAME SED-EXPRESSION: a copy of the simulated dive with dive.json edited

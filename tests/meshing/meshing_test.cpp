@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Meshing: advancing front on a sampled plate keeps what was not seen open,
-// the cleanup fills small holes, removes crumbs and decimates flat plates.
+// Meshing: thinning averages the points of each cube, advancing front on a
+// sampled plate keeps what was not seen open, the cleanup fills small
+// holes, removes crumbs and decimates flat plates.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -8,6 +9,7 @@
 
 #include "cleanup/mesh_cleanup.h"
 #include "reconstruction/advancing_front.h"
+#include "reconstruction/point_thinning.h"
 
 namespace hullmap {
 namespace {
@@ -34,6 +36,29 @@ double areaOf(const std::vector<Eigen::Vector3f>& positions, const std::vector<s
     area += 0.5 * (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]).cast<double>().norm();
   }
   return area;
+}
+
+TEST(PointThinning, AveragesThePointsOfEachCubeByConfidence) {
+  std::vector<FusedPoint> points(3);
+  points[0].position = Eigen::Vector3f(0.0005f, 0.0005f, 0.0005f);
+  points[1].position = Eigen::Vector3f(0.0025f, 0.0005f, 0.0005f);  // the same 3 mm cube
+  points[2].position = Eigen::Vector3f(0.0045f, 0.0005f, 0.0005f);  // the next
+  points[0].confidence = 1, points[1].confidence = 0.5f, points[2].confidence = 0.8f;
+  points[0].normal = Eigen::Vector3f(0, 0, 1), points[1].normal = Eigen::Vector3f(0, 1, 0);
+  points[2].normal = Eigen::Vector3f(1, 0, 0);
+  points[0].rgb = {200, 0, 0}, points[1].rgb = {50, 30, 0};
+  points[0].views = 2, points[1].views = 5, points[2].views = 3;
+  const std::vector<FusedPoint> thinned = thinToSpacing(points, 0.003);
+  ASSERT_EQ(thinned.size(), 2u);
+  EXPECT_NEAR(thinned[0].position.x(), (0.0005 + 0.5 * 0.0025) / 1.5, 1e-7);
+  EXPECT_NEAR(thinned[0].normal.norm(), 1, 1e-6);
+  EXPECT_NEAR(thinned[0].normal.z() / thinned[0].normal.y(), 2, 1e-5);
+  EXPECT_EQ(thinned[0].rgb[0], 150);  // (200 + 0.5 * 50) / 1.5
+  EXPECT_EQ(thinned[0].rgb[1], 10);
+  EXPECT_NEAR(thinned[0].confidence, (1 + 0.25) / 1.5, 1e-6);
+  EXPECT_EQ(thinned[0].views, 5);
+  EXPECT_EQ(thinned[1].position, points[2].position);
+  EXPECT_EQ(thinToSpacing(points, 0).size(), 3u);
 }
 
 TEST(AdvancingFront, CoversAPlateAndLeavesWhatWasNotSeenOpen) {
