@@ -13,16 +13,16 @@ std::string methodName(ReconstructionMethod method) {
   return "";
 }
 
+void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options) {
+  if (options.method == ReconstructionMethod::AdvancingFront) jetSmooth(points, options.smooth_neighbours);
+}
+
 SurfacePiece reconstructSurface(const std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options) {
   switch (options.method) {
     case ReconstructionMethod::ScaleSpace: return scaleSpaceSurface(points, options.scale_space);
     case ReconstructionMethod::AdvancingFront: break;
   }
-  SurfacePiece piece;
-  piece.positions = points;
-  jetSmooth(piece.positions, options.smooth_neighbours);
-  piece.triangles = advancingFrontSurface(piece.positions, options.advancing_front);
-  return piece;
+  return {points, advancingFrontSurface(points, options.advancing_front)};
 }
 
 }  // namespace hullmap

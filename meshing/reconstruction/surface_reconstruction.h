@@ -18,15 +18,25 @@ std::string methodName(ReconstructionMethod method);
 
 struct ReconstructionOptions {
   ReconstructionMethod method = ReconstructionMethod::AdvancingFront;
-  int smooth_neighbours = 24;  // advancing front only: jetSmooth first; 0: none
+  // Advancing front only: jetSmooth first; 0: none. The fused points'
+  // errors are correlated over centimetres: on a 50 cm cube of the demo
+  // dive's cloud (averaged to 3 mm), fitting each point's quadric to its
+  // 24, 128 and 512 nearest gave meshes with 0.46, 0.55 and 0.69 of their
+  // surface within 1 mm of the truth (the cloud itself: 0.45).
+  int smooth_neighbours = 512;
   AdvancingFrontOptions advancing_front;
   ScaleSpaceOptions scale_space;
 };
 
-// The surface over `points` by the chosen method: advancing front over the
-// jet-smoothed points, or scale space (which smooths by itself and
-// interpolates the points as they are). Runs on the calling thread alone,
-// so that tiles can be meshed side by side.
+// What the chosen method wants done to the points first, each point from
+// its neighbours': advancing front, jetSmooth over smooth_neighbours;
+// scale space, nothing (it smooths by itself). On the calling thread.
+void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options);
+
+// The surface over `points` (smoothed by smoothForReconstruction) by the
+// chosen method: advancing front, or scale space (which interpolates the
+// points as they are). Runs on the calling thread alone, so that tiles can
+// be meshed side by side.
 SurfacePiece reconstructSurface(const std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options);
 
 }  // namespace hullmap

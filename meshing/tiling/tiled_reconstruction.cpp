@@ -40,31 +40,44 @@ struct TileContribution {
 
 // Meshes one tile: returns its triangles (those whose centroids lie in its
 // cube) and places the points it owns in `positions`.
-TileContribution meshTile(const CloudTile& tile, int tile_index, const std::vector<int>& owner,
+TileContribution meshTile(const CloudTile& tile, int tile_index, double overlap_m, const std::vector<int>& owner,
                           const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
                           const ReconstructionOptions& reconstruction, std::vector<Eigen::Vector3f>& positions) {
-  std::vector<Eigen::Vector3f> tile_points, tile_normals;
-  tile_points.reserve(tile.points.size());
-  tile_normals.reserve(tile.points.size());
-  for (std::uint32_t i : tile.points) {
-    tile_points.push_back(points[i]);
-    tile_normals.push_back(normals[i]);
+  // Every point the tile holds is smoothed; those within the overlap of
+  // its cube are meshed.
+  std::vector<Eigen::Vector3f> smoothed;
+  smoothed.reserve(tile.points.size());
+  for (std::uint32_t i : tile.points) smoothed.push_back(points[i]);
+  smoothForReconstruction(smoothed, reconstruction);
+  Eigen::AlignedBox3f meshed_box = tile.core;
+  meshed_box.min().array() -= static_cast<float>(overlap_m);
+  meshed_box.max().array() += static_cast<float>(overlap_m);
+  std::vector<std::uint32_t> meshed;  // into tile.points
+  std::vector<Eigen::Vector3f> meshed_points, meshed_normals;
+  for (std::uint32_t k = 0; k < tile.points.size(); ++k) {
+    if (!meshed_box.contains(points[tile.points[k]])) continue;
+    meshed.push_back(k);
+    meshed_points.push_back(smoothed[k]);
+    meshed_normals.push_back(normals[tile.points[k]]);
   }
-  SurfacePiece piece = reconstructSurface(tile_points, reconstruction);
-  faceTheCameras(piece, tile_normals);
+  SurfacePiece piece = reconstructSurface(meshed_points, reconstruction);
+  faceTheCameras(piece, meshed_normals);
   // The points outside the cube have their full neighbourhood in their
   // own tile: that one places them.
-  for (size_t v = 0; v < tile.points.size(); ++v) {
-    if (owner[tile.points[v]] == tile_index) positions[tile.points[v]] = piece.positions[v];
+  for (std::uint32_t k = 0; k < tile.points.size(); ++k) {
+    if (owner[tile.points[k]] == tile_index) positions[tile.points[k]] = smoothed[k];
   }
   TileContribution contribution;
   for (const auto& triangle : piece.triangles) {
     // The centroid of the points as they are in the cloud decides: the
     // same in every tile that makes this triangle.
-    const Eigen::Vector3f centroid = (tile_points[triangle[0]] + tile_points[triangle[1]] + tile_points[triangle[2]]) / 3;
-    if (!tile.core.contains(centroid)) continue;
-    contribution.triangles.push_back(
-        {tile.points[triangle[0]], tile.points[triangle[1]], tile.points[triangle[2]]});
+    std::array<std::uint32_t, 3> global{};
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (int corner = 0; corner < 3; ++corner) {
+      global[corner] = tile.points[meshed[triangle[corner]]];
+      centroid += points[global[corner]] / 3;
+    }
+    if (tile.core.contains(centroid)) contribution.triangles.push_back(global);
   }
   sortTriangles(contribution.triangles);
   return contribution;
@@ -74,7 +87,8 @@ TileContribution meshTile(const CloudTile& tile, int tile_index, const std::vect
 
 TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
                               const ReconstructionOptions& reconstruction, const TilingOptions& tiling) {
-  const std::vector<CloudTile> tiles = cutIntoTiles(points, tiling.tile_m, tiling.overlap_m);
+  const std::vector<CloudTile> tiles =
+      cutIntoTiles(points, tiling.tile_m, std::max(tiling.overlap_m, tiling.smoothing_overlap_m));
   const TileOwnership ownership(tiles, tiling.tile_m);
   std::vector<int> owner(points.size());
   for (size_t i = 0; i < points.size(); ++i) owner[i] = ownership.ownerOf(points[i]);
@@ -89,7 +103,8 @@ TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const 
   for (long t = 0; t < static_cast<long>(tiles.size()); ++t) {
     const auto start = std::chrono::steady_clock::now();
     contributions[t] =
-        meshTile(tiles[t], static_cast<int>(t), owner, points, normals, reconstruction, surface.positions);
+        meshTile(tiles[t], static_cast<int>(t), tiling.overlap_m, owner, points, normals, reconstruction,
+                 surface.positions);
     contributions[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 #pragma omp critical(tile_progress)
     progress.advance();

@@ -13,6 +13,10 @@ namespace hullmap {
 struct TilingOptions {
   double tile_m = 0.25;     // the side of a tile's cube
   double overlap_m = 0.02;  // the points round the cube meshed with it
+  // The points round the cube its points are smoothed with: beyond the
+  // smoothing's neighbourhood (512 points 3 mm apart reach about 4 cm), so
+  // that a point is smoothed alike in every tile that holds it.
+  double smoothing_overlap_m = 0.06;
 };
 
 // The surface of a whole cloud, stitched from its tiles' pieces.
