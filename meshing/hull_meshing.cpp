@@ -10,6 +10,7 @@
 #include "core/output_check.h"
 #include "dataset/fused_cloud.h"
 #include "dataset/triangle_mesh.h"
+#include "reconstruction/point_thinning.h"
 
 namespace hullmap {
 namespace {

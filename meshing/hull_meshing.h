@@ -4,7 +4,6 @@
 #include <string>
 
 #include "cleanup/mesh_cleanup.h"
-#include "reconstruction/point_thinning.h"
 #include "reconstruction/surface_reconstruction.h"
 #include "tiling/tiled_reconstruction.h"
 
@@ -32,13 +31,14 @@ struct HullMeshingSummary {
   double seconds_reconstruction = 0, seconds_cleanup = 0, seconds = 0;
 };
 
-// `hullmap mesh`: the fused cloud averaged to spacing_m, its surface by the chosen method, tile by
-// tile (tiling/tiled_reconstruction.h, which turns the faces towards the
-// cameras), cleaned and decimated (cleanup/mesh_cleanup.h), each vertex with its point's colour and each face with the views of its
-// vertices (their mean, rounded), vertex normals from the faces
-// round them; written as a binary PLY (triangle_mesh.h). InputError, before
-// any work, for a cloud that cannot be read or is empty and an output
-// that cannot be written.
+// `hullmap mesh`: the fused cloud averaged to spacing_m
+// (reconstruction/point_thinning.h), its surface by the chosen method tile
+// by tile (tiling/tiled_reconstruction.h, which turns the faces towards
+// the cameras), cleaned and decimated (cleanup/mesh_cleanup.h); each vertex
+// with its point's colour, each face with the views of its vertices (their
+// mean, rounded), vertex normals from the faces round them; written as a
+// binary PLY (triangle_mesh.h). InputError, before any work, for a cloud
+// that cannot be read or is empty and an output that cannot be written.
 HullMeshingSummary meshCloud(const HullMeshingOptions& options);
 
 }  // namespace hullmap
