@@ -23,6 +23,7 @@
 
 #include "bench_mesh.h"
 #include "child_process.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "number_checks.h"
 
@@ -86,31 +87,28 @@ void runMeshBenchmark(const BenchMeshOptions& o) {
   fs::create_directories(out);
   const std::string points = (out / "depth_points.ply").string();
   const std::string cloud = (out / "hullmap" / "cloud.ply").string();
+  // Each method writes its mesh into a folder of its own, as mesh.ply.
   struct Method {
     std::string name;
     std::vector<Step> steps;
-    std::string mesh;
   };
+  const auto meshOf = [&out](const std::string& method) { return (out / method / "mesh.ply").string(); };
   const std::string depth = std::to_string(o.poisson_depth), trim = std::to_string(o.trim_quantile);
-  std::vector<Method> methods = {
+  const std::vector<Method> methods = {
       {"hullmap",
        {{{hullmap, "fuse", o.dive, "--depth", o.depth, "--poses", o.poses, "--out", cloud}, "fuse"},
-        {{hullmap, "mesh", cloud, "--out", (out / "hullmap" / "mesh.ply").string()}, "mesh"}},
-       (out / "hullmap" / "mesh.ply").string()},
+        {{hullmap, "mesh", cloud, "--out", meshOf("hullmap")}, "mesh"}}},
       {"open3d_poisson_depth_points",
        {{{hullmap, "points", o.dive, "--depth", o.depth, "--poses", o.poses, "--out", points, "--stride",
           std::to_string(o.stride)},
          "points"},
-        {{python, o.open3d_script, "--cloud", points, "--out", (out / "open3d_poisson_depth_points" / "mesh.ply").string(),
-          "--voxel-m", "0.001", "--outlier-neighbours", "16", "--estimate-normals", "--depth", depth, "--trim-quantile",
-          trim},
-         "poisson"}},
-       (out / "open3d_poisson_depth_points" / "mesh.ply").string()},
+        {{python, o.open3d_script, "--cloud", points, "--out", meshOf("open3d_poisson_depth_points"), "--voxel-m",
+          "0.001", "--outlier-neighbours", "16", "--estimate-normals", "--depth", depth, "--trim-quantile", trim},
+         "poisson"}}},
       {"open3d_poisson_hullmap_cloud",
-       {{{python, o.open3d_script, "--cloud", cloud, "--out", (out / "open3d_poisson_hullmap_cloud" / "mesh.ply").string(),
-          "--depth", depth, "--trim-quantile", trim},
-         "poisson"}},
-       (out / "open3d_poisson_hullmap_cloud" / "mesh.ply").string()}};
+       {{{python, o.open3d_script, "--cloud", cloud, "--out", meshOf("open3d_poisson_hullmap_cloud"), "--depth", depth,
+          "--trim-quantile", trim},
+         "poisson"}}}};
 
   nlohmann::json table = nlohmann::json::array();
   for (const Method& method : methods) {
@@ -135,7 +133,7 @@ void runMeshBenchmark(const BenchMeshOptions& o) {
     std::cerr << "bench mesh: " << method.name << ": eval mesh" << std::endl;
     const std::string evaluation = (folder / "eval.json").string();
     const ChildRun eval = runChild({hullmap, "eval", "mesh", "--gt", (dive / "ground_truth" / "hull_mesh.ply").string(),
-                                    "--est", method.mesh, "--seen-by", (dive / "ground_truth" / "depth").string(),
+                                    "--est", meshOf(method.name), "--seen-by", (dive / "ground_truth" / "depth").string(),
                                     "--poses", o.poses, "--rig", (dive / "rig.json").string(), "--error-map",
                                     (folder / "errors.png").string()},
                                    evaluation);
@@ -146,7 +144,7 @@ void runMeshBenchmark(const BenchMeshOptions& o) {
   const nlohmann::json report = {{"dive", o.dive}, {"depth", o.depth}, {"poses", o.poses},
                                  {"stride", o.stride}, {"poisson_depth", o.poisson_depth},
                                  {"trim_quantile", o.trim_quantile}, {"methods", table}};
-  std::ofstream(out / "bench_mesh.json") << report.dump(2) << "\n";
+  writeFileAtomically((out / "bench_mesh.json").string(), report.dump(2) + "\n", ExistingFile::kKeep);
   std::cout << report.dump(2) << std::endl;
 }
 

@@ -69,8 +69,6 @@ HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   step("cleaning and decimating the triangles", surface.triangles.size(), start);
   const auto cleanup_start = std::chrono::steady_clock::now();
   const CleanMesh clean = cleanMesh(surface.positions, surface.triangles, options.cleanup, summary.cleanup);
-  // The point each vertex is (-1: one added to fill a hole).
-  const std::vector<std::int64_t>& point_of = clean.source;
   summary.seconds_cleanup = secondsSince(cleanup_start);
 
   TriangleMesh mesh;
@@ -84,17 +82,17 @@ HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   std::vector<float> views(mesh.positions.size(), 0), neighbours(mesh.positions.size(), 0);
   std::vector<float> views_sum(mesh.positions.size(), 0);
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    if (point_of[v] < 0) continue;
-    const FusedPoint& point = cloud[point_of[v]];
+    if (clean.source[v] < 0) continue;
+    const FusedPoint& point = cloud[clean.source[v]];
     colour_sum[v] = Eigen::Vector3f(point.rgb[0], point.rgb[1], point.rgb[2]);
     views[v] = point.views;
     neighbours[v] = 1;
   }
   for (const auto& face : mesh.faces) {
     for (std::uint32_t v : face) {
-      if (point_of[v] >= 0) continue;
+      if (clean.source[v] >= 0) continue;
       for (std::uint32_t w : face) {
-        if (point_of[w] < 0) continue;
+        if (clean.source[w] < 0) continue;
         colour_sum[v] += colour_sum[w];
         views_sum[v] += views[w];
         neighbours[v] += 1;
@@ -103,7 +101,7 @@ HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   }
   mesh.colours.resize(mesh.positions.size());
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    if (point_of[v] < 0 && neighbours[v] > 0) views[v] = views_sum[v] / neighbours[v];
+    if (clean.source[v] < 0 && neighbours[v] > 0) views[v] = views_sum[v] / neighbours[v];
     const Eigen::Vector3f colour = neighbours[v] > 0 ? Eigen::Vector3f(colour_sum[v] / neighbours[v]) : Eigen::Vector3f(128, 128, 128);
     for (int c = 0; c < 3; ++c) mesh.colours[v][c] = static_cast<std::uint8_t>(std::lround(std::clamp(colour[c], 0.0f, 255.0f)));
   }

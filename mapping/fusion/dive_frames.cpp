@@ -18,6 +18,7 @@ namespace {
 // A pose belongs to a frame when their times differ by less than this: a
 // tenth of the time between frames at 100 frames a second.
 constexpr double kPoseTimeTolerance = 1e-3;
+
 std::vector<RigidTransform> posesOfFrames(const LoadedDive& loaded, const std::string& path) {
   const std::vector<StampedPose> poses = parseTum(readFile(path), path);
   std::vector<RigidTransform> world_from_camera;

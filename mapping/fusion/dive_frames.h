@@ -23,7 +23,6 @@ class DiveFrames {
   DiveFrames(const std::string& dive, const std::string& depth_folder, const std::string& poses);
 
   size_t size() const { return poses_.size(); }
-  const LoadedDive& loaded() const { return loaded_; }
   // Frame k with its pose, camera, rays and depth map (InputError for a
   // depth map that cannot be read or has another size than the images).
   FusionFrame withDepth(size_t k) const;

@@ -7,7 +7,8 @@
 namespace hullmap {
 
 // Each point moved onto the quadric fitted to its `neighbours` nearest
-// (CGAL's jet_smooth_point_set, Cazals and Pouget 2005), on the calling thread (tiles are smoothed side by side).
+// (CGAL's jet_smooth_point_set, Cazals and Pouget 2005), on the calling
+// thread (tiles are smoothed side by side).
 // Advancing front interpolates its points: on a fused cloud a millimetre
 // thick it would spend most of its time (and its triangles) on the noise,
 // growing and abandoning fronts through it; on the smoothed cloud it

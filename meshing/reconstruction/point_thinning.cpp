@@ -15,7 +15,6 @@ struct CubeSum {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   Eigen::Vector3d colour = Eigen::Vector3d::Zero();
   double confidence = 0, weight = 0;
-  long count = 0;
   std::uint16_t views = 0;
 };
 
@@ -38,7 +37,6 @@ std::vector<FusedPoint> thinToSpacing(const std::vector<FusedPoint>& points, dou
     sum.confidence += weight * point.confidence;
     sum.weight += weight;
     sum.views = std::max(sum.views, point.views);
-    ++sum.count;
   }
   std::vector<FusedPoint> thinned(sums.size());
   for (size_t i = 0; i < sums.size(); ++i) {

@@ -11,12 +11,12 @@
 
 namespace hullmap {
 
-SurfacePiece scaleSpaceSurface(const std::vector<Eigen::Vector3f>& points, const ScaleSpaceOptions& options) {
+std::vector<std::array<std::uint32_t, 3>> scaleSpaceSurface(const std::vector<Eigen::Vector3f>& points,
+                                                            const ScaleSpaceOptions& options) {
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Reconstruction = CGAL::Scale_space_surface_reconstruction_3<Kernel>;
-  SurfacePiece piece;
-  piece.positions = points;
-  if (points.size() <= static_cast<size_t>(options.neighbours)) return piece;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  if (points.size() <= static_cast<size_t>(options.neighbours)) return triangles;
 
   std::vector<Kernel::Point_3> cgal_points;
   cgal_points.reserve(points.size());
@@ -41,9 +41,9 @@ SurfacePiece scaleSpaceSurface(const std::vector<Eigen::Vector3f>& points, const
                                                    static_cast<std::uint32_t>((*facet)[2])};
     std::array<std::uint32_t, 3> key = triangle;
     std::sort(key.begin(), key.end());
-    if (seen.insert(key).second) piece.triangles.push_back(triangle);
+    if (seen.insert(key).second) triangles.push_back(triangle);
   }
-  return piece;
+  return triangles;
 }
 
 }  // namespace hullmap

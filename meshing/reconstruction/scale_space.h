@@ -2,9 +2,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <vector>
 
-#include "reconstruction/surface_piece.h"
 
 namespace hullmap {
 
@@ -23,7 +24,7 @@ struct ScaleSpaceOptions {
 // are smoothed at a coarse scale, the alpha shape of the smoothed points
 // gives the triangles, and the triangles are taken back to the points
 // themselves, so the surface interpolates them. Open surfaces keep their
-// boundaries. Vertices are the points, at their own (unsmoothed) positions.
-SurfacePiece scaleSpaceSurface(const std::vector<Eigen::Vector3f>& points, const ScaleSpaceOptions& options);
+// boundaries. Returns triangles of indices into `points`.
+std::vector<std::array<std::uint32_t, 3>> scaleSpaceSurface(const std::vector<Eigen::Vector3f>& points, const ScaleSpaceOptions& options);
 
 }  // namespace hullmap

@@ -17,12 +17,13 @@ void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const Reconst
   if (options.method == ReconstructionMethod::AdvancingFront) jetSmooth(points, options.smooth_neighbours);
 }
 
-SurfacePiece reconstructSurface(const std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options) {
+std::vector<std::array<std::uint32_t, 3>> reconstructSurface(const std::vector<Eigen::Vector3f>& points,
+                                                             const ReconstructionOptions& options) {
   switch (options.method) {
     case ReconstructionMethod::ScaleSpace: return scaleSpaceSurface(points, options.scale_space);
     case ReconstructionMethod::AdvancingFront: break;
   }
-  return {points, advancingFrontSurface(points, options.advancing_front)};
+  return advancingFrontSurface(points, options.advancing_front);
 }
 
 }  // namespace hullmap

@@ -2,12 +2,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "reconstruction/advancing_front.h"
 #include "reconstruction/scale_space.h"
-#include "reconstruction/surface_piece.h"
 
 namespace hullmap {
 
@@ -34,9 +35,9 @@ struct ReconstructionOptions {
 void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options);
 
 // The surface over `points` (smoothed by smoothForReconstruction) by the
-// chosen method: advancing front, or scale space (which interpolates the
-// points as they are). Runs on the calling thread alone, so that tiles can
-// be meshed side by side.
-SurfacePiece reconstructSurface(const std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options);
+// chosen method, advancing front or scale space, both interpolating the
+// points: triangles of indices into them. Runs on the calling thread
+// alone, so that tiles can be meshed side by side.
+std::vector<std::array<std::uint32_t, 3>> reconstructSurface(const std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options);
 
 }  // namespace hullmap

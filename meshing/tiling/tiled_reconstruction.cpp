@@ -16,18 +16,18 @@ namespace {
 // shape by the side of the sheet each triangle bounds. Each triangle is
 // turned towards its points' normals (which face the cameras), so that
 // pieces meet along their seams with opposite edges.
-void faceTheCameras(SurfacePiece& piece, const std::vector<Eigen::Vector3f>& normals) {
-  for (auto& t : piece.triangles) {
-    const Eigen::Vector3f normal =
-        (piece.positions[t[1]] - piece.positions[t[0]]).cross(piece.positions[t[2]] - piece.positions[t[0]]);
+void faceTheCameras(std::vector<std::array<std::uint32_t, 3>>& triangles, const std::vector<Eigen::Vector3f>& positions,
+                    const std::vector<Eigen::Vector3f>& normals) {
+  for (auto& t : triangles) {
+    const Eigen::Vector3f normal = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
     if (normal.dot(normals[t[0]] + normals[t[1]] + normals[t[2]]) < 0) std::swap(t[1], t[2]);
   }
 }
 
-// CGAL's advancing front emits the same triangles in an order (and a
-// rotation of each) that depends on memory addresses: it breaks ties
-// between candidates by pointer. Each rotated to start at its lowest
-// vertex, and sorted, the triangles come out the same on every run.
+// CGAL's advancing front emits its triangles in an order (and a rotation
+// of each) that depends on memory addresses: it breaks ties between
+// candidates by pointer. Each rotated to start at its lowest vertex, and
+// sorted, the same triangles come out in the same order.
 void sortTriangles(std::vector<std::array<std::uint32_t, 3>>& triangles) {
   for (auto& t : triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
   std::sort(triangles.begin(), triangles.end());
@@ -60,15 +60,15 @@ TileContribution meshTile(const CloudTile& tile, int tile_index, double overlap_
     meshed_points.push_back(smoothed[k]);
     meshed_normals.push_back(normals[tile.points[k]]);
   }
-  SurfacePiece piece = reconstructSurface(meshed_points, reconstruction);
-  faceTheCameras(piece, meshed_normals);
+  std::vector<std::array<std::uint32_t, 3>> triangles = reconstructSurface(meshed_points, reconstruction);
+  faceTheCameras(triangles, meshed_points, meshed_normals);
   // The points outside the cube have their full neighbourhood in their
   // own tile: that one places them.
   for (std::uint32_t k = 0; k < tile.points.size(); ++k) {
     if (owner[tile.points[k]] == tile_index) positions[tile.points[k]] = smoothed[k];
   }
   TileContribution contribution;
-  for (const auto& triangle : piece.triangles) {
+  for (const auto& triangle : triangles) {
     // The centroid of the points as they are in the cloud decides: the
     // same in every tile that makes this triangle.
     std::array<std::uint32_t, 3> global{};

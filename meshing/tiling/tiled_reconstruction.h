@@ -36,8 +36,11 @@ struct TiledSurface {
 // triangulated it alike (the overlap gives them the same neighbourhoods
 // there); where they did not, the cleanup refuses the faces that would
 // cross and fills the gaps. Each point is placed as its own tile (the one
-// whose cube holds it) smoothed it. The same cloud gives the same
-// triangles, in the same order, on every run.
+// whose cube holds it) smoothed it. On one thread the same cloud gives
+// the same triangles, in the same order, on every run; on several, CGAL's
+// advancing front (which breaks ties between candidates by pointer, and
+// so by where each thread's allocator put them) may choose a few
+// triangles differently from run to run.
 TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
                               const ReconstructionOptions& reconstruction, const TilingOptions& tiling);
 

@@ -65,7 +65,8 @@ TEST(TiledReconstruction, APlateInNineTilesIsJoinedAlongItsSeams) {
     ASSERT_GT((clean.positions[f[1]] - clean.positions[f[0]]).cross(clean.positions[f[2]] - clean.positions[f[0]]).z(), 0);
   }
   EXPECT_NEAR(areaOf(clean.positions, clean.faces), 0.01, 0.01 * 0.01);
-  // The same mesh whatever the threads' schedule.
+  // The tiles' triangles joined in the tiles' order, whatever the threads'
+  // schedule (on this plate no candidate ties, so the pieces are the same).
   const TiledSurface again = reconstructTiles(points, normals, reconstruction, tiling);
   EXPECT_EQ(again.triangles, tiled.triangles);
 }
