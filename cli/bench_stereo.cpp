@@ -224,6 +224,7 @@ void runStereoBenchmark(const BenchOptions& options) {
         timed(rows_s, [&] { return matchSemiGlobal(pseudo_left, pseudo_right, nullptr, stereo.matching(), &workspace); });
     keepMatchesSearchedInsideThePictures(rows, stereo.matchable(Side::kLeft), stereo.matchable(Side::kRight), nullptr,
                                          stereo.matching());
+    refineDisparities(pseudo_left, pseudo_right, nullptr, stereo.refinement(), rows);
     depth[kRows] = stereo.rawDepth(rows.disparity);
     const cv::Mat sgbm16 = timed(sgbm_s, [&] {
       cv::Mat disparity16;
@@ -237,6 +238,7 @@ void runStereoBenchmark(const BenchOptions& options) {
     DisparityMap on_rectified = matchSemiGlobal(rectified_left, rectified_right, nullptr, on_perspective, &workspace);
     keepMatchesSearchedInsideThePictures(on_rectified, perspective.matchable[0], perspective.matchable[1], nullptr,
                                          on_perspective);
+    refineDisparities(rectified_left, rectified_right, nullptr, stereo.refinement(), on_rectified);
     depth[kPerspective] = perspective.rawDepth(on_rectified.disparity);
     cv::Mat perspective16;
     openCvMatcher(perspective.min_disparity, disparities)->compute(rectified_left, rectified_right, perspective16);

@@ -41,6 +41,13 @@ inline void addStereoOptions(CLI::App* command, RefractiveStereoOptions* options
                       "islands of consistent disparity smaller than this are dropped")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
+  SubpixelRefinementOptions& refinement = options->refinement;
+  command->add_flag("!--no-refine", refinement.enabled,
+                    "keep the matcher's disparities (no sub-pixel alignment on the grey values)");
+  command->add_option("--refine-radius-px", refinement.window_radius_px,
+                      "half the side of the window aligned for the sub-pixel disparity, px")
+      ->check(CLI::Range(1, 15))
+      ->capture_default_str();
 }
 
 }  // namespace hullmap::cli

@@ -3,6 +3,7 @@ add_library(hullmap_mapping
   dense_stereo/census.cpp
   dense_stereo/semi_global_matching.cpp
   dense_stereo/search_bounds.cpp
+  dense_stereo/subpixel_refinement.cpp
   dense_stereo/refractive_stereo.cpp)
 target_include_directories(hullmap_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_mapping

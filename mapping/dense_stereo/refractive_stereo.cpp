@@ -41,7 +41,10 @@ cv::Mat remappedLuminance(const cv::Mat& raw, const ColourRemapTables& tables) {
 }
 
 RefractiveStereo::RefractiveStereo(const StereoRig& rig, const RefractiveStereoOptions& options)
-    : rectification_(rig, workingRange(options)), curves_(rectification_), matching_(options.matching) {
+    : rectification_(rig, workingRange(options)),
+      curves_(rectification_),
+      matching_(options.matching),
+      refinement_(options.refinement) {
   // Search from the far end's disparity at the image centre, a few
   // disparities short of it for the rest of the image.
   const Eigen::Vector2d centre = rectification_.principalPoint();
@@ -99,9 +102,10 @@ StereoDepth RefractiveStereo::compute(const cv::Mat& left, const cv::Mat& right,
     }
   }
   StereoDepth result;
-  result.pseudo = matchSemiGlobal(pseudoRectified(Side::kLeft, left), pseudoRectified(Side::kRight, right), bends(),
-                                  matching_, workspace);
+  const cv::Mat pseudo_left = pseudoRectified(Side::kLeft, left), pseudo_right = pseudoRectified(Side::kRight, right);
+  result.pseudo = matchSemiGlobal(pseudo_left, pseudo_right, bends(), matching_, workspace);
   keepMatchesSearchedInsideThePictures(result.pseudo, matchable_[0], matchable_[1], bends(), matching_);
+  refineDisparities(pseudo_left, pseudo_right, curves_.areRows() ? nullptr : &curves_, refinement_, result.pseudo);
   result.depth = rawDepth(result.pseudo.disparity);
   result.confidence = cv::Mat1f(size.height, size.width, 0.0f);
   for (int v = 0; v < size.height; ++v) {

@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "dense_stereo/semi_global_matching.h"
+#include "dense_stereo/subpixel_refinement.h"
 #include "stereo/epipolar_curves.h"
 #include "stereo/pseudo_rectification.h"
 
@@ -18,7 +19,9 @@ namespace hullmap {
 // 2. semi-global matching along the epipolar curves, keeping the pixels
 //    whose whole search runs inside the right image's picture
 //    (search_bounds.h);
-// 3. each raw left pixel's depth from the disparity at its pseudo-rectified
+// 3. each match refined to a fraction of a disparity on the grey values
+//    (subpixel_refinement.h), along the same curves;
+// 4. each raw left pixel's depth from the disparity at its pseudo-rectified
 //    position, through the curves' depth model (exact to 0.1 %).
 // The disparities searched start at the far end of the depth range; with
 // `disparities` levels the near end may be cut (nearestDepthM says where).
@@ -35,6 +38,7 @@ struct RefractiveStereoOptions {
   double min_depth_m = 0.3;
   double max_depth_m = 3.0;
   SemiGlobalOptions matching;  // its min_disparity is set from max_depth_m
+  SubpixelRefinementOptions refinement;
 };
 
 struct StereoDepth {
@@ -70,6 +74,7 @@ class RefractiveStereo {
   }
   const EpipolarCurves& curves() const { return curves_; }
   const SemiGlobalOptions& matching() const { return matching_; }
+  const SubpixelRefinementOptions& refinement() const { return refinement_; }
   // The bends the matcher follows; null where the curves are rows (a rig in air).
   const BendTable* bends() const { return curves_.areRows() ? nullptr : &bends_; }
   // The depth at the largest disparity searched, at the image centre.
@@ -80,6 +85,7 @@ class RefractiveStereo {
   PseudoRectification rectification_;
   EpipolarCurves curves_;
   SemiGlobalOptions matching_;
+  SubpixelRefinementOptions refinement_;
   BendTable bends_;
   // pseudo -> raw, per side and colour (OpenCV's order: blue, green, red)
   std::array<ColourRemapTables, 2> maps_;

@@ -6,8 +6,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <vector>
 
 #include "core/error.h"
 #include "rig/default_rig.h"
@@ -119,6 +121,37 @@ INSTANTIATE_TEST_SUITE_P(Planes, PlaneDepth,
                                            PlaneCase{"straight_far_tilted_plane", false, 1.5, 20},
                                            PlaneCase{"tilted_ports", true, 0.8, 0}),
                          [](const ::testing::TestParamInfo<PlaneCase>& info) { return std::string(info.param.name); });
+
+// The sub-pixel alignment along the curves, behind tilted ports (bends of
+// up to 2 px): the median error in the centre falls against the matcher's
+// own V fit, with every match kept.
+TEST(RefractiveStereo, SubpixelAlignmentLowersTheErrorAlongTheCurves) {
+  const StereoRig rig = testing_support::defaultRigWithTiltedPorts(3, 2, 0.005, 0.005);
+  const TexturedPlane plane(0.8, 10);
+  const cv::Mat left = render(plane, rig.left, RigidTransform{}, 1);
+  const cv::Mat right = render(plane, rig.right, rig.right_from_left.inverse(), 2);
+  auto centreErrors = [&](bool refine) {
+    RefractiveStereoOptions options;
+    options.refinement.enabled = refine;
+    const StereoDepth result = RefractiveStereo(rig, options).compute(left, right);
+    std::vector<double> errors;
+    for (int v = 234; v < 534; v += 2) {
+      for (int u = 312; u < 712; u += 2) {
+        if (!(result.depth(v, u) > 0)) continue;
+        const std::optional<Ray> ray = rig.left.backproject(Eigen::Vector2d(u, v), Channel::kGreen);
+        errors.push_back(std::abs(result.depth(v, u) / *plane.depthAlong(*ray) - 1));
+      }
+    }
+    std::sort(errors.begin(), errors.end());
+    return errors;
+  };
+  const std::vector<double> matcher = centreErrors(false), aligned = centreErrors(true);
+  ASSERT_FALSE(matcher.empty());
+  std::printf("median error in the centre: matcher %.4f %%, aligned %.4f %%\n", 100 * matcher[matcher.size() / 2],
+              100 * aligned[aligned.size() / 2]);
+  EXPECT_EQ(aligned.size(), matcher.size());
+  EXPECT_LT(aligned[aligned.size() / 2], 0.5 * matcher[matcher.size() / 2]);
+}
 
 TEST(RefractiveStereo, NamesImagesOfTheWrongSize) {
   const RefractiveStereo stereo(defaultRig());

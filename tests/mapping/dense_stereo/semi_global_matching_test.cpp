@@ -10,38 +10,15 @@
 #include <random>
 #include <vector>
 
+#include "support/sinusoid_texture.h"
+
 namespace hullmap {
 namespace {
-
-// A smooth random texture: a sum of sinusoids, sampled exactly at any
-// point, so that a shifted image needs no interpolation.
-class Texture {
- public:
-  explicit Texture(unsigned seed) {
-    std::mt19937 random(seed);
-    std::uniform_real_distribution<double> frequency(0.05, 0.9), phase(0, 2 * M_PI), direction(0, M_PI);
-    for (int k = 0; k < 60; ++k) {
-      const double f = frequency(random), a = direction(random);
-      waves_.push_back({f * std::cos(a), f * std::sin(a), phase(random)});
-    }
-  }
-  double operator()(double x, double y) const {
-    double value = 0;
-    for (const Wave& w : waves_) value += std::sin(w.fx * x + w.fy * y + w.phase);
-    return 128 + 90 * value / std::sqrt(2.0 * waves_.size());
-  }
-
- private:
-  struct Wave {
-    double fx, fy, phase;
-  };
-  std::vector<Wave> waves_;
-};
 
 // A pair whose right image shows the left's texture `disparity` px to the
 // left and `vertical` px lower: right(x, y) = left(x + disparity, y - vertical).
 std::pair<cv::Mat1b, cv::Mat1b> shiftedPair(double disparity, double vertical) {
-  const Texture texture(7);
+  const testing_support::SinusoidTexture texture(7, 45.0);
   cv::Mat1b left(240, 320), right(240, 320);
   for (int y = 0; y < left.rows; ++y) {
     for (int x = 0; x < left.cols; ++x) {
