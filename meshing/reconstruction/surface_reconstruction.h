@@ -29,10 +29,12 @@ struct ReconstructionOptions {
   ScaleSpaceOptions scale_space;
 };
 
-// What the chosen method wants done to the points first, each point from
-// its neighbours': advancing front, jetSmooth over smooth_neighbours;
-// scale space, nothing (it smooths by itself). On the calling thread.
-void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const ReconstructionOptions& options);
+// What the chosen method wants done to the points `which` first, each
+// from its neighbours among all `points`: advancing front, jetSmooth over
+// smooth_neighbours; scale space, nothing (it smooths by itself). On the
+// calling thread.
+void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const std::vector<std::uint32_t>& which,
+                             const ReconstructionOptions& options);
 
 // The surface over `points` (smoothed by smoothForReconstruction) by the
 // chosen method, advancing front or scale space, both interpolating the

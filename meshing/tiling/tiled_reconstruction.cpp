@@ -43,20 +43,23 @@ struct TileContribution {
 TileContribution meshTile(const CloudTile& tile, int tile_index, double overlap_m, const std::vector<int>& owner,
                           const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
                           const ReconstructionOptions& reconstruction, std::vector<Eigen::Vector3f>& positions) {
-  // Every point the tile holds is smoothed; those within the overlap of
-  // its cube are meshed.
-  std::vector<Eigen::Vector3f> smoothed;
-  smoothed.reserve(tile.points.size());
-  for (std::uint32_t i : tile.points) smoothed.push_back(points[i]);
-  smoothForReconstruction(smoothed, reconstruction);
+  // The points within the overlap of its cube are meshed, each smoothed
+  // from its neighbours among every point the tile holds.
   Eigen::AlignedBox3f meshed_box = tile.core;
   meshed_box.min().array() -= static_cast<float>(overlap_m);
   meshed_box.max().array() += static_cast<float>(overlap_m);
   std::vector<std::uint32_t> meshed;  // into tile.points
-  std::vector<Eigen::Vector3f> meshed_points, meshed_normals;
+  std::vector<Eigen::Vector3f> smoothed;
+  smoothed.reserve(tile.points.size());
   for (std::uint32_t k = 0; k < tile.points.size(); ++k) {
-    if (!meshed_box.contains(points[tile.points[k]])) continue;
-    meshed.push_back(k);
+    smoothed.push_back(points[tile.points[k]]);
+    if (meshed_box.contains(smoothed.back())) meshed.push_back(k);
+  }
+  smoothForReconstruction(smoothed, meshed, reconstruction);
+  std::vector<Eigen::Vector3f> meshed_points, meshed_normals;
+  meshed_points.reserve(meshed.size());
+  meshed_normals.reserve(meshed.size());
+  for (std::uint32_t k : meshed) {
     meshed_points.push_back(smoothed[k]);
     meshed_normals.push_back(normals[tile.points[k]]);
   }

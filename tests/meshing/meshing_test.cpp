@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 
 #include "cleanup/mesh_cleanup.h"
 #include "reconstruction/advancing_front.h"
+#include "reconstruction/point_smoothing.h"
 #include "reconstruction/point_thinning.h"
 
 namespace hullmap {
@@ -59,6 +61,36 @@ TEST(PointThinning, AveragesThePointsOfEachCubeByConfidence) {
   EXPECT_EQ(thinned[0].views, 5);
   EXPECT_EQ(thinned[1].position, points[2].position);
   EXPECT_EQ(thinToSpacing(points, 0).size(), 3u);
+}
+
+// A gently curved sheet (z = x^2, a quadric the jet holds exactly) with
+// 1 mm of noise: the points asked for move onto it, the others stay.
+TEST(PointSmoothing, MovesOnlyThePointsAskedForOntoTheFittedQuadric) {
+  std::mt19937 random(4);
+  std::uniform_real_distribution<float> along(-0.05f, 0.05f);
+  std::normal_distribution<float> noise(0, 0.001f);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 4000; ++i) {
+    const float x = along(random), y = along(random);
+    points.emplace_back(x, y, x * x + noise(random));
+  }
+  const std::vector<Eigen::Vector3f> noisy = points;
+  std::vector<std::uint32_t> which;
+  for (std::uint32_t i = 0; i < points.size(); i += 2) which.push_back(i);
+  jetSmooth(points, which, 128);
+  double noisy_squares = 0, smoothed_squares = 0;
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (i % 2 == 1) {
+      EXPECT_EQ(points[i], noisy[i]);
+      continue;
+    }
+    const auto off = [](const Eigen::Vector3f& p) { return p.z() - p.x() * p.x(); };
+    noisy_squares += off(noisy[i]) * off(noisy[i]);
+    smoothed_squares += off(points[i]) * off(points[i]);
+  }
+  // 128 neighbours average the noise down about fourfold (more at the
+  // centre, less at the sheet's edges).
+  EXPECT_LT(std::sqrt(smoothed_squares / which.size()), 0.3 * std::sqrt(noisy_squares / which.size()));
 }
 
 TEST(AdvancingFront, CoversAPlateAndLeavesWhatWasNotSeenOpen) {
