@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <opencv2/imgproc.hpp>
@@ -22,8 +23,8 @@ namespace {
 class DisparitySlopes {
  public:
   DisparitySlopes(const cv::Mat1f& disparity, int radius) : radius_(radius) {
-    // One term's image at a time (9 MB of doubles at 1024 x 768): each
-    // pair matched at a time holds these sums.
+    // One term's image at a time (6 MB of doubles at 1024 x 768); the
+    // nine integral images, 57 MB, live while a pair is refined.
     cv::Mat1d term(disparity.size());
     for (int t = 0; t < kTerms; ++t) {
       for (int y = 0; y < disparity.rows; ++y) {
@@ -130,7 +131,9 @@ struct Refiner {
           // Bilinear, with its derivatives along x and y from the same
           // four pixels.
           const float xr = static_cast<float>(x + i) - (row_disparity + slope.x() * static_cast<float>(i));
-          const int x0 = static_cast<int>(xr);  // xr >= 0: truncation is the floor
+          // xr >= 0: truncation is the floor; the bound guards against the
+          // check above rounding the other way by an ulp.
+          const int x0 = std::min(static_cast<int>(xr), right.cols - 2);
           const float fx = xr - static_cast<float>(x0);
           const float a = above[x0], b = above[x0 + 1], c = below[x0], e = below[x0 + 1];
           const float upper_value = a + fx * (b - a), lower_value = c + fx * (e - c);

@@ -5,6 +5,7 @@
 #include <CGAL/Orthogonal_k_neighbor_search.h>
 #include <CGAL/Search_traits_3.h>
 #include <CGAL/Simple_cartesian.h>
+#include <algorithm>
 
 namespace hullmap {
 
@@ -14,7 +15,9 @@ void jetSmooth(std::vector<Eigen::Vector3f>& points, const std::vector<std::uint
   using Search = CGAL::Orthogonal_k_neighbor_search<CGAL::Search_traits_3<Kernel>>;
   using JetFitting = CGAL::Monge_via_jet_fitting<Kernel>;
   constexpr int kDegree = 2;  // of the fitted surface and of its Monge form, as jet_smooth_point_set's defaults
-  if (neighbours < 6 || static_cast<int>(points.size()) <= neighbours) return;  // a quadric needs 6 points
+  if (neighbours <= 0) return;
+  neighbours = std::max(neighbours, 6);  // a quadric needs 6 points, as jet_smooth_point_set takes at least
+  if (static_cast<int>(points.size()) <= neighbours) return;
   std::vector<Point> cloud;
   cloud.reserve(points.size());
   for (const Eigen::Vector3f& p : points) cloud.emplace_back(p.x(), p.y(), p.z());

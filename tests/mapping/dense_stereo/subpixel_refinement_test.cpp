@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <vector>
@@ -100,12 +101,27 @@ TEST(SubpixelRefinement, FollowsASlantedSurfaceAndAGainBetweenTheCameras) {
   EXPECT_LT(medianError(matches, pair), 0.03);
 }
 
-TEST(SubpixelRefinement, KeepsTheMatchersValueWhereThereIsNothingToAlign) {
-  const Pair pair = pairOf(SinusoidTexture(9, 0.0), 20.0, 0.0);  // flat grey: no texture
-  DisparityMap matches = startingMatches(pair, 0.4, 3);
+// Started 3 px from the truth, the alignment slides towards it (or to a
+// nearer minimum of the texture): every value that would move more than
+// max_shift_px keeps the matcher's, and none moves further.
+TEST(SubpixelRefinement, KeepsTheMatchersValueWhereTheAlignmentSlidesAway) {
+  const Pair pair = pairOf(SinusoidTexture(9, 30.0), 20.0, 0.0);
+  DisparityMap matches = startingMatches(pair, 0.0, 3);
+  matches.disparity += 3.0f;
   const cv::Mat1f before = matches.disparity.clone();
   refineDisparities(pair.left, pair.right, nullptr, {}, matches);
-  EXPECT_TRUE(sameDisparities(matches.disparity, before));
+  int kept = 0, valid = 0, too_far = 0;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      if (!std::isfinite(before(y, x))) continue;
+      ++valid;
+      too_far += std::abs(matches.disparity(y, x) - before(y, x)) > 1.0f;
+      kept += matches.disparity(y, x) == before(y, x);
+    }
+  }
+  std::printf("kept %d of %d\n", kept, valid);
+  EXPECT_EQ(too_far, 0);
+  EXPECT_GT(kept, valid / 2);
 }
 
 TEST(SubpixelRefinement, TurnedOffChangesNothing) {
