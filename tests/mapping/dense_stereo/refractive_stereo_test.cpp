@@ -83,6 +83,25 @@ struct PlaneCase {
 };
 void PrintTo(const PlaneCase& c, std::ostream* out) { *out << c.name; }
 
+// The relative depth errors (sorted) of the estimated pixels in the image
+// centre, every second pixel, against the plane's depth along each pixel's
+// ray; `centre_pixels` counts the pixels looked at.
+void centreDepthErrors(const StereoRig& rig, const TexturedPlane& plane, const cv::Mat1f& depth,
+                       std::vector<double>& errors, int& centre_pixels) {
+  errors.clear();
+  centre_pixels = 0;
+  for (int v = 234; v < 534; v += 2) {
+    for (int u = 312; u < 712; u += 2) {
+      ++centre_pixels;
+      if (!(depth(v, u) > 0)) continue;
+      const std::optional<Ray> ray = rig.left.backproject(Eigen::Vector2d(u, v), Channel::kGreen);
+      ASSERT_TRUE(ray);
+      errors.push_back(std::abs(depth(v, u) / *plane.depthAlong(*ray) - 1));
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+}
+
 class PlaneDepth : public ::testing::TestWithParam<PlaneCase> {};
 
 // Planes at known distances, rendered through the exact model: in the
@@ -98,16 +117,7 @@ TEST_P(PlaneDepth, RecoversSimulatedPlanesWithinHalfAPercentInTheCentre) {
   const StereoDepth result = stereo.compute(left, right);
   std::vector<double> errors;
   int centre_pixels = 0;
-  for (int v = 234; v < 534; v += 2) {
-    for (int u = 312; u < 712; u += 2) {
-      ++centre_pixels;
-      if (!(result.depth(v, u) > 0)) continue;
-      const std::optional<Ray> ray = rig.left.backproject(Eigen::Vector2d(u, v), Channel::kGreen);
-      ASSERT_TRUE(ray);
-      errors.push_back(std::abs(result.depth(v, u) / *plane.depthAlong(*ray) - 1));
-    }
-  }
-  std::sort(errors.begin(), errors.end());
+  ASSERT_NO_FATAL_FAILURE(centreDepthErrors(rig, plane, result.depth, errors, centre_pixels));
   const double completeness = static_cast<double>(errors.size()) / centre_pixels;
   ASSERT_FALSE(errors.empty());
   std::printf("%s: centre completeness %.3f, median error %.4f %%, 90th percentile %.4f %%\n", c.name, completeness,
@@ -130,22 +140,14 @@ TEST(RefractiveStereo, SubpixelAlignmentLowersTheErrorAlongTheCurves) {
   const TexturedPlane plane(0.8, 10);
   const cv::Mat left = render(plane, rig.left, RigidTransform{}, 1);
   const cv::Mat right = render(plane, rig.right, rig.right_from_left.inverse(), 2);
-  auto centreErrors = [&](bool refine) {
+  std::vector<double> matcher, aligned;
+  int centre_pixels = 0;
+  for (const bool refine : {false, true}) {
     RefractiveStereoOptions options;
     options.refinement.enabled = refine;
     const StereoDepth result = RefractiveStereo(rig, options).compute(left, right);
-    std::vector<double> errors;
-    for (int v = 234; v < 534; v += 2) {
-      for (int u = 312; u < 712; u += 2) {
-        if (!(result.depth(v, u) > 0)) continue;
-        const std::optional<Ray> ray = rig.left.backproject(Eigen::Vector2d(u, v), Channel::kGreen);
-        errors.push_back(std::abs(result.depth(v, u) / *plane.depthAlong(*ray) - 1));
-      }
-    }
-    std::sort(errors.begin(), errors.end());
-    return errors;
-  };
-  const std::vector<double> matcher = centreErrors(false), aligned = centreErrors(true);
+    ASSERT_NO_FATAL_FAILURE(centreDepthErrors(rig, plane, result.depth, refine ? aligned : matcher, centre_pixels));
+  }
   ASSERT_FALSE(matcher.empty());
   std::printf("median error in the centre: matcher %.4f %%, aligned %.4f %%\n", 100 * matcher[matcher.size() / 2],
               100 * aligned[aligned.size() / 2]);
