@@ -42,10 +42,6 @@ void addMeshCommand(CLI::App& app) {
   mesh->add_option("--tile-overlap-m", o->tiling.overlap_m, "the points round a cube meshed with it")
       ->capture_default_str()
       ->check(finiteIn(0, 1, "m"));
-  mesh->add_option("--smoothing-overlap-m", o->tiling.smoothing_overlap_m,
-                   "the points round a cube its points are smoothed with: wider than the smoothing's neighbourhood")
-      ->capture_default_str()
-      ->check(finiteIn(0, 1, "m"));
   mesh->add_option("--smooth-neighbours", o->reconstruction.smooth_neighbours,
                    "advancing front: each point moved onto the quadric of this many nearest first (0: none)")
       ->capture_default_str()

@@ -45,6 +45,7 @@ add_library(hullmap_fusion
   fusion/voxel_merge.cpp
   fusion/cloud_filters.cpp
   fusion/dive_frames.cpp
+  fusion/frame_cache.cpp
   fusion/dive_fusion.cpp
   fusion/depth_points.cpp)
 target_include_directories(hullmap_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,7 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 add_library(hullmap_meshing
   reconstruction/point_thinning.cpp
+  reconstruction/neighbour_grid.cpp
   reconstruction/point_smoothing.cpp
   reconstruction/advancing_front.cpp
   reconstruction/scale_space.cpp
@@ -24,11 +25,11 @@ target_link_libraries(hullmap_meshing
   PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL OpenMeshCore OpenMeshTools)
 # OpenMesh's headers use M_PI without asking for it.
 target_compile_definitions(hullmap_meshing PRIVATE _USE_MATH_DEFINES)
-# CGAL's jet fitting instantiates the same dynamic-size Eigen kernels
-# (products, Householder QR, Jacobi SVD) as Debian's static Ceres, which is
-# built for plain x86-64. The linker keeps one copy of each; a copy built
-# for AVX-512 works on blocks of another size than its SSE2 callers
-# allocate, and corrupted the heap of Ceres' covariance (calibrate air
+# The jet fit's Eigen solvers (the 3 x 3 eigen solver, LDLT) are templates
+# that Debian's static Ceres, built for plain x86-64, may instantiate too;
+# the linker keeps one copy of each. A copy built for AVX-512 assumes
+# 64-byte aligned blocks where its SSE2 callers give 16 (CGAL's jet fitting,
+# once here, corrupted the heap of Ceres' covariance that way: calibrate air
 # aborted with "double free or corruption"). This file is built for the
 # target Ceres was, so whichever copy is kept, they agree.
 set_property(SOURCE reconstruction/point_smoothing.cpp APPEND PROPERTY COMPILE_OPTIONS -march=x86-64 -mtune=generic)

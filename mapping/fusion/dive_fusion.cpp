@@ -2,11 +2,14 @@
 #include "fusion/dive_fusion.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <optional>
 
 #include "core/error.h"
 #include "core/output_check.h"
@@ -14,6 +17,7 @@
 #include "dataset/fused_cloud.h"
 #include "fusion/cloud_filters.h"
 #include "fusion/dive_frames.h"
+#include "fusion/frame_cache.h"
 #include "fusion/voxel_merge.h"
 
 namespace hullmap {
@@ -23,9 +27,9 @@ namespace {
 // footprint, which is then widened by kFootprintSlackM for what lies between.
 constexpr int kFootprintStep = 8;
 constexpr double kFootprintSlackM = 0.01;
-// Frames kept loaded between tiles: about 12 MB each at 1024 x 768 (depth,
-// smoothed depth, confidence, colour), 1.2 GB in all, whatever the dive's
-// length.
+// Frames kept loaded between tiles beyond those in use: about 12 MB each at
+// 1024 x 768 (depth, smoothed depth, confidence, colour), 1.2 GB in all,
+// whatever the dive's length.
 constexpr size_t kFramesKept = 100;
 
 // The world's tiles that hold some frame's footprint, in order.
@@ -61,6 +65,69 @@ FusedPoint toFusedPoint(const MergedObservation& point, const Eigen::Vector3f& n
   return fused;
 }
 
+// A tile's fused, merged and filtered points, ready to write.
+struct FusedTile {
+  std::vector<FusedPoint> points;
+  TileSummary summary;
+  FusionCounts counts;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Fuses the cube `cell` from the seeds in it, with every frame whose
+// footprint meets it, on the calling thread: its own `used` masks make it
+// independent of every other tile.
+FusedTile fuseTile(const Eigen::Vector3i& cell, const std::vector<Eigen::AlignedBox3f>& footprints,
+                   FrameCache& cache, const DiveFusionOptions& options, const FusionOptions& fusion) {
+  const auto tile_start = std::chrono::steady_clock::now();
+  const Eigen::Vector3f low = (cell.cast<double>() * options.tile_m).cast<float>();
+  const Eigen::AlignedBox3f core(low, low + Eigen::Vector3f::Constant(static_cast<float>(options.tile_m)));
+  std::vector<std::shared_ptr<const FusionFrame>> held;  // keeps them loaded while the tile needs them
+  std::vector<const FusionFrame*> frames;
+  std::vector<Eigen::AlignedBox3f> frame_footprints;
+  std::vector<cv::Mat1b> used;
+  for (size_t k = 0; k < footprints.size(); ++k) {
+    if (!footprints[k].intersects(core)) continue;
+    held.push_back(cache.get(k));
+    frames.push_back(held.back().get());
+    frame_footprints.push_back(footprints[k]);
+    used.emplace_back(held.back()->depth.rows, held.back()->depth.cols, static_cast<unsigned char>(0));
+  }
+
+  FusedTile tile;
+  TileSummary& summary = tile.summary;
+  summary.seconds_loading = secondsSince(tile_start);
+  summary.cell = cell;
+  summary.frames = frames.size();
+  const auto fusing_start = std::chrono::steady_clock::now();
+  const std::vector<MergedObservation> fused = fuseRegion(frames, frame_footprints, used, core, fusion, tile.counts);
+  summary.seconds_fusing = secondsSince(fusing_start);
+  const auto filtering_start = std::chrono::steady_clock::now();
+  summary.seeds = tile.counts.seeds;
+  summary.fused = tile.counts.fused;
+  const std::vector<MergedObservation> merged = mergeVoxels(fused, options.voxel_m);
+  summary.after_voxels = static_cast<long>(merged.size());
+  const FilteredCloud filtered = filterCloud(merged, options.filters);
+  for (size_t i = 0; i < merged.size(); ++i) {
+    if (filtered.inlier[i]) tile.points.push_back(toFusedPoint(merged[i], filtered.normal[i]));
+  }
+  summary.outliers = static_cast<long>(merged.size() - tile.points.size());
+  summary.kept = static_cast<long>(tile.points.size());
+  summary.seconds_filtering = secondsSince(filtering_start);
+  summary.seconds = secondsSince(tile_start);
+  return tile;
+}
+
+// Work done side by side fails alike on any number of threads: the first
+// failure in the work's order is thrown, once every thread has stopped.
+void rethrowFirst(const std::vector<std::exception_ptr>& failures) {
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+}
+
 void checkOptions(const DiveFusionOptions& options) {
   if (options.fusion.min_views < 1) throw InputError("--min-views must be at least 1");
   if (!(options.voxel_m >= 0 && options.voxel_m <= 0.1)) throw InputError("--voxel-m must be 0 to 0.1 m");
@@ -82,16 +149,26 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   std::vector<Eigen::AlignedBox3f> footprints(frame_count);
   {
     Progress progress("fuse: footprints", static_cast<long>(frame_count));
-    for (size_t k = 0; k < frame_count; ++k) {
-      const FusionFrame frame = dive.withDepth(k);
-      summary.depth_pixels += cv::countNonZero(frame.depth > 0);
-      footprints[k] = worldFootprint(frame, kFootprintStep);
-      if (!footprints[k].isEmpty()) {
-        footprints[k].min().array() -= static_cast<float>(kFootprintSlackM);
-        footprints[k].max().array() += static_cast<float>(kFootprintSlackM);
+    long depth_pixels = 0;
+    std::vector<std::exception_ptr> failures(frame_count);  // an InputError naming a file
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : depth_pixels)
+    for (long k = 0; k < static_cast<long>(frame_count); ++k) {
+      try {
+        const FusionFrame frame = dive.withDepth(k);
+        depth_pixels += cv::countNonZero(frame.depth > 0);
+        footprints[k] = worldFootprint(frame, kFootprintStep);
+        if (!footprints[k].isEmpty()) {
+          footprints[k].min().array() -= static_cast<float>(kFootprintSlackM);
+          footprints[k].max().array() += static_cast<float>(kFootprintSlackM);
+        }
+      } catch (...) {
+        failures[k] = std::current_exception();
       }
+#pragma omp critical(fusion_progress)
       progress.advance();
     }
+    rethrowFirst(failures);
+    summary.depth_pixels = depth_pixels;
   }
 
   const std::vector<Eigen::Vector3i> cells = occupiedTiles(footprints, options.tile_m);
@@ -99,82 +176,38 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   fusion.covered_voxel_m = options.voxel_m;
   FusedCloudWriter writer(options.output, {"hullmap fused cloud: world frame, metres",
                                            "dive " + options.dive + ", poses " + options.poses});
-  // Frames stay loaded from tile to tile (neighbouring tiles share most of
-  // theirs) up to kFramesKept; beyond it those unused longest go.
-  std::map<size_t, FusionFrame> loaded_frames;
-  std::map<size_t, size_t> last_used;  // frame -> the last tile that needed it
+  FrameCache cache(dive, options.fusion.normal_radius_px, kFramesKept);
+  summary.tiles.resize(cells.size());
   Progress progress("fuse: tiles", static_cast<long>(cells.size()));
-  for (size_t tile_index = 0; tile_index < cells.size(); ++tile_index) {
-    const Eigen::Vector3i& cell = cells[tile_index];
-    const auto tile_start = std::chrono::steady_clock::now();
-    const Eigen::Vector3f low = (cell.cast<double>() * options.tile_m).cast<float>();
-    const Eigen::AlignedBox3f core(low, low + Eigen::Vector3f::Constant(static_cast<float>(options.tile_m)));
-
-    std::vector<size_t> seeing;
-    for (size_t k = 0; k < frame_count; ++k) {
-      if (footprints[k].intersects(core)) seeing.push_back(k);
-    }
-    size_t to_load = 0;
-    for (size_t k : seeing) {
-      last_used[k] = tile_index;
-      to_load += loaded_frames.count(k) == 0 ? 1 : 0;
-    }
-    while (loaded_frames.size() + to_load > kFramesKept) {
-      // The loaded frame this tile does not need that was needed longest ago.
-      auto oldest = loaded_frames.end();
-      for (auto it = loaded_frames.begin(); it != loaded_frames.end(); ++it) {
-        if (last_used[it->first] == tile_index) continue;
-        if (oldest == loaded_frames.end() || last_used[it->first] < last_used[oldest->first]) oldest = it;
+  // Tiles are fused side by side, each on its own, and written in their
+  // order (a tile done early waits for those before it): the cloud is the
+  // same, byte for byte, on any number of threads.
+  std::vector<std::optional<FusedTile>> waiting(cells.size());
+  size_t next_to_write = 0;
+  std::mutex writing;
+  std::vector<std::exception_ptr> failures(cells.size());
+  std::atomic<bool> failed{false};  // once a tile fails, those not begun are not
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long t = 0; t < static_cast<long>(cells.size()); ++t) {
+    if (failed) continue;
+    try {
+      FusedTile tile = fuseTile(cells[t], footprints, cache, options, fusion);
+      const std::lock_guard<std::mutex> lock(writing);
+      waiting[t] = std::move(tile);
+      progress.advance();
+      for (; next_to_write < cells.size() && waiting[next_to_write]; ++next_to_write) {
+        const FusedTile& done = *waiting[next_to_write];
+        writer.append(done.points);
+        summary.counts += done.counts;
+        summary.tiles[next_to_write] = done.summary;
+        waiting[next_to_write].reset();
       }
-      if (oldest == loaded_frames.end()) break;
-      loaded_frames.erase(oldest);
+    } catch (...) {
+      failures[t] = std::current_exception();
+      failed = true;
     }
-    std::vector<const FusionFrame*> frames;
-    std::vector<Eigen::AlignedBox3f> frame_footprints;
-    std::vector<cv::Mat1b> used;
-    for (size_t k : seeing) {
-      auto found = loaded_frames.find(k);
-      if (found == loaded_frames.end()) {
-        FusionFrame frame = dive.complete(k);
-        smoothDepthForNormals(frame, options.fusion.normal_radius_px);
-        found = loaded_frames.emplace(k, std::move(frame)).first;
-      }
-      frames.push_back(&found->second);
-      frame_footprints.push_back(footprints[k]);
-      used.emplace_back(found->second.depth.rows, found->second.depth.cols, static_cast<unsigned char>(0));
-    }
-
-    TileSummary tile;
-    const auto since = [](std::chrono::steady_clock::time_point t) {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    };
-    tile.seconds_loading = since(tile_start);
-    const auto fusing_start = std::chrono::steady_clock::now();
-    tile.cell = cell;
-    tile.frames = frames.size();
-    FusionCounts counts;
-    const std::vector<MergedObservation> fused =
-        fuseRegion(frames, frame_footprints, used, core, fusion, counts);
-    tile.seconds_fusing = since(fusing_start);
-    const auto filtering_start = std::chrono::steady_clock::now();
-    tile.seeds = counts.seeds;
-    tile.fused = counts.fused;
-    const std::vector<MergedObservation> merged = mergeVoxels(fused, options.voxel_m);
-    tile.after_voxels = static_cast<long>(merged.size());
-    const FilteredCloud filtered = filterCloud(merged, options.filters);
-    std::vector<FusedPoint> points;
-    for (size_t i = 0; i < merged.size(); ++i) {
-      if (filtered.inlier[i]) points.push_back(toFusedPoint(merged[i], filtered.normal[i]));
-    }
-    tile.outliers = static_cast<long>(merged.size() - points.size());
-    tile.seconds_filtering = since(filtering_start);
-    writer.append(points);
-    tile.kept = static_cast<long>(points.size());
-    tile.seconds = since(tile_start);
-    summary.counts += counts;
-    summary.tiles.push_back(tile);
-    progress.advance();
   }
+  rethrowFirst(failures);
   progress.finish();
   if (writer.pointsWritten() == 0) {
     throw InputError(options.depth_folder + ": no point that " + std::to_string(options.fusion.min_views) +

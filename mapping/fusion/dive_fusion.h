@@ -46,10 +46,12 @@ struct DiveFusionSummary {
 
 // `hullmap fuse`: the depth maps of a dive placed in the world by their
 // poses and fused (multi_view_fusion.h) tile by tile, so that memory holds
-// one tile's frames, not the dive's: each cube of tile_m is fused from the
-// seeds in it (every other frame's pixels may join them), its points merged
-// per voxel, filtered for outliers (PCL) and given normals (PCL, turned
-// towards their cameras), and written. A tile's filters see only its own
+// the frames of the tiles being fused, not the dive's: each cube of tile_m
+// is fused from the seeds in it (every other frame's pixels may join
+// them), its points merged per voxel, filtered for outliers (PCL) and
+// given normals (PCL, turned towards their cameras), and written. Tiles
+// are fused side by side on every core and written in their order, so the
+// cloud is the same, byte for byte, on any number of threads. A tile's filters see only its own
 // points, so a point within a few millimetres of a tile's face has
 // neighbours on one side only; on a surface that is still a plane fit,
 // and the outlier filter compares mean distances, which grow there by at

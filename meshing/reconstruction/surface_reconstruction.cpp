@@ -13,9 +13,10 @@ std::string methodName(ReconstructionMethod method) {
   return "";
 }
 
-void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const std::vector<std::uint32_t>& which,
-                             const ReconstructionOptions& options) {
-  if (options.method == ReconstructionMethod::AdvancingFront) jetSmooth(points, which, options.smooth_neighbours);
+std::vector<Eigen::Vector3f> smoothForReconstruction(const std::vector<Eigen::Vector3f>& points,
+                                                     const ReconstructionOptions& options) {
+  if (options.method == ReconstructionMethod::AdvancingFront) return jetSmoothed(points, options.smooth_neighbours);
+  return points;
 }
 
 std::vector<std::array<std::uint32_t, 3>> reconstructSurface(const std::vector<Eigen::Vector3f>& points,

@@ -29,12 +29,12 @@ struct ReconstructionOptions {
   ScaleSpaceOptions scale_space;
 };
 
-// What the chosen method wants done to the points `which` first, each
-// from its neighbours among all `points`: advancing front, jetSmooth over
-// smooth_neighbours; scale space, nothing (it smooths by itself). On the
-// calling thread.
-void smoothForReconstruction(std::vector<Eigen::Vector3f>& points, const std::vector<std::uint32_t>& which,
-                             const ReconstructionOptions& options);
+// The points as the chosen method wants them: for advancing front,
+// jetSmoothed over smooth_neighbours (once for the whole cloud, so that a
+// point is placed alike in every tile that meshes it); for scale space, as
+// they are (it smooths by itself).
+std::vector<Eigen::Vector3f> smoothForReconstruction(const std::vector<Eigen::Vector3f>& points,
+                                                     const ReconstructionOptions& options);
 
 // The surface over `points` (smoothed by smoothForReconstruction) by the
 // chosen method, advancing front or scale space, both interpolating the

@@ -49,17 +49,4 @@ std::vector<CloudTile> cutIntoTiles(const std::vector<Eigen::Vector3f>& points, 
   return tiles;
 }
 
-TileOwnership::TileOwnership(const std::vector<CloudTile>& tiles, double tile_m) : tiles_(tiles), tile_m_(tile_m) {}
-
-int TileOwnership::ownerOf(const Eigen::Vector3f& position) const {
-  // The tiles are in grid order: a binary search by their cubes' keys.
-  const GridKey key = gridKeyOf(position, tile_m_);
-  const auto less = [this](const CloudTile& tile, const GridKey& wanted) {
-    return gridKeyOf(tile.core.center(), tile_m_) < wanted;
-  };
-  const auto found = std::lower_bound(tiles_.begin(), tiles_.end(), key, less);
-  if (found == tiles_.end() || gridKeyOf(found->core.center(), tile_m_) != key) return -1;
-  return static_cast<int>(found - tiles_.begin());
-}
-
 }  // namespace hullmap

@@ -21,15 +21,4 @@ struct CloudTile {
 // hold a point are returned, in the order of their grid coordinates.
 std::vector<CloudTile> cutIntoTiles(const std::vector<Eigen::Vector3f>& points, double tile_m, double overlap_m);
 
-// The tile whose cube holds `position` (as cutIntoTiles numbers them), -1 if none.
-class TileOwnership {
- public:
-  TileOwnership(const std::vector<CloudTile>& tiles, double tile_m);
-  int ownerOf(const Eigen::Vector3f& position) const;
-
- private:
-  const std::vector<CloudTile>& tiles_;
-  double tile_m_;
-};
-
 }  // namespace hullmap

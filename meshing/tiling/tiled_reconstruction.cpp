@@ -39,37 +39,21 @@ struct TileContribution {
 };
 
 // Meshes one tile: returns its triangles (those whose centroids lie in its
-// cube) and places the points it owns in `positions`.
-TileContribution meshTile(const CloudTile& tile, int tile_index, double overlap_m, const std::vector<int>& owner,
-                          const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
-                          const ReconstructionOptions& reconstruction, std::vector<Eigen::Vector3f>& positions) {
-  // The points within the overlap of its cube are meshed, each smoothed
-  // from its neighbours among every point the tile holds.
-  Eigen::AlignedBox3f meshed_box = tile.core;
-  meshed_box.min().array() -= static_cast<float>(overlap_m);
-  meshed_box.max().array() += static_cast<float>(overlap_m);
-  std::vector<std::uint32_t> meshed;  // into tile.points
-  std::vector<Eigen::Vector3f> smoothed;
-  smoothed.reserve(tile.points.size());
-  for (std::uint32_t k = 0; k < tile.points.size(); ++k) {
-    smoothed.push_back(points[tile.points[k]]);
-    if (meshed_box.contains(smoothed.back())) meshed.push_back(k);
+// cube), numbered as in the cloud. `points` are the cloud's points as they
+// were, which decide what a tile holds; `placed`, where the method meshes
+// them (smoothForReconstruction).
+TileContribution meshTile(const CloudTile& tile, const std::vector<Eigen::Vector3f>& points,
+                          const std::vector<Eigen::Vector3f>& placed, const std::vector<Eigen::Vector3f>& normals,
+                          const ReconstructionOptions& reconstruction) {
+  std::vector<Eigen::Vector3f> tile_points, tile_normals;
+  tile_points.reserve(tile.points.size());
+  tile_normals.reserve(tile.points.size());
+  for (std::uint32_t index : tile.points) {
+    tile_points.push_back(placed[index]);
+    tile_normals.push_back(normals[index]);
   }
-  smoothForReconstruction(smoothed, meshed, reconstruction);
-  std::vector<Eigen::Vector3f> meshed_points, meshed_normals;
-  meshed_points.reserve(meshed.size());
-  meshed_normals.reserve(meshed.size());
-  for (std::uint32_t k : meshed) {
-    meshed_points.push_back(smoothed[k]);
-    meshed_normals.push_back(normals[tile.points[k]]);
-  }
-  std::vector<std::array<std::uint32_t, 3>> triangles = reconstructSurface(meshed_points, reconstruction);
-  faceTheCameras(triangles, meshed_points, meshed_normals);
-  // The points outside the cube have their full neighbourhood in their
-  // own tile: that one places them.
-  for (std::uint32_t k = 0; k < tile.points.size(); ++k) {
-    if (owner[tile.points[k]] == tile_index) positions[tile.points[k]] = smoothed[k];
-  }
+  std::vector<std::array<std::uint32_t, 3>> triangles = reconstructSurface(tile_points, reconstruction);
+  faceTheCameras(triangles, tile_points, tile_normals);
   TileContribution contribution;
   for (const auto& triangle : triangles) {
     // The centroid of the points as they are in the cloud decides: the
@@ -77,7 +61,7 @@ TileContribution meshTile(const CloudTile& tile, int tile_index, double overlap_
     std::array<std::uint32_t, 3> global{};
     Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
     for (int corner = 0; corner < 3; ++corner) {
-      global[corner] = tile.points[meshed[triangle[corner]]];
+      global[corner] = tile.points[triangle[corner]];
       centroid += points[global[corner]] / 3;
     }
     if (tile.core.contains(centroid)) contribution.triangles.push_back(global);
@@ -90,14 +74,9 @@ TileContribution meshTile(const CloudTile& tile, int tile_index, double overlap_
 
 TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
                               const ReconstructionOptions& reconstruction, const TilingOptions& tiling) {
-  const std::vector<CloudTile> tiles =
-      cutIntoTiles(points, tiling.tile_m, std::max(tiling.overlap_m, tiling.smoothing_overlap_m));
-  const TileOwnership ownership(tiles, tiling.tile_m);
-  std::vector<int> owner(points.size());
-  for (size_t i = 0; i < points.size(); ++i) owner[i] = ownership.ownerOf(points[i]);
-
+  const std::vector<CloudTile> tiles = cutIntoTiles(points, tiling.tile_m, tiling.overlap_m);
   TiledSurface surface;
-  surface.positions = points;
+  surface.positions = smoothForReconstruction(points, reconstruction);
   std::vector<TileContribution> contributions(tiles.size());
   Progress progress("mesh: tiles", static_cast<long>(tiles.size()));
   // The mesh must not depend on the schedule: each tile's triangles go to
@@ -105,9 +84,7 @@ TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const 
 #pragma omp parallel for schedule(dynamic, 1)
   for (long t = 0; t < static_cast<long>(tiles.size()); ++t) {
     const auto start = std::chrono::steady_clock::now();
-    contributions[t] =
-        meshTile(tiles[t], static_cast<int>(t), tiling.overlap_m, owner, points, normals, reconstruction,
-                 surface.positions);
+    contributions[t] = meshTile(tiles[t], points, surface.positions, normals, reconstruction);
     contributions[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 #pragma omp critical(tile_progress)
     progress.advance();

@@ -256,6 +256,14 @@ run 0 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m
 check "the fused cloud is a binary PLY with the fused properties" \
   grep -aq "property float confidence" "$work/cloud3.ply"
 check "fusion prints its summary" grep -q '"points_kept"' "$work/out"
+# Tiles are fused side by side and written in their order: in 10 cm tiles
+# (many of them), one thread and two write the same cloud.
+OMP_NUM_THREADS=1 run 0 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m 0.004 \
+  --tile-m 0.1 --out "$work/cloud3-one-thread.ply"
+OMP_NUM_THREADS=2 run 0 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m 0.004 \
+  --tile-m 0.1 --out "$work/cloud3-two-threads.ply"
+check "fusion writes the same cloud on one thread as on two" \
+  cmp -s "$work/cloud3-one-thread.ply" "$work/cloud3-two-threads.ply"
 run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m 0.004 --out "$work/cloud3.ply"
 check "an existing cloud is not overwritten" grep -q "cloud3.ply" "$work/err"
 head -3 "$poses3" >"$work/poses-short.tum"

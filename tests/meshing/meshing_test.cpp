@@ -65,32 +65,33 @@ TEST(PointThinning, AveragesThePointsOfEachCubeByConfidence) {
 
 // A gently curved sheet (z = x^2, a quadric the jet holds exactly) with
 // 1 mm of noise: the points asked for move onto it, the others stay.
-TEST(PointSmoothing, MovesOnlyThePointsAskedForOntoTheFittedQuadric) {
+TEST(PointSmoothing, MovesThePointsOntoTheFittedQuadric) {
   std::mt19937 random(4);
   std::uniform_real_distribution<float> along(-0.05f, 0.05f);
   std::normal_distribution<float> noise(0, 0.001f);
-  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector3f> noisy;
   for (int i = 0; i < 4000; ++i) {
     const float x = along(random), y = along(random);
-    points.emplace_back(x, y, x * x + noise(random));
+    noisy.emplace_back(x, y, x * x + noise(random));
   }
-  const std::vector<Eigen::Vector3f> noisy = points;
-  std::vector<std::uint32_t> which;
-  for (std::uint32_t i = 0; i < points.size(); i += 2) which.push_back(i);
-  jetSmooth(points, which, 128);
-  double noisy_squares = 0, smoothed_squares = 0;
-  for (std::uint32_t i = 0; i < points.size(); ++i) {
-    if (i % 2 == 1) {
-      EXPECT_EQ(points[i], noisy[i]);
-      continue;
-    }
+  const std::vector<Eigen::Vector3f> smoothed = jetSmoothed(noisy, 128);
+  ASSERT_EQ(smoothed.size(), noisy.size());
+  double noisy_squares = 0, smoothed_squares = 0, moved_along_the_sheet = 0;
+  for (size_t i = 0; i < noisy.size(); ++i) {
     const auto off = [](const Eigen::Vector3f& p) { return p.z() - p.x() * p.x(); };
     noisy_squares += off(noisy[i]) * off(noisy[i]);
-    smoothed_squares += off(points[i]) * off(points[i]);
+    smoothed_squares += off(smoothed[i]) * off(smoothed[i]);
+    moved_along_the_sheet = std::max(moved_along_the_sheet, static_cast<double>((smoothed[i] - noisy[i]).head<2>().norm()));
   }
   // 128 neighbours average the noise down about fourfold (more at the
-  // centre, less at the sheet's edges).
-  EXPECT_LT(std::sqrt(smoothed_squares / which.size()), 0.3 * std::sqrt(noisy_squares / which.size()));
+  // centre, less at the sheet's edges), each point moving along the
+  // quadric's normal, nearly across the sheet.
+  EXPECT_LT(std::sqrt(smoothed_squares / noisy.size()), 0.3 * std::sqrt(noisy_squares / noisy.size()));
+  EXPECT_LT(moved_along_the_sheet, 0.0005);
+  // Too few points for a quadric, or none asked for: as they were.
+  EXPECT_EQ(jetSmoothed(noisy, 0), noisy);
+  const std::vector<Eigen::Vector3f> five(noisy.begin(), noisy.begin() + 5);
+  EXPECT_EQ(jetSmoothed(five, 128), five);
 }
 
 TEST(AdvancingFront, CoversAPlateAndLeavesWhatWasNotSeenOpen) {

@@ -3,6 +3,7 @@
 // reaches the neighbours it lies within the overlap of.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "tiling/cloud_tiles.h"
@@ -17,7 +18,6 @@ TEST(CloudTiles, EveryPointHasOneOwnerAndReachesTheTilesWithinTheOverlap) {
   for (Eigen::Vector3f& p : points) p = Eigen::Vector3f(coordinate(random), coordinate(random), 0.01f * coordinate(random));
   const double tile_m = 0.25, overlap_m = 0.02;
   const std::vector<CloudTile> tiles = cutIntoTiles(points, tile_m, overlap_m);
-  const TileOwnership ownership(tiles, tile_m);
   // x and y from -0.3 to 0.5 span four cubes each; z stays in one or two.
   EXPECT_GE(tiles.size(), 16u);
   EXPECT_LE(tiles.size(), 32u);
@@ -35,16 +35,17 @@ TEST(CloudTiles, EveryPointHasOneOwnerAndReachesTheTilesWithinTheOverlap) {
     }
   }
   for (size_t i = 0; i < points.size(); ++i) {
-    const int owner = ownership.ownerOf(points[i]);
-    ASSERT_GE(owner, 0);
-    EXPECT_TRUE(tiles[owner].core.contains(points[i]));
+    // The tile whose cube holds the point.
+    const auto owning = std::find_if(tiles.begin(), tiles.end(),
+                                     [&](const CloudTile& tile) { return tile.core.contains(points[i]); });
+    ASSERT_NE(owning, tiles.end());
+    const size_t owner = static_cast<size_t>(owning - tiles.begin());
     EXPECT_TRUE(std::binary_search(tiles[owner].points.begin(), tiles[owner].points.end(), i));
     // A point near no face of its cube is held by its owner alone.
     const Eigen::Vector3f low = points[i] - tiles[owner].core.min(), high = tiles[owner].core.max() - points[i];
     if (low.minCoeff() > overlap_m && high.minCoeff() > overlap_m) EXPECT_EQ(holders[i], 1);
     else EXPECT_GE(holders[i], 1);
   }
-  EXPECT_EQ(ownership.ownerOf(Eigen::Vector3f(5, 5, 5)), -1);
 }
 
 }  // namespace
