@@ -58,9 +58,7 @@ HullMeshingSummary meshCloud(const HullMeshingOptions& options) {
   };
   step(("reconstructing the surface by " + methodName(options.reconstruction.method)).c_str(), cloud.size(), start);
   const auto reconstruction_start = std::chrono::steady_clock::now();
-  TilingOptions tiling = options.tiling;
-  tiling.piece_max_error_m = options.cleanup.max_error_m;
-  const TiledSurface surface = reconstructTiles(positions, point_normals, options.reconstruction, tiling);
+  const TiledSurface surface = reconstructTiles(positions, point_normals, options.reconstruction, options.tiling);
   summary.tiles = static_cast<long>(surface.tile_seconds.size());
   summary.tiles_without_surface = surface.tiles_without_surface;
   for (double seconds : surface.tile_seconds) summary.seconds_slowest_tile = std::max(summary.seconds_slowest_tile, seconds);

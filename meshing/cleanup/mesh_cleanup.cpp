@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace hullmap {
 namespace {
@@ -25,21 +24,6 @@ double faceArea(const Mesh& mesh, Mesh::FaceHandle face) {
   auto vertex = mesh.cfv_iter(face);
   const Mesh::Point a = mesh.point(*vertex), b = mesh.point(*++vertex), c = mesh.point(*++vertex);
   return 0.5 * OpenMesh::cross(b - a, c - a).norm();
-}
-
-// Adds the face unless it would make the mesh non-manifold (an edge with
-// a third face, a vertex joining two fans). OpenMesh refuses such a face
-// too, but reports each on standard error; checked here first, quietly.
-bool addManifoldFace(Mesh& mesh, Mesh::VertexHandle a, Mesh::VertexHandle b, Mesh::VertexHandle c) {
-  bool manifold = a != b && b != c && c != a;
-  for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
-    const Mesh::HalfedgeHandle existing = mesh.find_halfedge(from, to);
-    if (existing.is_valid() && !mesh.is_boundary(existing)) manifold = false;
-  }
-  for (Mesh::VertexHandle vertex : {a, b, c}) {
-    if (!mesh.is_boundary(vertex)) manifold = false;
-  }
-  return manifold && mesh.add_face(a, b, c).is_valid();
 }
 
 void removeDegenerateFaces(Mesh& mesh, MeshCleanupCounts& counts) {
@@ -150,45 +134,6 @@ void decimate(Mesh& mesh, double max_error_m) {
 
 }  // namespace
 
-std::vector<std::array<std::uint32_t, 3>> decimatePiece(const std::vector<Eigen::Vector3f>& points,
-                                                        const std::vector<std::array<std::uint32_t, 3>>& faces,
-                                                        double max_error_m) {
-  if (!(max_error_m > 0) || faces.empty()) return faces;
-  Mesh mesh;
-  OpenMesh::VPropHandleT<std::uint32_t> source;
-  mesh.add_property(source);
-  std::unordered_map<std::uint32_t, Mesh::VertexHandle> vertex_of;
-  const auto vertexFor = [&](std::uint32_t index) {
-    const auto [found, added] = vertex_of.emplace(index, Mesh::VertexHandle());
-    if (added) {
-      const Eigen::Vector3f& p = points[index];
-      found->second = mesh.add_vertex(Mesh::Point(p.x(), p.y(), p.z()));
-      mesh.property(source, found->second) = index;
-    }
-    return found->second;
-  };
-  std::vector<std::array<std::uint32_t, 3>> passed_on;
-  ::omerr().disable();
-  for (const auto& face : faces) {
-    if (!addManifoldFace(mesh, vertexFor(face[0]), vertexFor(face[1]), vertexFor(face[2]))) passed_on.push_back(face);
-  }
-  ::omerr().enable();
-  // The faces passed on still need their corners.
-  for (const auto& face : passed_on) {
-    for (std::uint32_t index : face) mesh.status(vertex_of[index]).set_locked(true);
-  }
-  decimate(mesh, max_error_m);
-  std::vector<std::array<std::uint32_t, 3>> decimated;
-  for (Mesh::FaceHandle face : mesh.faces()) {
-    std::array<std::uint32_t, 3> indices{};
-    int k = 0;
-    for (Mesh::VertexHandle vertex : mesh.fv_range(face)) indices[k++] = mesh.property(source, vertex);
-    decimated.push_back(indices);
-  }
-  decimated.insert(decimated.end(), passed_on.begin(), passed_on.end());
-  return decimated;
-}
-
 CleanMesh cleanMesh(const std::vector<Eigen::Vector3f>& points, const std::vector<std::array<std::uint32_t, 3>>& faces,
                     const MeshCleanupOptions& options, MeshCleanupCounts& counts) {
   Mesh mesh;
@@ -204,7 +149,18 @@ CleanMesh cleanMesh(const std::vector<Eigen::Vector3f>& points, const std::vecto
   // manifold) are counted, not each reported on standard error.
   ::omerr().disable();
   for (const auto& face : faces) {
-    if (!addManifoldFace(mesh, vertex_of[face[0]], vertex_of[face[1]], vertex_of[face[2]])) ++counts.faces_not_manifold;
+    // OpenMesh refuses (and reports on standard error) a face that would
+    // make the mesh non-manifold; checked here first to count them quietly.
+    const Mesh::VertexHandle a = vertex_of[face[0]], b = vertex_of[face[1]], c = vertex_of[face[2]];
+    bool manifold = a != b && b != c && c != a;
+    for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+      const Mesh::HalfedgeHandle existing = mesh.find_halfedge(from, to);
+      if (existing.is_valid() && !mesh.is_boundary(existing)) manifold = false;
+    }
+    for (Mesh::VertexHandle vertex : {a, b, c}) {
+      if (!mesh.is_boundary(vertex)) manifold = false;
+    }
+    if (!manifold || !mesh.add_face(a, b, c).is_valid()) ++counts.faces_not_manifold;
   }
   // Points no face uses go; the rest keep their source numbers.
   for (Mesh::VertexHandle vertex : mesh.vertices()) {

@@ -43,17 +43,4 @@ struct MeshCleanupCounts {
 CleanMesh cleanMesh(const std::vector<Eigen::Vector3f>& points, const std::vector<std::array<std::uint32_t, 3>>& faces,
                     const MeshCleanupOptions& options, MeshCleanupCounts& counts);
 
-// One tile's piece of the surface (faces indexing `points`) decimated as
-// cleanMesh decimates, before the pieces are joined, so that the tiles
-// decimate side by side and the whole mesh's cleanup starts from far
-// fewer faces. Every vertex on the piece's boundary stays where it is:
-// the seams with the neighbouring tiles among them, so the decimated
-// pieces still share their seams' vertices (cleanMesh's own decimation
-// then works across the seams). Faces that would make the piece
-// non-manifold are passed on as they are, their corners kept, for the
-// cleanup of the whole mesh to judge. max_error_m 0: the faces as they are.
-std::vector<std::array<std::uint32_t, 3>> decimatePiece(const std::vector<Eigen::Vector3f>& points,
-                                                        const std::vector<std::array<std::uint32_t, 3>>& faces,
-                                                        double max_error_m);
-
 }  // namespace hullmap

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include "cleanup/mesh_cleanup.h"
 #include "core/progress.h"
 #include "tiling/cloud_tiles.h"
 
@@ -45,7 +44,7 @@ struct TileContribution {
 // them (smoothForReconstruction).
 TileContribution meshTile(const CloudTile& tile, const std::vector<Eigen::Vector3f>& points,
                           const std::vector<Eigen::Vector3f>& placed, const std::vector<Eigen::Vector3f>& normals,
-                          const ReconstructionOptions& reconstruction, double piece_max_error_m) {
+                          const ReconstructionOptions& reconstruction) {
   std::vector<Eigen::Vector3f> tile_points, tile_normals;
   tile_points.reserve(tile.points.size());
   tile_normals.reserve(tile.points.size());
@@ -67,7 +66,6 @@ TileContribution meshTile(const CloudTile& tile, const std::vector<Eigen::Vector
     }
     if (tile.core.contains(centroid)) contribution.triangles.push_back(global);
   }
-  contribution.triangles = decimatePiece(placed, contribution.triangles, piece_max_error_m);
   sortTriangles(contribution.triangles);
   return contribution;
 }
@@ -86,7 +84,7 @@ TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const 
 #pragma omp parallel for schedule(dynamic, 1)
   for (long t = 0; t < static_cast<long>(tiles.size()); ++t) {
     const auto start = std::chrono::steady_clock::now();
-    contributions[t] = meshTile(tiles[t], points, surface.positions, normals, reconstruction, tiling.piece_max_error_m);
+    contributions[t] = meshTile(tiles[t], points, surface.positions, normals, reconstruction);
     contributions[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 #pragma omp critical(tile_progress)
     progress.advance();

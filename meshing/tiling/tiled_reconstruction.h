@@ -13,9 +13,6 @@ namespace hullmap {
 struct TilingOptions {
   double tile_m = 0.25;     // the side of a tile's cube
   double overlap_m = 0.02;  // the points round the cube meshed with it
-  // Each tile's piece decimated up to this error before the pieces are
-  // joined (decimatePiece); 0: not.
-  double piece_max_error_m = 0;
 };
 
 // The surface of a whole cloud, stitched from its tiles' pieces.

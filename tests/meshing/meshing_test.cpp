@@ -5,11 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
-#include <map>
 #include <random>
-#include <set>
 
 #include "cleanup/mesh_cleanup.h"
 #include "reconstruction/advancing_front.h"
@@ -143,36 +140,6 @@ TEST(MeshCleanup, FillsSmallHolesKeepsLargeOnesAndDecimatesAFlatPlate) {
   MeshCleanupCounts crumb_counts;
   cleanMesh(with_crumb, faces_with_crumb, options, crumb_counts);
   EXPECT_EQ(crumb_counts.components_removed, 1);
-}
-
-
-TEST(MeshCleanup, DecimatesATilesPieceKeepingItsBoundaryAndPassingOnWhatWouldBreakIt) {
-  const std::vector<Eigen::Vector3f> plate_points = plate(0.015);
-  const auto faces = advancingFrontSurface(plate_points, AdvancingFrontOptions{});
-  // A third face on one of the plate's edges would make it non-manifold.
-  std::vector<Eigen::Vector3f> points = plate_points;
-  const std::uint32_t lifted = static_cast<std::uint32_t>(points.size());
-  points.emplace_back(0.05f, 0.05f, 0.01f);
-  auto piece = faces;
-  piece.push_back({faces[0][0], faces[0][1], lifted});
-  const auto decimated = decimatePiece(points, piece, 0.0005);
-  EXPECT_LT(decimated.size(), faces.size() / 10);
-  EXPECT_NEAR(areaOf(points, decimated) - areaOf(points, {piece.back()}), 0.01 - M_PI * 0.015 * 0.015, 0.03 * 0.01);
-  // The face that would break it is passed on whole.
-  EXPECT_NE(std::find(decimated.begin(), decimated.end(), piece.back()), decimated.end());
-  // Every boundary vertex of the piece is still a corner: the seams with
-  // the neighbouring pieces stay as they were.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_faces;
-  for (const auto& f : faces) {
-    for (int k = 0; k < 3; ++k) ++edge_faces[std::minmax(f[k], f[(k + 1) % 3])];
-  }
-  std::set<std::uint32_t> corners;
-  for (const auto& f : decimated) corners.insert(f.begin(), f.end());
-  for (const auto& [edge, count] : edge_faces) {
-    if (count != 1) continue;
-    EXPECT_TRUE(corners.count(edge.first) && corners.count(edge.second));
-  }
-  EXPECT_EQ(decimatePiece(points, piece, 0), piece);
 }
 
 }  // namespace
