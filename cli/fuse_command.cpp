@@ -58,7 +58,8 @@ void addFuseCommand(CLI::App& app) {
       "frames by the exact forward projection, kept where at least --min-views frames agree on its depth (1 %) "
       "and normal (10 degrees), merged by confidence and depth variance, one point per --voxel-m cube, "
       "outliers removed, normals turned towards the cameras, colours sampled per channel where each channel's "
-      "own projection lands. Tile by tile (--tile-m cubes), so memory holds one tile's frames. Writes a binary "
+      "own projection lands. Tile by tile (--tile-m cubes, side by side on every core, written in order), "
+      "so memory holds the frames of the tiles being fused. Writes a binary "
       "PLY (x y z nx ny nz red green blue confidence views; MeshLab and CloudCompare open it) and prints a "
       "JSON summary.\n\n"
       "Example:\n  hullmap fuse demo-dive --depth demo-dive/stereo/depth --poses demo-dive/ground_truth/poses.tum "
@@ -87,7 +88,7 @@ void addFuseCommand(CLI::App& app) {
                    "a depth pixel's normal is taken from the depth smoothed over this radius, this far on either side")
       ->capture_default_str()
       ->check(finiteIn(1, 64, "px"));
-  fuse->add_option("--tile-m", o->tile_m, "side of the cubes the world is fused in, one at a time")
+  fuse->add_option("--tile-m", o->tile_m, "side of the cubes the world is fused in, side by side")
       ->capture_default_str()
       ->check(finiteIn(0.05, 100, "m"));
   fuse->callback([o, max_normal_angle_deg] {

@@ -2,16 +2,14 @@
 #include "fusion/dive_fusion.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <memory>
-#include <mutex>
 #include <optional>
 
 #include "core/error.h"
+#include "core/ordered_work.h"
 #include "core/output_check.h"
 #include "core/progress.h"
 #include "dataset/fused_cloud.h"
@@ -27,10 +25,13 @@ namespace {
 // footprint, which is then widened by kFootprintSlackM for what lies between.
 constexpr int kFootprintStep = 8;
 constexpr double kFootprintSlackM = 0.01;
-// Frames kept loaded between tiles beyond those in use: about 12 MB each at
-// 1024 x 768 (depth, smoothed depth, confidence, colour), 1.2 GB in all,
-// whatever the dive's length.
+// Frames kept loaded between tiles: about 12 MB each at 1024 x 768 (depth,
+// smoothed depth, confidence, colour), 1.2 GB in all, whatever the dive's
+// length (more only while the tiles being fused need more).
 constexpr size_t kFramesKept = 100;
+// Finished tiles waiting for an earlier one to be written: at most this
+// many are fused ahead of the next to write.
+constexpr size_t kTilesAhead = 8;
 
 // The world's tiles that hold some frame's footprint, in order.
 std::vector<Eigen::Vector3i> occupiedTiles(const std::vector<Eigen::AlignedBox3f>& footprints, double tile_m) {
@@ -177,37 +178,26 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   FusedCloudWriter writer(options.output, {"hullmap fused cloud: world frame, metres",
                                            "dive " + options.dive + ", poses " + options.poses});
   FrameCache cache(dive, options.fusion.normal_radius_px, kFramesKept);
-  summary.tiles.resize(cells.size());
   Progress progress("fuse: tiles", static_cast<long>(cells.size()));
   // Tiles are fused side by side, each on its own, and written in their
-  // order (a tile done early waits for those before it): the cloud is the
-  // same, byte for byte, on any number of threads.
-  std::vector<std::optional<FusedTile>> waiting(cells.size());
-  size_t next_to_write = 0;
-  std::mutex writing;
-  std::vector<std::exception_ptr> failures(cells.size());
-  std::atomic<bool> failed{false};  // once a tile fails, those not begun are not
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long t = 0; t < static_cast<long>(cells.size()); ++t) {
-    if (failed) continue;
-    try {
-      FusedTile tile = fuseTile(cells[t], footprints, cache, options, fusion);
-      const std::lock_guard<std::mutex> lock(writing);
-      waiting[t] = std::move(tile);
-      progress.advance();
-      for (; next_to_write < cells.size() && waiting[next_to_write]; ++next_to_write) {
-        const FusedTile& done = *waiting[next_to_write];
-        writer.append(done.points);
-        summary.counts += done.counts;
-        summary.tiles[next_to_write] = done.summary;
-        waiting[next_to_write].reset();
+  // order: the cloud is the same, byte for byte, on any number of threads.
+  OrderedWork<FusedTile> work(cells.size(), kTilesAhead);
+#pragma omp parallel
+  {
+    while (const std::optional<size_t> t = work.take()) {
+      try {
+        work.finish(*t, fuseTile(cells[*t], footprints, cache, options, fusion), [&](const FusedTile& done) {
+          writer.append(done.points);
+          summary.counts += done.counts;
+          summary.tiles.push_back(done.summary);  // in the tiles' order
+          progress.advance();
+        });
+      } catch (...) {
+        work.fail(*t, std::current_exception());
       }
-    } catch (...) {
-      failures[t] = std::current_exception();
-      failed = true;
     }
   }
-  rethrowFirst(failures);
+  work.rethrowFirstFailure();
   progress.finish();
   if (writer.pointsWritten() == 0) {
     throw InputError(options.depth_folder + ": no point that " + std::to_string(options.fusion.min_views) +

@@ -17,7 +17,7 @@ struct DiveFusionOptions {
   std::string output;        // the fused cloud's PLY (must not exist)
   FusionOptions fusion;
   double voxel_m = 0.001;           // points in one cube of this side merged; 0: none
-  double tile_m = 1.0;              // the side of the cubes the world is fused in, one at a time
+  double tile_m = 1.0;              // the side of the cubes the world is fused in, side by side
   CloudFilterOptions filters;
 };
 

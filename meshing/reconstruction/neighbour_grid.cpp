@@ -15,8 +15,8 @@ constexpr double kShellsPerQuery = 2.5;
 
 // The points' density over their sheet (points per square metre), from how
 // many cubes of side `cube_m` they occupy: a sheet through n cubes has an
-// area of about n cube_m^2 (more where it runs obliquely through them,
-// which only makes the cubes chosen from it a little smaller).
+// area of about n cube_m^2 (less where it runs obliquely through them,
+// which only makes the cubes chosen from it a little larger).
 double sheetDensity(const std::vector<Eigen::Vector3f>& points, double cube_m) {
   std::unordered_map<VoxelKey, int, VoxelKeyHash> occupied;
   for (const Eigen::Vector3f& p : points) occupied.emplace(voxelKeyOf(p, cube_m), 0);
@@ -80,12 +80,12 @@ void NeighbourGrid::nearest(const Eigen::Vector3f& query, int k, std::vector<Nei
   size_t cubes_visited = 0;
   for (std::int64_t shell = 0; shell <= last_shell; ++shell) {
     // Far from every point (a stray, or a query off the cloud) the shells
-    // hold more empty cubes than the cloud has occupied ones: comparing
-    // with every point is then the cheaper way to the same answer.
+    // hold mostly empty cubes: once looking them up would cost more than
+    // comparing with every point, that is the way to the same answer.
     const std::int64_t side = 2 * shell + 1;
     const size_t shell_cubes =
         shell == 0 ? 1 : static_cast<size_t>(side * side * side - (side - 2) * (side - 2) * (side - 2));
-    if (shell > 0 && cubes_visited + shell_cubes > cubes_.size()) {
+    if (shell > 0 && cubes_visited + shell_cubes > points_.size()) {
       candidates.clear();
       for (std::uint32_t index = 0; index < points_.size(); ++index) {
         candidates.emplace_back((points_[index] - query).squaredNorm(), index);
@@ -109,8 +109,10 @@ void NeighbourGrid::nearest(const Eigen::Vector3f& query, int k, std::vector<Nei
     if (candidates.size() < wanted) continue;
     // Every point within `shell` cubes of the query has been seen: done
     // once k of them are that near.
-    const float reach = static_cast<float>(shell * cube_m_);
-    const float reach_squared = reach * reach;
+    // (A hair inside the bound: the distances are rounded to float, and an
+    // unseen point just beyond it must not tie with the k-th.)
+    const double reach = static_cast<double>(shell) * cube_m_;
+    const double reach_squared = reach * reach * (1 - 1e-6);
     size_t within = 0;
     for (const auto& candidate : candidates) within += candidate.first <= reach_squared ? 1 : 0;
     if (within >= wanted) break;

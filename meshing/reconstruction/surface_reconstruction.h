@@ -19,7 +19,7 @@ std::string methodName(ReconstructionMethod method);
 
 struct ReconstructionOptions {
   ReconstructionMethod method = ReconstructionMethod::AdvancingFront;
-  // Advancing front only: jetSmooth first; 0: none. The fused points'
+  // Advancing front only: the points jetSmoothed first; 0: not. The fused points'
   // errors are correlated over centimetres: on a 50 cm cube of the demo
   // dive's cloud (averaged to 3 mm), fitting each point's quadric to its
   // 24, 128 and 512 nearest gave meshes with 0.46, 0.55 and 0.69 of their

@@ -284,6 +284,10 @@ run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$w
 check "an unwritable cloud is named" grep -q "no-such-folder" "$work/err"
 run 0 mesh "$work/cloud3.ply" --out "$work/mesh3.ply"
 check "the mesh is a binary PLY with per-face views" grep -aq "property ushort views" "$work/mesh3.ply"
+OMP_NUM_THREADS=1 run 0 mesh "$work/cloud3.ply" --out "$work/mesh3-one-thread-a.ply"
+OMP_NUM_THREADS=1 run 0 mesh "$work/cloud3.ply" --out "$work/mesh3-one-thread-b.ply"
+check "on one thread the mesh is the same on every run" \
+  cmp -s "$work/mesh3-one-thread-a.ply" "$work/mesh3-one-thread-b.ply"
 run 0 mesh "$work/cloud3.ply" --out "$work/mesh3-scale-space.ply" --method scale-space --tile-m 0.1
 check "scale space meshes the same cloud in 10 cm tiles" grep -q '"method": "scale-space"' "$work/out"
 run 2 mesh "$work/cloud3.ply" --out "$work/mesh-x.ply" --method poisson

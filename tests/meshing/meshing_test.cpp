@@ -3,6 +3,7 @@
 // sampled plate keeps what was not seen open, the cleanup fills small
 // holes, removes crumbs and decimates flat plates.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -88,6 +89,14 @@ TEST(PointSmoothing, MovesThePointsOntoTheFittedQuadric) {
   // quadric's normal, nearly across the sheet.
   EXPECT_LT(std::sqrt(smoothed_squares / noisy.size()), 0.3 * std::sqrt(noisy_squares / noisy.size()));
   EXPECT_LT(moved_along_the_sheet, 0.0005);
+  // Each point from the points as they were: the same on any number of threads.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const std::vector<Eigen::Vector3f> on_one_thread = jetSmoothed(noisy, 128);
+  omp_set_num_threads(std::max(2, threads));
+  const std::vector<Eigen::Vector3f> on_several = jetSmoothed(noisy, 128);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(on_one_thread, on_several);
   // Too few points for a quadric, or none asked for: as they were.
   EXPECT_EQ(jetSmoothed(noisy, 0), noisy);
   const std::vector<Eigen::Vector3f> five(noisy.begin(), noisy.begin() + 5);
