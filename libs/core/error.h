@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hullmap {
 
@@ -18,5 +20,14 @@ class RuntimeFailure : public std::runtime_error {
  public:
   explicit RuntimeFailure(const std::string& message) : std::runtime_error(message) {}
 };
+
+// Work done side by side (one slot per item, filled in its catch block)
+// fails alike on any number of threads: the first failure in the items'
+// order is rethrown, once every thread has stopped.
+inline void rethrowFirst(const std::vector<std::exception_ptr>& failures) {
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+}
 
 }  // namespace hullmap

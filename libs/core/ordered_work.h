@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include "core/error.h"
+
 namespace hullmap {
 
 // Items 0 to count - 1 handed out in order to threads that work on them
@@ -64,11 +66,7 @@ class OrderedWork {
   }
 
   // Once every thread has stopped: the first failure in the items' order, if any.
-  void rethrowFirstFailure() const {
-    for (const std::exception_ptr& failure : failures_) {
-      if (failure) std::rethrow_exception(failure);
-    }
-  }
+  void rethrowFirstFailure() const { rethrowFirst(failures_); }
 
  private:
   std::mutex mutex_;

@@ -121,14 +121,6 @@ FusedTile fuseTile(const Eigen::Vector3i& cell, const std::vector<Eigen::Aligned
   return tile;
 }
 
-// Work done side by side fails alike on any number of threads: the first
-// failure in the work's order is thrown, once every thread has stopped.
-void rethrowFirst(const std::vector<std::exception_ptr>& failures) {
-  for (const std::exception_ptr& failure : failures) {
-    if (failure) std::rethrow_exception(failure);
-  }
-}
-
 void checkOptions(const DiveFusionOptions& options) {
   if (options.fusion.min_views < 1) throw InputError("--min-views must be at least 1");
   if (!(options.voxel_m >= 0 && options.voxel_m <= 0.1)) throw InputError("--voxel-m must be 0 to 0.1 m");

@@ -4,7 +4,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
+#include <exception>
 
+#include "core/error.h"
 #include "core/progress.h"
 #include "tiling/cloud_tiles.h"
 
@@ -80,15 +82,22 @@ TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const 
   std::vector<TileContribution> contributions(tiles.size());
   Progress progress("mesh: tiles", static_cast<long>(tiles.size()));
   // The mesh must not depend on the schedule: each tile's triangles go to
-  // its own slot, joined in the tiles' order afterwards.
+  // its own slot, joined in the tiles' order afterwards. A method that
+  // fails (CGAL throws on a broken precondition) fails the whole mesh.
+  std::vector<std::exception_ptr> failures(tiles.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long t = 0; t < static_cast<long>(tiles.size()); ++t) {
     const auto start = std::chrono::steady_clock::now();
-    contributions[t] = meshTile(tiles[t], points, surface.positions, normals, reconstruction);
+    try {
+      contributions[t] = meshTile(tiles[t], points, surface.positions, normals, reconstruction);
+    } catch (...) {
+      failures[t] = std::current_exception();
+    }
     contributions[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 #pragma omp critical(tile_progress)
     progress.advance();
   }
+  rethrowFirst(failures);
   progress.finish();
 
   for (TileContribution& contribution : contributions) {

@@ -262,6 +262,7 @@ OMP_NUM_THREADS=1 run 0 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "
   --tile-m 0.1 --out "$work/cloud3-one-thread.ply"
 OMP_NUM_THREADS=2 run 0 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m 0.004 \
   --tile-m 0.1 --out "$work/cloud3-two-threads.ply"
+check "in more than ten tiles" test "$(grep -c '"seconds_fusing"' "$work/out")" -gt 10
 check "fusion writes the same cloud on one thread as on two" \
   cmp -s "$work/cloud3-one-thread.ply" "$work/cloud3-two-threads.ply"
 run 2 fuse "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --voxel-m 0.004 --out "$work/cloud3.ply"
