@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/elapsed.h"
 #include "core/error.h"
 #include "core/output_check.h"
 #include "dataset/fused_cloud.h"
@@ -14,10 +15,6 @@
 
 namespace hullmap {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Area-weighted mean of the normals of the faces round each vertex.
 std::vector<Eigen::Vector3f> vertexNormals(const TriangleMesh& mesh) {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/elapsed.h"
 #include "core/error.h"
 #include "core/ordered_work.h"
 #include "core/output_check.h"
@@ -72,10 +73,6 @@ struct FusedTile {
   TileSummary summary;
   FusionCounts counts;
 };
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Fuses the cube `cell` from the seeds in it, with every frame whose
 // footprint meets it, on the calling thread: its own `used` masks make it
@@ -197,7 +194,7 @@ DiveFusionSummary fuseDive(const DiveFusionOptions& options) {
   }
   writer.finish();
   summary.points = static_cast<long>(writer.pointsWritten());
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.seconds = secondsSince(start);
   return summary;
 }
 

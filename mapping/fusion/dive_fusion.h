@@ -51,11 +51,12 @@ struct DiveFusionSummary {
 // them), its points merged per voxel, filtered for outliers (PCL) and
 // given normals (PCL, turned towards their cameras), and written. Tiles
 // are fused side by side on every core and written in their order, so the
-// cloud is the same, byte for byte, on any number of threads. A tile's filters see only its own
-// points, so a point within a few millimetres of a tile's face has
-// neighbours on one side only; on a surface that is still a plane fit,
-// and the outlier filter compares mean distances, which grow there by at
-// most the spacing of the points. Progress on standard error.
+// cloud is the same, byte for byte, on any number of threads. A tile's
+// filters see only its own points, so a point within a few millimetres of
+// a tile's face has neighbours on one side only; on a surface that is
+// still a plane fit, and the outlier filter compares mean distances, which
+// grow there by at most the spacing of the points. Progress on standard
+// error.
 // InputError naming the file and the problem, before any output: a dive
 // that `dive check` refuses, a frame without its depth or confidence map or
 // one of another size, a frame without a pose (matched by timestamp), a

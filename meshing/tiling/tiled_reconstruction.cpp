@@ -6,6 +6,7 @@
 #include <chrono>
 #include <exception>
 
+#include "core/elapsed.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "tiling/cloud_tiles.h"
@@ -93,7 +94,7 @@ TiledSurface reconstructTiles(const std::vector<Eigen::Vector3f>& points, const 
     } catch (...) {
       failures[t] = std::current_exception();
     }
-    contributions[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    contributions[t].seconds = secondsSince(start);
 #pragma omp critical(tile_progress)
     progress.advance();
   }
