@@ -16,7 +16,8 @@
 //     perspective approximation: what the refractive model is worth.
 // (c), (d) and (e) share the census, the penalties and every filter; every
 // method sees the same luminance (each colour through its own channel's
-// map, then averaged). Each method is scored on all its pixels and on the
+// map, then averaged; StereoSGBM, which takes 8 bits only, rounded to
+// whole grey levels). Each method is scored on all its pixels and on the
 // pixels every method returned, so that a method that returns only its
 // easy pixels gains nothing by it.
 #include <sys/resource.h>
@@ -73,6 +74,14 @@ double largestBend(const BendTable* bends) {
 cv::Ptr<cv::StereoSGBM> openCvMatcher(int min_disparity, int disparities) {
   return cv::StereoSGBM::create(min_disparity, (disparities + 15) / 16 * 16, 5, 8 * 25, 32 * 25, 1, 0, 10, 100, 2,
                                 cv::StereoSGBM::MODE_SGBM_3WAY);
+}
+
+// StereoSGBM takes 8-bit images only: hullmap's 16-bit fine grey
+// (kFineGreyLevels) rounded to whole grey levels.
+cv::Mat eightBit(const cv::Mat& fine) {
+  cv::Mat image;
+  fine.convertTo(image, CV_8U, 1.0 / kFineGreyLevels);
+  return image;
 }
 
 // Baseline (a): the perspective approximation's rectification, its maps
@@ -226,9 +235,10 @@ void runStereoBenchmark(const BenchOptions& options) {
                                          stereo.matching());
     refineDisparities(pseudo_left, pseudo_right, nullptr, stereo.refinement(), rows);
     depth[kRows] = stereo.rawDepth(rows.disparity);
+    const cv::Mat sgbm_left = eightBit(pseudo_left), sgbm_right = eightBit(pseudo_right);
     const cv::Mat sgbm16 = timed(sgbm_s, [&] {
       cv::Mat disparity16;
-      openCvMatcher(stereo.matching().min_disparity, disparities)->compute(pseudo_left, pseudo_right, disparity16);
+      openCvMatcher(stereo.matching().min_disparity, disparities)->compute(sgbm_left, sgbm_right, disparity16);
       return disparity16;
     });
     depth[kSgbmPseudo] = stereo.rawDepth(disparityOfSgbm(sgbm16, stereo.matching().min_disparity));
@@ -241,7 +251,8 @@ void runStereoBenchmark(const BenchOptions& options) {
     refineDisparities(rectified_left, rectified_right, nullptr, stereo.refinement(), on_rectified);
     depth[kPerspective] = perspective.rawDepth(on_rectified.disparity);
     cv::Mat perspective16;
-    openCvMatcher(perspective.min_disparity, disparities)->compute(rectified_left, rectified_right, perspective16);
+    openCvMatcher(perspective.min_disparity, disparities)
+        ->compute(eightBit(rectified_left), eightBit(rectified_right), perspective16);
     depth[kSgbmPerspective] = perspective.rawDepth(disparityOfSgbm(perspective16, perspective.min_disparity));
 
     // The pixels every method returned.

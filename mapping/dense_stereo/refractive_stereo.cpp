@@ -27,16 +27,22 @@ PseudoRectificationOptions workingRange(const RefractiveStereoOptions& options) 
 
 cv::Mat remappedLuminance(const cv::Mat& raw, const ColourRemapTables& tables) {
   auto remapped = [&](int channel, int table) {
-    cv::Mat out;
-    cv::remap(eightBitChannel(raw, channel), out, tables[table].first, tables[table].second, cv::INTER_LINEAR,
-              cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::Mat plane, fine, out;
+    if (raw.channels() >= 3) {
+      cv::extractChannel(raw, plane, channel);
+    } else {
+      plane = raw;
+    }
+    plane.convertTo(fine, CV_16U, plane.depth() == CV_16U ? 1 : kFineGreyLevels);
+    cv::remap(fine, out, tables[table].first, tables[table].second, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
     return out;
   };
   if (raw.channels() < 3) return remapped(0, 1);  // grey: the green channel's geometry
-  cv::Mat sum(raw.rows, raw.cols, CV_16UC1, cv::Scalar(0));
-  for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_16U);
+  cv::Mat sum(raw.rows, raw.cols, CV_32SC1, cv::Scalar(0));
+  for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_32S);
   cv::Mat luminance;
-  sum.convertTo(luminance, CV_8U, 1.0 / 3);
+  sum.convertTo(luminance, CV_16U, 1.0 / 3);
   return luminance;
 }
 

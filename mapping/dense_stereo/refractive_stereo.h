@@ -29,9 +29,18 @@ namespace hullmap {
 using ColourRemapTables = std::array<std::pair<cv::Mat, cv::Mat>, 3>;
 
 // A raw image (colour BGR or grey, 8 or 16 bit) remapped as the matcher
-// sees it (8-bit): each colour through its own channel's tables, then
-// averaged to luminance; a grey image through green's. Outside the raw
-// image: black.
+// sees it: each colour through its own channel's tables, then averaged to
+// luminance; a grey image through green's. Outside the raw image: black.
+//
+// 16-bit, in 256ths of an 8-bit grey level (kFineGreyLevels, as the
+// matcher takes them; a 16-bit raw image as it is). Why: a fresh coat of paint has a texture of 1.3 to
+// 1.7 % of its brightness, two to four grey levels, and the interpolation
+// of the remap, the average of three colours and the blur before the
+// census each make fractions of a level that rounding to whole levels
+// would throw away. On 13 frames of the demo dive, with the matcher's
+// present defaults, the same images rounded to 8 bits gave depth for
+// 68.4 % of the covisible pixels, 8.0 % of them more than 1 % off, and a
+// median error of 1.1 mm; kept fine, 73.9 %, 1.7 % and 0.7 mm.
 cv::Mat remappedLuminance(const cv::Mat& raw, const ColourRemapTables& tables);
 
 struct RefractiveStereoOptions {
@@ -56,12 +65,13 @@ class RefractiveStereo {
   // 8 or 16 bit. With a workspace the matcher reuses its memory (one per
   // pair computed at a time).
   StereoDepth compute(const cv::Mat& left, const cv::Mat& right, MatchingWorkspace* workspace = nullptr) const;
-  // A raw image pseudo-rectified, as the matcher sees it (8-bit): each
-  // colour through its own channel's map, which undoes the port's lateral
-  // chromatic aberration (exactly at the reference distance), then
-  // averaged to luminance, so that red-blue fringes neither blur nor bias
-  // the match while every channel's texture counts (a red antifouling
-  // paint shows little in green alone); grey images as they are.
+  // A raw image pseudo-rectified, as the matcher sees it (16-bit fine
+  // grey, remappedLuminance): each colour through its own channel's map,
+  // which undoes the port's lateral chromatic aberration (exactly at the
+  // reference distance), then averaged to luminance, so that red-blue
+  // fringes neither blur nor bias the match while every channel's texture
+  // counts (a red antifouling paint shows little in green alone); grey
+  // images as they are.
   cv::Mat pseudoRectified(PseudoRectification::Side side, const cv::Mat& raw) const;
   // A pseudo-rectified disparity map (NaN where invalid) as depth in the
   // raw left image's pixels (0 where invalid), through the depth model.

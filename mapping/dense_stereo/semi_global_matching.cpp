@@ -471,7 +471,12 @@ void sweep(SweepContext& context, int down, int stored_rows) {
   const int width = context.width, height = context.height, disparities = context.disparities;
   const int p1 = context.p1;
   const int me = down > 0 ? 0 : 1;
-  auto intensity = [&](int x, int y) { return static_cast<int>(context.left.at<unsigned char>(y, x)); };
+  // In whole 8-bit grey levels, whatever the image's depth (the penalty's
+  // scale, jumpPenalty, is in them).
+  const bool fine = context.left.depth() == CV_16U;
+  auto intensity = [&](int x, int y) {
+    return fine ? context.left.at<std::uint16_t>(y, x) / kFineGreyLevels : context.left.at<unsigned char>(y, x);
+  };
   // [path][x]: the previous row's values and the current row's; a path that
   // starts at a pixel (at the image's edge) comes from a row of zeros,
   // for which the step gives L = C.
@@ -574,8 +579,8 @@ void sweep(SweepContext& context, int down, int stored_rows) {
 
 DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const BendTable* bends,
                              const SemiGlobalOptions& options, MatchingWorkspace* workspace) {
-  if (left.type() != CV_8UC1 || right.type() != CV_8UC1 || left.size() != right.size()) {
-    throw InputError("semi-global matching: two 8-bit grey images of one size are needed");
+  if ((left.type() != CV_8UC1 && left.type() != CV_16UC1) || right.type() != left.type() || left.size() != right.size()) {
+    throw InputError("semi-global matching: two 8 or 16-bit grey images of one size and type are needed");
   }
   if (options.min_disparity < 0 || options.disparities < 3) {
     throw InputError("semi-global matching: at least 3 disparities from a minimum of 0 or more");

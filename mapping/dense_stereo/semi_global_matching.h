@@ -30,26 +30,37 @@ namespace hullmap {
 //   and belongs to a region of consistent disparity larger than
 //   `speckle_px` pixels.
 // The defaults were chosen on the simulator's demo dive with realistic
-// paint (a fresh coat's texture 1.3 to 1.7 % of its brightness), over 22
-// of its frames and then all 130 (`hullmap eval depth --rig`): with the
-// earlier P1 = 7, P2 = 120, 5 % uniqueness, 42 % of the covisible pixels
-// had depth, 16.7 % of them more than 1 % off; with P1 = 14, P2 = 250 and
-// 8 % uniqueness, 50 % and 15.8 %. The stronger smoothness carries the
-// disparity across the paint's faint stretches. The speckles' 300 px: on
-// the older flat-painted dive, 100 px left 0.66 % of the estimates more
-// than 5 % off and a mean error 2.9 times the median, 300 px 0.32 % and
-// 1.8 times, for 1.4 points of completeness.
+// paint (a fresh coat's texture 1.3 to 1.7 % of its brightness), on 13 of
+// its frames (every tenth; `hullmap eval depth --rig`, over the covisible
+// pixels), one change at a time on 16-bit fine grey images: the earlier
+// blur of 1 px, P1 = 14, P2 = 250, 8 % uniqueness, 2 bits of texture and
+// 300 px speckles gave depth for 50.4 % of the pixels, 16.9 % of them
+// more than 1 % off, with a median error of 1.5 mm; a blur of 4 px
+// instead, 66.4 %, 7.0 % and 1.3 mm (the paint's texture lies at
+// coarser scales than the sensor's noise, which the blur averages away,
+// and a 9 x 7 census of the blurred image still tells its stipple apart);
+// then P1 = 40 and P2 = 255, 71.2 %, 1.8 % and 0.8 mm (a hull is smooth:
+// strong smoothness carries the disparity across the paint's faintest
+// stretches); then 2 % uniqueness, no texture filter and the refinement's
+// window of 17 px, 74.0 %, 1.9 % and 0.7 mm; then 600 px speckles, 73.9 %,
+// 1.7 % and 0.7 mm, with a mean error of 1.5 mm instead of 2.1 (the
+// islands dropped were wrong matches).
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;
-  double prefilter_sigma_px = 1.0;  // a Gaussian blur before the census (0: none)
-  int p1 = 14;                    // penalties, in census bits
-  int p2 = 250;
-  double uniqueness = 0.08;       // the best at least this fraction below the next best
-  int least_cost_contrast = 2;    // bits between the best and the mean cost
-  int speckle_px = 300;           // smaller islands of disparity are dropped
+  double prefilter_sigma_px = 4.0;  // a Gaussian blur before the census (0: none)
+  int p1 = 40;                    // penalties, in census bits
+  int p2 = 255;
+  double uniqueness = 0.02;       // the best at least this fraction below the next best
+  int least_cost_contrast = 0;    // bits between the best and the mean cost (0: no texture filter)
+  int speckle_px = 600;           // smaller islands of disparity are dropped
   double speckle_step = 1.5;      // disparities differing by more start another island
 };
+
+// The steps of an 8-bit grey level in a 16-bit image the matcher takes:
+// faint paint is a few grey levels of texture, and its fractions count
+// (refractive_stereo.h).
+constexpr int kFineGreyLevels = 256;
 
 struct DisparityMap {
   cv::Mat1f disparity;   // pseudo-rectified left geometry; NaN where invalid
@@ -77,8 +88,9 @@ class MatchingWorkspace {
 
 // `bends`: the epipolar curves' bend table from min_disparity on (at
 // least options.disparities of them); null for images whose epipolar curves are rows
-// (a pinhole stereo pair rectified the usual way). Both images CV_8UC1 of
-// one size; at least 3 disparities from min_disparity >= 0 (InputError
+// (a pinhole stereo pair rectified the usual way). Both images of one
+// size and type: 8-bit grey (CV_8UC1) or 16-bit fine grey (CV_16UC1, in
+// kFineGreyLevels steps of an 8-bit level); at least 3 disparities from min_disparity >= 0 (InputError
 // otherwise). Two threads, one sweeping down the image and one up; a
 // workspace of width x height x disparities x 3 bytes, the caller's if
 // given, else one of its own.

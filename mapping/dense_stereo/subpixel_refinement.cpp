@@ -181,17 +181,20 @@ struct Refiner {
 void refineDisparities(const cv::Mat& left, const cv::Mat& right, const EpipolarCurves* curves,
                        const SubpixelRefinementOptions& options, DisparityMap& matches) {
   if (!options.enabled) return;
-  if (left.type() != CV_8UC1 || right.type() != CV_8UC1 || left.size() != right.size() ||
+  if ((left.type() != CV_8UC1 && left.type() != CV_16UC1) || right.type() != left.type() || left.size() != right.size() ||
       matches.disparity.size() != left.size()) {
-    throw InputError("sub-pixel refinement: two 8-bit grey images of the disparity map's size are needed");
+    throw InputError("sub-pixel refinement: two 8 or 16-bit grey images of one type and the disparity map's size are needed");
   }
   if (options.window_radius_px < 1 || options.slope_radius_px < 1 || options.iterations < 1 ||
       !(options.max_shift_px > 0)) {
     throw InputError("sub-pixel refinement: window and slope radii and iterations of at least 1, and a positive shift");
   }
   cv::Mat1f left_grey, right_grey;
-  left.convertTo(left_grey, CV_32F);
-  right.convertTo(right_grey, CV_32F);
+  // In 8-bit grey levels whatever the depth: the alignment's middle grey
+  // and its convergence test are in them.
+  const double scale = left.depth() == CV_16U ? 1.0 / kFineGreyLevels : 1.0;
+  left.convertTo(left_grey, CV_32F, scale);
+  right.convertTo(right_grey, CV_32F, scale);
   const cv::Mat1f matched = matches.disparity.clone();  // the slopes come from the matcher's values alone
   const DisparitySlopes slopes(matched, options.slope_radius_px);
   const Refiner refiner{left_grey, right_grey, curves, options};

@@ -34,14 +34,15 @@ namespace hullmap {
 // implausible, has slid off to another minimum: the matcher's value stays.
 struct SubpixelRefinementOptions {
   bool enabled = true;
-  int window_radius_px = 4;    // a window of 2 r + 1 pixels a side
+  int window_radius_px = 8;    // a window of 2 r + 1 pixels a side (4: 1.9 % more than 1 % off, 8: 1.7 %)
   int slope_radius_px = 20;    // the box the disparity's plane is fitted over
   int iterations = 3;          // Gauss-Newton steps at most
   double max_shift_px = 1.0;   // from the matcher's disparity
 };
 
 // Refines every valid disparity of `matches` in place. `left` and `right`
-// are the 8-bit grey pseudo-rectified images the matcher matched; the
+// are the grey pseudo-rectified images the matcher matched (8-bit, or
+// 16-bit in kFineGreyLevels steps); the
 // partners lie along `curves` (null: along the rows, as for a pinhole pair
 // or the matcher run along rows).
 void refineDisparities(const cv::Mat& left, const cv::Mat& right, const EpipolarCurves* curves,

@@ -31,5 +31,22 @@ TEST(Census, IgnoresAnyChangeOfBrightnessThatKeepsTheOrder) {
   EXPECT_EQ(a.bits, b.bits);
 }
 
+// 16-bit fine grey (256ths of a level) gives the 8-bit image's bits, and
+// tells apart what rounding to whole levels makes equal.
+TEST(Census, ReadsFineGreyAsItsEightBitImageAndSeesItsFractions) {
+  cv::Mat1b image(20, 20);
+  cv::randu(image, 0, 250);
+  cv::Mat1w fine;
+  image.convertTo(fine, CV_16U, 256);
+  EXPECT_EQ(censusTransform(image).bits, censusTransform(fine).bits);
+
+  cv::Mat1w faint(9, 9, static_cast<std::uint16_t>(128 * 256));
+  faint(4, 4) = 128 * 256 - 100;  // four tenths of a level darker: 128 in whole levels
+  EXPECT_EQ(censusTransform(faint).row(4)[4], std::uint64_t{1} << 31);
+  cv::Mat1b rounded;
+  faint.convertTo(rounded, CV_8U, 1.0 / 256);
+  EXPECT_EQ(censusTransform(rounded).row(4)[4], 0u);
+}
+
 }  // namespace
 }  // namespace hullmap

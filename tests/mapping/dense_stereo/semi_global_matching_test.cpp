@@ -56,14 +56,16 @@ SemiGlobalOptions smallRange() {
 
 // The sub-disparity fit leans towards whole disparities ("pixel
 // locking", a known trait of SGM, stronger with stronger smoothness):
-// 0.20 px at a fraction of 0.3 here with the default P1 = 14 (0.15 px
-// with P1 = 7), under 0.2 % of the depth at 0.6 m behind the default rig.
+// 0.25 px at a fraction of 0.3 here with the default P1 = 40 (0.20 px
+// with P1 = 14, 0.15 px with P1 = 7), under 0.25 % of the depth at 0.6 m
+// behind the default rig; the refinement on the grey values takes it out
+// (subpixel_refinement.h).
 TEST(SemiGlobalMatching, FindsAConstantSubpixelDisparityOnRows) {
   const auto [left, right] = shiftedPair(23.3, 0);
   const DisparityMap map = matchSemiGlobal(left, right, nullptr, smallRange());
   const Accuracy accuracy = accuracyOf(map, 23.3, 8);
   EXPECT_GT(accuracy.completeness, 0.95);
-  EXPECT_LT(accuracy.median_error, 0.22);
+  EXPECT_LT(accuracy.median_error, 0.27);
   EXPECT_GT(accuracy.within_half_px, 0.98);
   // Confidence where valid, none where not.
   EXPECT_GT(map.confidence(120, 200), 0);
@@ -84,7 +86,7 @@ TEST(SemiGlobalMatching, FollowsTheEpipolarCurvesOffTheRows) {
   const Accuracy along = accuracyOf(matchSemiGlobal(left, right, &bends, options), 23.3, 8);
   const Accuracy rows = accuracyOf(matchSemiGlobal(left, right, nullptr, options), 23.3, 8);
   EXPECT_GT(along.completeness, 0.95);
-  EXPECT_LT(along.median_error, 0.2);
+  EXPECT_LT(along.median_error, 0.27);
   EXPECT_GT(along.within_half_px, 0.98);
   EXPECT_GT(along.completeness * along.within_half_px, rows.completeness * rows.within_half_px);
 }
@@ -116,6 +118,31 @@ TEST(SemiGlobalMatching, LeavesATexturelessImageUnmatched) {
   cv::Mat1b flat(120, 160, static_cast<unsigned char>(90));
   const DisparityMap map = matchSemiGlobal(flat, flat, nullptr, smallRange());
   EXPECT_EQ(cv::countNonZero(map.disparity == map.disparity), 0);  // NaN everywhere
+}
+
+// Paint of a few grey levels of texture under the sensor's noise: in
+// 16-bit fine grey the matcher finds more of it, and more of it right,
+// than in the same images rounded to whole levels.
+TEST(SemiGlobalMatching, MatchesFaintPaintBetterInFineGreyThanInWholeLevels) {
+  const testing_support::SinusoidTexture texture(11, 1.5);
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0, 0.5);
+  cv::Mat1w left(240, 320), right(240, 320);
+  for (int y = 0; y < left.rows; ++y) {
+    for (int x = 0; x < left.cols; ++x) {
+      left(y, x) = cv::saturate_cast<std::uint16_t>(kFineGreyLevels * (texture(x, y) + noise(random)));
+      right(y, x) = cv::saturate_cast<std::uint16_t>(kFineGreyLevels * (texture(x + 23.3, y) + noise(random)));
+    }
+  }
+  cv::Mat1b left_rounded, right_rounded;
+  left.convertTo(left_rounded, CV_8U, 1.0 / kFineGreyLevels);
+  right.convertTo(right_rounded, CV_8U, 1.0 / kFineGreyLevels);
+  const Accuracy fine = accuracyOf(matchSemiGlobal(left, right, nullptr, smallRange()), 23.3, 8);
+  const Accuracy rounded = accuracyOf(matchSemiGlobal(left_rounded, right_rounded, nullptr, smallRange()), 23.3, 8);
+  // Here: all pixels matched, 99.9 % within half a disparity, against
+  // 98 % and 90 %.
+  EXPECT_GT(fine.completeness * fine.within_half_px, 0.98);
+  EXPECT_GT(fine.completeness * fine.within_half_px, rounded.completeness * rounded.within_half_px + 0.05);
 }
 
 }  // namespace
