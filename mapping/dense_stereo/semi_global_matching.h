@@ -41,10 +41,10 @@ namespace hullmap {
 // and a 9 x 7 census of the blurred image still tells its stipple apart);
 // then P1 = 40 and P2 = 255, 71.2 %, 1.8 % and 0.8 mm (a hull is smooth:
 // strong smoothness carries the disparity across the paint's faintest
-// stretches); then 2 % uniqueness, no texture filter and the refinement's
-// window of 17 px, 74.0 %, 1.9 % and 0.7 mm; then 600 px speckles, 73.9 %,
-// 1.7 % and 0.7 mm, with a mean error of 1.5 mm instead of 2.1 (the
-// islands dropped were wrong matches).
+// stretches); then 2 % uniqueness, no texture filter and 600 px
+// speckles, 73.9 %, 1.8 % and 0.8 mm, with a mean error of 1.5 mm (the
+// speckles alone, measured with a 17 px alignment window, took the mean
+// from 2.1 to 1.5 mm: the islands they drop are wrong matches).
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;

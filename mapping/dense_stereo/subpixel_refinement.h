@@ -34,7 +34,11 @@ namespace hullmap {
 // implausible, has slid off to another minimum: the matcher's value stays.
 struct SubpixelRefinementOptions {
   bool enabled = true;
-  int window_radius_px = 8;    // a window of 2 r + 1 pixels a side (4: 1.9 % more than 1 % off, 8: 1.7 %)
+  // A window of 2 r + 1 pixels a side. On 13 frames of the demo dive, r = 4
+  // gives a median error of 0.79 mm (0.82 mm unrefined), r = 8 0.75 mm at
+  // 2.3 times the whole pair's time, and the meshes fused from either
+  // dive's depth maps score within 0.003 of each other: 4 is enough.
+  int window_radius_px = 4;
   int slope_radius_px = 20;    // the box the disparity's plane is fitted over
   int iterations = 3;          // Gauss-Newton steps at most
   double max_shift_px = 1.0;   // from the matcher's disparity
