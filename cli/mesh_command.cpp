@@ -46,6 +46,11 @@ void addMeshCommand(CLI::App& app) {
                    "advancing front: each point moved onto the quadric of this many nearest first (0: none)")
       ->capture_default_str()
       ->check(finiteIn(0, 10000));
+  mesh->add_option("--smooth-max-residual-m", o->reconstruction.smooth_max_residual_m,
+                   "advancing front: a point whose quadric leaves its neighbours further off (rms) is fitted to its "
+                   "nearest half instead, and so on (0: never)")
+      ->capture_default_str()
+      ->check(finiteIn(0, 0.1, "m"));
   mesh->add_option("--max-perimeter-m", o->reconstruction.advancing_front.max_perimeter_m,
                    "advancing front: no triangle with a longer perimeter; gaps wider than about a third of it stay "
                    "open (0: no bound)")

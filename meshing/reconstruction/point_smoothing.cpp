@@ -5,6 +5,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "reconstruction/neighbour_grid.h"
 
@@ -14,27 +16,32 @@ namespace {
 // A quadric needs 6 points; fewer neighbours than that leave a point as it is.
 constexpr int kQuadricTerms = 6;
 
+struct QuadricFit {
+  Eigen::Vector3f moved;  // the query on the fitted quadric
+  double rms_residual_m;  // how far the neighbours lie off it, root mean square
+};
+
 // The point `query` moved onto the quadric height field fitted in least
-// squares to `neighbourhood` (the query among them), in the frame of the
-// neighbourhood's principal axes: the jet fit of Cazals and Pouget (2005)
-// at degree 2, as CGAL's jet_smooth_point_set does, solved by the normal
-// equations in coordinates scaled to the neighbourhood's radius (so their
-// powers stay of one size). The point stays where the fit is degenerate
+// squares to the first `count` of `neighbourhood` (the query among them),
+// in the frame of their principal axes: the jet fit of Cazals and Pouget
+// (2005) at degree 2, as CGAL's jet_smooth_point_set does, solved by the
+// normal equations in coordinates scaled to the neighbourhood's radius (so
+// their powers stay of one size). Nothing where the fit is degenerate
 // (every neighbour on one line).
-Eigen::Vector3f ontoFittedQuadric(const Eigen::Vector3f& query, const std::vector<Eigen::Vector3f>& points,
-                                  const std::vector<NeighbourGrid::Neighbour>& neighbourhood) {
+std::optional<QuadricFit> fitQuadric(const Eigen::Vector3f& query, const std::vector<Eigen::Vector3f>& points,
+                                     const std::vector<NeighbourGrid::Neighbour>& neighbourhood, size_t count) {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& [squared_distance, index] : neighbourhood) centroid += points[index].cast<double>();
-  centroid /= static_cast<double>(neighbourhood.size());
+  for (size_t k = 0; k < count; ++k) centroid += points[neighbourhood[k].second].cast<double>();
+  centroid /= static_cast<double>(count);
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   double radius = 0;
   const Eigen::Vector3d origin = query.cast<double>();
-  for (const auto& [squared_distance, index] : neighbourhood) {
-    const Eigen::Vector3d offset = points[index].cast<double>() - centroid;
-    scatter.noalias() += offset * offset.transpose();
-    radius = std::max(radius, (points[index].cast<double>() - origin).norm());
+  for (size_t k = 0; k < count; ++k) {
+    const Eigen::Vector3d point = points[neighbourhood[k].second].cast<double>();
+    scatter.noalias() += (point - centroid) * (point - centroid).transpose();
+    radius = std::max(radius, (point - origin).norm());
   }
-  if (!(radius > 0)) return query;
+  if (!(radius > 0)) return std::nullopt;
   // Eigenvalues ascending: the normal is the axis of least spread.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes;
   axes.computeDirect(scatter);
@@ -43,13 +50,17 @@ Eigen::Vector3f ontoFittedQuadric(const Eigen::Vector3f& query, const std::vecto
 
   // z = a0 + a1 x + a2 y + a3 x^2 + a4 x y + a5 y^2 about the query; the
   // moved point is the surface's height above it, a0.
+  using Terms = Eigen::Matrix<double, kQuadricTerms, 1>;
+  auto termsAndHeight = [&](const Eigen::Vector3f& neighbour) {
+    const Eigen::Vector3d offset = neighbour.cast<double>() - origin;
+    const double x = offset.dot(first) / radius, y = offset.dot(second) / radius;
+    return std::pair{Terms(1, x, y, x * x, x * y, y * y), offset.dot(normal)};
+  };
   Eigen::Matrix<double, kQuadricTerms, kQuadricTerms> normal_matrix =
       Eigen::Matrix<double, kQuadricTerms, kQuadricTerms>::Zero();
-  Eigen::Matrix<double, kQuadricTerms, 1> right_side = Eigen::Matrix<double, kQuadricTerms, 1>::Zero();
-  for (const auto& [squared_distance, index] : neighbourhood) {
-    const Eigen::Vector3d offset = points[index].cast<double>() - origin;
-    const double x = offset.dot(first) / radius, y = offset.dot(second) / radius, z = offset.dot(normal);
-    const Eigen::Matrix<double, kQuadricTerms, 1> terms(1, x, y, x * x, x * y, y * y);
+  Terms right_side = Terms::Zero();
+  for (size_t k = 0; k < count; ++k) {
+    const auto [terms, z] = termsAndHeight(points[neighbourhood[k].second]);
     normal_matrix.selfadjointView<Eigen::Lower>().rankUpdate(terms);
     right_side.noalias() += z * terms;
   }
@@ -58,16 +69,42 @@ Eigen::Vector3f ontoFittedQuadric(const Eigen::Vector3f& query, const std::vecto
   // A pivot this small against the largest means the heights fix no quadric.
   const double largest_pivot = solver.vectorD().cwiseAbs().maxCoeff();
   if (solver.info() != Eigen::Success || !(solver.vectorD().cwiseAbs().minCoeff() > 1e-12 * largest_pivot)) {
-    return query;
+    return std::nullopt;
   }
-  const double height = solver.solve(right_side)(0);
-  if (!std::isfinite(height)) return query;
-  return (origin + height * normal).cast<float>();
+  const Terms quadric = solver.solve(right_side);
+  if (!quadric.allFinite()) return std::nullopt;
+  double squared_residuals = 0;
+  for (size_t k = 0; k < count; ++k) {
+    const auto [terms, z] = termsAndHeight(points[neighbourhood[k].second]);
+    squared_residuals += (z - terms.dot(quadric)) * (z - terms.dot(quadric));
+  }
+  return QuadricFit{(origin + quadric(0) * normal).cast<float>(), std::sqrt(squared_residuals / count)};
+}
+
+// The fit over the largest neighbourhood, halved as long as the quadric
+// leaves its neighbours more than `max_residual_m` off (rms) and 6 times
+// the quadric's terms remain: a plate keeps the whole neighbourhood's
+// averaging, a grating's bar or a weld's edge, which no quadric over
+// 4 cm follows, the neighbourhood that still fits it.
+Eigen::Vector3f smoothedPoint(const Eigen::Vector3f& query, const std::vector<Eigen::Vector3f>& points,
+                              std::vector<NeighbourGrid::Neighbour>& neighbourhood, double max_residual_m) {
+  if (max_residual_m > 0) {
+    // Nearest first, ties by index (pairs of squared distance and index
+    // sort so), so that the halves do not depend on the grid's order.
+    std::sort(neighbourhood.begin(), neighbourhood.end());
+  }
+  std::optional<QuadricFit> fit = fitQuadric(query, points, neighbourhood, neighbourhood.size());
+  for (size_t count = neighbourhood.size() / 2;
+       max_residual_m > 0 && fit && fit->rms_residual_m > max_residual_m && count >= 6 * kQuadricTerms; count /= 2) {
+    fit = fitQuadric(query, points, neighbourhood, count);
+  }
+  return fit ? fit->moved : query;
 }
 
 }  // namespace
 
-std::vector<Eigen::Vector3f> jetSmoothed(const std::vector<Eigen::Vector3f>& points, int neighbours) {
+std::vector<Eigen::Vector3f> jetSmoothed(const std::vector<Eigen::Vector3f>& points, int neighbours,
+                                         double max_residual_m) {
   if (neighbours <= 0) return points;
   neighbours = std::max(neighbours, kQuadricTerms);  // as jet_smooth_point_set takes at least 6
   if (static_cast<int>(points.size()) <= neighbours) return points;
@@ -81,7 +118,7 @@ std::vector<Eigen::Vector3f> jetSmoothed(const std::vector<Eigen::Vector3f>& poi
 #pragma omp for schedule(static)
     for (long i = 0; i < static_cast<long>(points.size()); ++i) {
       grid.nearest(points[i], neighbours, neighbourhood);
-      moved[i] = ontoFittedQuadric(points[i], points, neighbourhood);
+      moved[i] = smoothedPoint(points[i], points, neighbourhood, max_residual_m);
     }
   }
   return moved;

@@ -15,7 +15,7 @@ std::string methodName(ReconstructionMethod method) {
 
 std::vector<Eigen::Vector3f> smoothForReconstruction(const std::vector<Eigen::Vector3f>& points,
                                                      const ReconstructionOptions& options) {
-  if (options.method == ReconstructionMethod::AdvancingFront) return jetSmoothed(points, options.smooth_neighbours);
+  if (options.method == ReconstructionMethod::AdvancingFront) return jetSmoothed(points, options.smooth_neighbours, options.smooth_max_residual_m);
   return points;
 }
 

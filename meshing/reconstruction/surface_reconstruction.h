@@ -25,6 +25,14 @@ struct ReconstructionOptions {
   // 24, 128 and 512 nearest gave meshes with 0.46, 0.55 and 0.69 of their
   // surface within 1 mm of the truth (the cloud itself: 0.45).
   int smooth_neighbours = 512;
+  // The residual above which a point's neighbourhood is halved
+  // (jetSmoothed); 0: never. On the demo dive's fine-grey cloud the mesh's
+  // F-score at 1 / 2 / 5 mm was 0.797 / 0.853 / 0.908 without, 0.779 /
+  // 0.864 / 0.927 with 0.3 mm, 0.790 / 0.866 / 0.927 with 0.5 mm, 0.805 /
+  // 0.871 / 0.927 with 1 mm and 0.802 / 0.869 / 0.926 with 1.5 mm: below
+  // 1 mm the plates' own noise halves their neighbourhoods too; at 1 mm
+  // only the sea chest's grating and edges are fitted more closely.
+  double smooth_max_residual_m = 0.001;
   AdvancingFrontOptions advancing_front;
   ScaleSpaceOptions scale_space;
 };

@@ -75,7 +75,7 @@ TEST(PointSmoothing, MovesThePointsOntoTheFittedQuadric) {
     const float x = along(random), y = along(random);
     noisy.emplace_back(x, y, x * x + noise(random));
   }
-  const std::vector<Eigen::Vector3f> smoothed = jetSmoothed(noisy, 128);
+  const std::vector<Eigen::Vector3f> smoothed = jetSmoothed(noisy, 128, 0);
   ASSERT_EQ(smoothed.size(), noisy.size());
   double noisy_squares = 0, smoothed_squares = 0, moved_along_the_sheet = 0;
   for (size_t i = 0; i < noisy.size(); ++i) {
@@ -92,15 +92,50 @@ TEST(PointSmoothing, MovesThePointsOntoTheFittedQuadric) {
   // Each point from the points as they were: the same on any number of threads.
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  const std::vector<Eigen::Vector3f> on_one_thread = jetSmoothed(noisy, 128);
+  const std::vector<Eigen::Vector3f> on_one_thread = jetSmoothed(noisy, 128, 0);
   omp_set_num_threads(std::max(2, threads));
-  const std::vector<Eigen::Vector3f> on_several = jetSmoothed(noisy, 128);
+  const std::vector<Eigen::Vector3f> on_several = jetSmoothed(noisy, 128, 0);
   omp_set_num_threads(threads);
   EXPECT_EQ(on_one_thread, on_several);
   // Too few points for a quadric, or none asked for: as they were.
-  EXPECT_EQ(jetSmoothed(noisy, 0), noisy);
+  EXPECT_EQ(jetSmoothed(noisy, 0, 0), noisy);
   const std::vector<Eigen::Vector3f> five(noisy.begin(), noisy.begin() + 5);
-  EXPECT_EQ(jetSmoothed(five, 128), five);
+  EXPECT_EQ(jetSmoothed(five, 128, 0), five);
+}
+
+// A plate with a bar 6 mm wide and 3 mm high across it (a grating's bar),
+// in points 1 mm apart with 0.2 mm of noise: over 512 neighbours (about
+// 2.5 cm) the quadric flattens the bar; with the neighbourhood halved
+// where the fit leaves its points more than 0.5 mm off, the bar keeps its
+// height, and the plate away from it is smoothed as much as before.
+TEST(PointSmoothing, HalvesTheNeighbourhoodWhereTheQuadricDoesNotFit) {
+  std::mt19937 random(7);
+  std::normal_distribution<float> noise(0, 0.0002f);
+  auto height = [](float x) { return std::abs(x) < 0.003f ? 0.003f : 0.0f; };
+  std::vector<Eigen::Vector3f> noisy;
+  for (int i = -40; i <= 40; ++i) {
+    for (int j = -40; j <= 40; ++j) {
+      const float x = 0.001f * static_cast<float>(i), y = 0.001f * static_cast<float>(j);
+      noisy.emplace_back(x, y, height(x) + noise(random));
+    }
+  }
+  const std::vector<Eigen::Vector3f> fixed_scale = jetSmoothed(noisy, 512, 0);
+  const std::vector<Eigen::Vector3f> chosen_scale = jetSmoothed(noisy, 512, 0.0005);
+  auto rmsOff = [&](const std::vector<Eigen::Vector3f>& points, bool on_bar) {
+    double squares = 0;
+    int count = 0;
+    for (const Eigen::Vector3f& p : points) {
+      if (std::abs(p.y()) > 0.02f) continue;  // away from the sheet's ends
+      if (on_bar ? std::abs(p.x()) > 0.0015f : std::abs(p.x()) < 0.02f || std::abs(p.x()) > 0.03f) continue;
+      squares += (p.z() - height(p.x())) * (p.z() - height(p.x()));
+      ++count;
+    }
+    return std::sqrt(squares / count);
+  };
+  EXPECT_GT(rmsOff(fixed_scale, true), 0.001);    // the bar flattened by more than a third
+  EXPECT_LT(rmsOff(chosen_scale, true), 0.0005);  // the bar kept
+  EXPECT_LT(rmsOff(chosen_scale, false), 0.5 * 0.0002);  // the plate still smoothed
+  EXPECT_NEAR(rmsOff(chosen_scale, false), rmsOff(fixed_scale, false), 0.00003);
 }
 
 TEST(AdvancingFront, CoversAPlateAndLeavesWhatWasNotSeenOpen) {
