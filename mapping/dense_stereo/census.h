@@ -27,8 +27,8 @@ struct CensusImage {
   const std::uint64_t* row(int y) const { return bits.data() + static_cast<size_t>(y) * width; }
 };
 
-// `image`: 8 or 16-bit grey (CV_8UC1, CV_16UC1). Parallel over rows. Into `census`,
-// whose memory is reused when it is large enough.
+// `image`: 8 or 16-bit grey (CV_8UC1, CV_16UC1). Parallel over rows. Into
+// `census`, whose memory is reused when it is large enough.
 void censusTransform(const cv::Mat& image, CensusImage& census);
 inline CensusImage censusTransform(const cv::Mat& image) {
   CensusImage census;

@@ -33,11 +33,11 @@ using ColourRemapTables = std::array<std::pair<cv::Mat, cv::Mat>, 3>;
 // luminance; a grey image through green's. Outside the raw image: black.
 //
 // 16-bit, in 256ths of an 8-bit grey level (kFineGreyLevels, as the
-// matcher takes them; a 16-bit raw image as it is). Why: a fresh coat of paint has a texture of 1.3 to
-// 1.7 % of its brightness, two to four grey levels, and the interpolation
-// of the remap, the average of three colours and the blur before the
-// census each make fractions of a level that rounding to whole levels
-// would throw away. On 13 frames of the demo dive, with the matcher's
+// matcher takes them; a 16-bit raw image as it is). Why: a fresh coat of
+// paint has a texture of 1.3 to 1.7 % of its brightness, two to four grey
+// levels, and the interpolation of the remap, the average of three
+// colours and the blur before the census each make fractions of a level
+// that rounding to whole levels would throw away. On 13 frames of the demo dive, with the matcher's
 // present defaults, the same images rounded to 8 bits gave depth for
 // 68.4 % of the covisible pixels, 8.0 % of them more than 1 % off, and a
 // median error of 1.1 mm; kept fine, 73.9 %, 1.7 % and 0.7 mm.

@@ -579,7 +579,8 @@ void sweep(SweepContext& context, int down, int stored_rows) {
 
 DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const BendTable* bends,
                              const SemiGlobalOptions& options, MatchingWorkspace* workspace) {
-  if ((left.type() != CV_8UC1 && left.type() != CV_16UC1) || right.type() != left.type() || left.size() != right.size()) {
+  const bool grey = left.type() == CV_8UC1 || left.type() == CV_16UC1;
+  if (!grey || right.type() != left.type() || left.size() != right.size()) {
     throw InputError("semi-global matching: two 8 or 16-bit grey images of one size and type are needed");
   }
   if (options.min_disparity < 0 || options.disparities < 3) {

@@ -90,7 +90,8 @@ class MatchingWorkspace {
 // least options.disparities of them); null for images whose epipolar curves are rows
 // (a pinhole stereo pair rectified the usual way). Both images of one
 // size and type: 8-bit grey (CV_8UC1) or 16-bit fine grey (CV_16UC1, in
-// kFineGreyLevels steps of an 8-bit level); at least 3 disparities from min_disparity >= 0 (InputError
+// kFineGreyLevels steps of an 8-bit level); at least 3 disparities from
+// min_disparity >= 0 (InputError
 // otherwise). Two threads, one sweeping down the image and one up; a
 // workspace of width x height x disparities x 3 bytes, the caller's if
 // given, else one of its own.

@@ -181,9 +181,10 @@ struct Refiner {
 void refineDisparities(const cv::Mat& left, const cv::Mat& right, const EpipolarCurves* curves,
                        const SubpixelRefinementOptions& options, DisparityMap& matches) {
   if (!options.enabled) return;
-  if ((left.type() != CV_8UC1 && left.type() != CV_16UC1) || right.type() != left.type() || left.size() != right.size() ||
-      matches.disparity.size() != left.size()) {
-    throw InputError("sub-pixel refinement: two 8 or 16-bit grey images of one type and the disparity map's size are needed");
+  const bool grey = left.type() == CV_8UC1 || left.type() == CV_16UC1;
+  if (!grey || right.type() != left.type() || left.size() != right.size() || matches.disparity.size() != left.size()) {
+    throw InputError(
+        "sub-pixel refinement: two 8 or 16-bit grey images of one type and the disparity map's size are needed");
   }
   if (options.window_radius_px < 1 || options.slope_radius_px < 1 || options.iterations < 1 ||
       !(options.max_shift_px > 0)) {

@@ -11,8 +11,9 @@ namespace hullmap {
 // CGAL's jet_smooth_point_set does), on every core; `neighbours` 0: the
 // points as they are. With `max_residual_m` above 0, a point whose
 // quadric leaves its neighbours further off than that (rms) is fitted
-// again to its nearest half, and so on down to 36 (a scale chosen per
-// point: where the hull is not smooth at the neighbourhood's scale).
+// again to its nearest half, and so on while 36 or more remain (from 512:
+// 256, 128, 64): a scale chosen per point, smaller where the hull is not
+// smooth at the neighbourhood's scale.
 // Advancing front interpolates its points: on a fused cloud a millimetre
 // thick it would spend most of its time (and its triangles) on the noise,
 // growing and abandoning fronts through it; on the smoothed cloud it

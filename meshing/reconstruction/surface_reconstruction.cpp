@@ -15,7 +15,9 @@ std::string methodName(ReconstructionMethod method) {
 
 std::vector<Eigen::Vector3f> smoothForReconstruction(const std::vector<Eigen::Vector3f>& points,
                                                      const ReconstructionOptions& options) {
-  if (options.method == ReconstructionMethod::AdvancingFront) return jetSmoothed(points, options.smooth_neighbours, options.smooth_max_residual_m);
+  if (options.method == ReconstructionMethod::AdvancingFront) {
+    return jetSmoothed(points, options.smooth_neighbours, options.smooth_max_residual_m);
+  }
   return points;
 }
 
