@@ -96,7 +96,9 @@ Eigen::Vector3f smoothedPoint(const Eigen::Vector3f& query, const std::vector<Ei
   std::optional<QuadricFit> fit = fitQuadric(query, points, neighbourhood, neighbourhood.size());
   for (size_t count = neighbourhood.size() / 2;
        max_residual_m > 0 && fit && fit->rms_residual_m > max_residual_m && count >= 6 * kQuadricTerms; count /= 2) {
-    fit = fitQuadric(query, points, neighbourhood, count);
+    const std::optional<QuadricFit> smaller = fitQuadric(query, points, neighbourhood, count);
+    if (!smaller) break;  // a degenerate half: the larger fit stands
+    fit = smaller;
   }
   return fit ? fit->moved : query;
 }
