@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <utility>
 
 #include "reconstruction/neighbour_grid.h"
 
@@ -51,18 +50,17 @@ std::optional<QuadricFit> fitQuadric(const Eigen::Vector3f& query, const std::ve
   // z = a0 + a1 x + a2 y + a3 x^2 + a4 x y + a5 y^2 about the query; the
   // moved point is the surface's height above it, a0.
   using Terms = Eigen::Matrix<double, kQuadricTerms, 1>;
-  auto termsAndHeight = [&](const Eigen::Vector3f& neighbour) {
-    const Eigen::Vector3d offset = neighbour.cast<double>() - origin;
-    const double x = offset.dot(first) / radius, y = offset.dot(second) / radius;
-    return std::pair{Terms(1, x, y, x * x, x * y, y * y), offset.dot(normal)};
-  };
   Eigen::Matrix<double, kQuadricTerms, kQuadricTerms> normal_matrix =
       Eigen::Matrix<double, kQuadricTerms, kQuadricTerms>::Zero();
   Terms right_side = Terms::Zero();
+  double squared_heights = 0;
   for (size_t k = 0; k < count; ++k) {
-    const auto [terms, z] = termsAndHeight(points[neighbourhood[k].second]);
+    const Eigen::Vector3d offset = points[neighbourhood[k].second].cast<double>() - origin;
+    const double x = offset.dot(first) / radius, y = offset.dot(second) / radius, z = offset.dot(normal);
+    const Terms terms(1, x, y, x * x, x * y, y * y);
     normal_matrix.selfadjointView<Eigen::Lower>().rankUpdate(terms);
     right_side.noalias() += z * terms;
+    squared_heights += z * z;
   }
   const Eigen::LDLT<Eigen::Matrix<double, kQuadricTerms, kQuadricTerms>> solver(
       normal_matrix.selfadjointView<Eigen::Lower>());
@@ -73,11 +71,9 @@ std::optional<QuadricFit> fitQuadric(const Eigen::Vector3f& query, const std::ve
   }
   const Terms quadric = solver.solve(right_side);
   if (!quadric.allFinite()) return std::nullopt;
-  double squared_residuals = 0;
-  for (size_t k = 0; k < count; ++k) {
-    const auto [terms, z] = termsAndHeight(points[neighbourhood[k].second]);
-    squared_residuals += (z - terms.dot(quadric)) * (z - terms.dot(quadric));
-  }
+  // The residuals' squares without a second pass: at the least-squares
+  // solution (N a = b) the sum of (z - t.a)^2 is sum z^2 - a.b.
+  const double squared_residuals = std::max(0.0, squared_heights - quadric.dot(right_side));
   return QuadricFit{(origin + quadric(0) * normal).cast<float>(), std::sqrt(squared_residuals / count)};
 }
 
@@ -88,19 +84,19 @@ std::optional<QuadricFit> fitQuadric(const Eigen::Vector3f& query, const std::ve
 // 4 cm follows, the neighbourhood that still fits it.
 Eigen::Vector3f smoothedPoint(const Eigen::Vector3f& query, const std::vector<Eigen::Vector3f>& points,
                               std::vector<NeighbourGrid::Neighbour>& neighbourhood, double max_residual_m) {
-  if (max_residual_m > 0) {
-    // Nearest first, ties by index (pairs of squared distance and index
-    // sort so), so that the halves do not depend on the grid's order.
-    std::sort(neighbourhood.begin(), neighbourhood.end());
-  }
   std::optional<QuadricFit> fit = fitQuadric(query, points, neighbourhood, neighbourhood.size());
+  if (!(max_residual_m > 0 && fit && fit->rms_residual_m > max_residual_m)) return fit ? fit->moved : query;
+  // Nearest first, ties by index (pairs of squared distance and index sort
+  // so), so that the halves do not depend on the grid's order; sorted only
+  // for the points whose whole neighbourhood does not fit.
+  std::sort(neighbourhood.begin(), neighbourhood.end());
   for (size_t count = neighbourhood.size() / 2;
-       max_residual_m > 0 && fit && fit->rms_residual_m > max_residual_m && count >= 6 * kQuadricTerms; count /= 2) {
+       fit->rms_residual_m > max_residual_m && count >= 6 * kQuadricTerms; count /= 2) {
     const std::optional<QuadricFit> smaller = fitQuadric(query, points, neighbourhood, count);
     if (!smaller) break;  // a degenerate half: the larger fit stands
     fit = smaller;
   }
-  return fit ? fit->moved : query;
+  return fit->moved;
 }
 
 }  // namespace
