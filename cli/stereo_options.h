@@ -23,6 +23,9 @@ inline void addStereoOptions(CLI::App* command, RefractiveStereoOptions* options
   command->add_option("--blur-px", matching.prefilter_sigma_px, "sigma of the Gaussian blur before the census, px (0: none)")
       ->check(finiteIn(0.0, 5.0, "px"))
       ->capture_default_str();
+  command->add_option("--census-step-px", matching.census_step_px, "between the census window's 9 x 7 samples, px")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
   command->add_option("--p1", matching.p1, "penalty for a change of one disparity, census bits")
       ->check(CLI::Range(1, 60))
       ->capture_default_str();

@@ -51,7 +51,9 @@ cv::Mat1b matchablePixels(const cv::Mat& map_x, const cv::Mat& map_y, const Imag
   // The census window, widened by the blur's reach (OpenCV's Gaussian
   // kernel spans about three sigmas); outside the image counts as border.
   const int blur = static_cast<int>(std::ceil(3 * options.prefilter_sigma_px));
-  const cv::Size window(2 * (CensusImage::kHalfWidth + blur) + 1, 2 * (CensusImage::kHalfHeight + blur) + 1);
+  const int step = options.census_step_px;
+  const cv::Size window(2 * (CensusImage::kHalfWidth * step + blur) + 1,
+                        2 * (CensusImage::kHalfHeight * step + blur) + 1);
   cv::Mat1b matchable;
   cv::erode(shows, matchable, cv::getStructuringElement(cv::MORPH_RECT, window), cv::Point(-1, -1), 1,
             cv::BORDER_CONSTANT, cv::Scalar(0));

@@ -607,8 +607,8 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
     left_census_input = &buffers.left_smooth;
     right_census_input = &buffers.right_smooth;
   }
-  censusTransform(*left_census_input, buffers.left_census);
-  censusTransform(*right_census_input, buffers.right_census);
+  censusTransform(*left_census_input, buffers.left_census, options.census_step_px);
+  censusTransform(*right_census_input, buffers.right_census, options.census_step_px);
   const PaddedCensus right_census(buffers.right_census, buffers.padded_right_census);
 
   cv::Mat1f disparity(height, width, std::numeric_limits<float>::quiet_NaN());

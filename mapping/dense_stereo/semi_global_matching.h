@@ -12,7 +12,8 @@ namespace hullmap {
 // Semi-global matching (Hirschmüller 2008) of two pseudo-rectified grey
 // images, along the epipolar curves rather than the rows:
 // - the matching cost of left pixel (x, y) at disparity d is the Hamming
-//   distance of its 9 x 7 modified census (census.h; on the images slightly blurred) to the right image's at
+//   distance of its 9 x 7 modified census (census.h, its samples 3 px
+//   apart, on the images slightly blurred) to the right image's at
 //   (x - d, y + bend(x, y, d)), the bend's fraction blending the two
 //   rows around it;
 // - eight paths aggregate the costs with penalties P1 for a change of one
@@ -37,23 +38,33 @@ namespace hullmap {
 // 300 px speckles gave depth for 50.4 % of the pixels, 16.9 % of them
 // more than 1 % off, with a median error of 1.5 mm; a blur of 4 px
 // instead, 66.4 %, 7.0 % and 1.3 mm (the paint's texture lies at
-// coarser scales than the sensor's noise, which the blur averages away,
-// and a 9 x 7 census of the blurred image still tells its stipple apart);
+// coarser scales than the sensor's noise, which the blur averages away);
 // then P1 = 40 and P2 = 255, 71.2 %, 1.8 % and 0.8 mm (a hull is smooth:
 // strong smoothness carries the disparity across the paint's faintest
 // stretches); then 2 % uniqueness, no texture filter and 600 px
 // speckles, 73.9 %, 1.8 % and 0.8 mm, with a mean error of 1.5 mm (the
 // speckles alone, measured with a 17 px alignment window, took the mean
-// from 2.1 to 1.5 mm: the islands they drop are wrong matches).
+// from 2.1 to 1.5 mm: the islands they drop are wrong matches). Then the
+// census samples 3 px apart instead of 1 (a 25 x 19 px window, which also
+// keeps its matches further from the pictures' black borders), 74.5 %,
+// 3.1 % and 0.7 mm (on a blurred image neighbouring pixels tell nearly
+// the same; the wider window sees more of the paint's stipple); a blur of
+// 2 px, 77.6 %, 1.7 % and 0.6 mm, but a mean of 1.5 mm (2.6 times the
+// median: islands of wrong matches, up to a thousand pixels); and 1,200 px
+// speckles, 77.5 %, 1.6 %, 0.6 mm and a mean of 1.05 mm, 0.39 % of the
+// estimates more than 5 % off. (Samples 2 px apart gave at most 75.6 %;
+// 4 px apart, 76.7 % with 0.54 % more than 5 % off; a blur of 1.5 or
+// 2.5 px, 77.8 % with 0.45 % or 76.5 % with 0.33 %.)
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;
-  double prefilter_sigma_px = 4.0;  // a Gaussian blur before the census (0: none)
+  double prefilter_sigma_px = 2.0;  // a Gaussian blur before the census (0: none)
+  int census_step_px = 3;         // between the census window's samples
   int p1 = 40;                    // penalties, in census bits
   int p2 = 255;
   double uniqueness = 0.02;       // the best at least this fraction below the next best
   int least_cost_contrast = 0;    // bits between the best and the mean cost (0: no texture filter)
-  int speckle_px = 600;           // smaller islands of disparity are dropped
+  int speckle_px = 1200;          // smaller islands of disparity are dropped
   double speckle_step = 1.5;      // disparities differing by more start another island
 };
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
+
 namespace hullmap {
 namespace {
 
@@ -46,6 +48,29 @@ TEST(Census, ReadsFineGreyAsItsEightBitImageAndSeesItsFractions) {
   cv::Mat1b rounded;
   faint.convertTo(rounded, CV_8U, 1.0 / 256);
   EXPECT_EQ(censusTransform(rounded).row(4)[4], 0u);
+}
+
+// Samples `step` pixels apart see what a plain census sees in the image
+// made of every step-th pixel: the same 63 samples, the same mean.
+TEST(Census, SamplesStepPixelsApartAsThePlainCensusOfTheSubsampledImage) {
+  constexpr int kStep = 3;
+  cv::Mat1w image(90, 120);
+  cv::randu(image, 0, 60000);
+  cv::Mat1w subsampled(image.rows / kStep, image.cols / kStep);
+  for (int v = 0; v < subsampled.rows; ++v) {
+    for (int u = 0; u < subsampled.cols; ++u) subsampled(v, u) = image(kStep * v, kStep * u);
+  }
+  const CensusImage sparse = censusTransform(image, kStep), plain = censusTransform(subsampled);
+  int compared = 0;
+  // Away from the borders, where the two repeat different border pixels.
+  for (int v = CensusImage::kHalfHeight; v < subsampled.rows - CensusImage::kHalfHeight; ++v) {
+    for (int u = CensusImage::kHalfWidth; u < subsampled.cols - CensusImage::kHalfWidth; ++u) {
+      ASSERT_EQ(sparse.row(kStep * v)[kStep * u], plain.row(v)[u]) << "at subsampled (" << u << ", " << v << ")";
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, (30 - 2 * CensusImage::kHalfHeight) * (40 - 2 * CensusImage::kHalfWidth));
+  EXPECT_THROW(censusTransform(image, 0), InputError);
 }
 
 }  // namespace

@@ -36,8 +36,10 @@ SemiGlobalOptions searchRange() {
 TEST(SearchBounds, APixelIsMatchableWhereItsCensusWindowShowsThePicture) {
   const auto [map_x, map_y] = tablesWithLeftBorder(20);
   const cv::Mat1b matchable = matchablePixels(map_x, map_y, {kWidth, kHeight}, searchRange());
-  // The 9 x 7 window widened by the blur's 3 px reach: 7 px across, 6 px down.
-  const int reach_x = CensusImage::kHalfWidth + 3, reach_y = CensusImage::kHalfHeight + 3;
+  // The 9 x 7 samples, 3 px apart, widened by the blur's 3 px reach: 15 px
+  // across, 12 px down.
+  const int step = searchRange().census_step_px;
+  const int reach_x = CensusImage::kHalfWidth * step + 3, reach_y = CensusImage::kHalfHeight * step + 3;
   EXPECT_EQ(matchable(60, 20 + reach_x - 1), 0);
   EXPECT_EQ(matchable(60, 20 + reach_x), 255);
   EXPECT_EQ(matchable(reach_y - 1, 100), 0);
@@ -55,12 +57,14 @@ TEST(SearchBounds, KeepsOnlyMatchesWhoseWholeSearchRunsInsideTheRightPicture) {
   DisparityMap matches{cv::Mat1f(kHeight, kWidth, 25.0f), cv::Mat1f(kHeight, kWidth, 1.0f)};
   keepMatchesSearchedInsideThePictures(matches, left, right, nullptr, options);
   // The nearest end of the search, disparity 10 + 39, must land on a
-  // matchable right pixel: column x - 49 at least 20 + 7.
-  const int first_kept = 20 + CensusImage::kHalfWidth + 3 + options.min_disparity + options.disparities - 1;
+  // matchable right pixel: column x - 49 at least 20 + 15.
+  const int reach_x = CensusImage::kHalfWidth * options.census_step_px + 3;
+  const int reach_y = CensusImage::kHalfHeight * options.census_step_px + 3;
+  const int first_kept = 20 + reach_x + options.min_disparity + options.disparities - 1;
   EXPECT_TRUE(std::isnan(matches.disparity(60, first_kept - 1)));
   EXPECT_EQ(matches.confidence(60, first_kept - 1), 0);
   EXPECT_EQ(matches.disparity(60, first_kept), 25.0f);
-  EXPECT_EQ(matches.disparity(60, kWidth - 1 - CensusImage::kHalfWidth - 3), 25.0f);
+  EXPECT_EQ(matches.disparity(60, kWidth - 1 - reach_x), 25.0f);
   EXPECT_TRUE(std::isnan(matches.disparity(60, kWidth - 1)));  // its own window leaves the left picture
 
   // Along a curve that bends the far end 10 rows down, the rows near the
@@ -78,8 +82,8 @@ TEST(SearchBounds, KeepsOnlyMatchesWhoseWholeSearchRunsInsideTheRightPicture) {
   DisparityMap bent{cv::Mat1f(kHeight, kWidth, 25.0f), cv::Mat1f(kHeight, kWidth, 1.0f)};
   keepMatchesSearchedInsideThePictures(bent, left, right, &bends, options);
   EXPECT_EQ(bent.disparity(60, first_kept), 25.0f);
-  EXPECT_TRUE(std::isnan(bent.disparity(kHeight - 1 - CensusImage::kHalfHeight - 3, first_kept)));
-  EXPECT_EQ(bent.disparity(kHeight - 1 - CensusImage::kHalfHeight - 3 - 10, first_kept), 25.0f);
+  EXPECT_TRUE(std::isnan(bent.disparity(kHeight - 1 - reach_y, first_kept)));
+  EXPECT_EQ(bent.disparity(kHeight - 1 - reach_y - 10, first_kept), 25.0f);
 }
 
 }  // namespace

@@ -120,11 +120,13 @@ TEST(SemiGlobalMatching, LeavesATexturelessImageUnmatched) {
   EXPECT_EQ(cv::countNonZero(map.disparity == map.disparity), 0);  // NaN everywhere
 }
 
-// Paint of a few grey levels of texture under the sensor's noise: in
+// Paint of less than a grey level of texture under the sensor's noise
+// (a fresh coat's is 1.3 to 1.7 % of its brightness, 0.7 of a level at a
+// brightness of 50): in
 // 16-bit fine grey the matcher finds more of it, and more of it right,
 // than in the same images rounded to whole levels.
 TEST(SemiGlobalMatching, MatchesFaintPaintBetterInFineGreyThanInWholeLevels) {
-  const testing_support::SinusoidTexture texture(11, 1.5);
+  const testing_support::SinusoidTexture texture(11, 0.7);
   std::mt19937 random(5);
   std::normal_distribution<double> noise(0, 0.5);
   cv::Mat1w left(240, 320), right(240, 320);
@@ -140,7 +142,7 @@ TEST(SemiGlobalMatching, MatchesFaintPaintBetterInFineGreyThanInWholeLevels) {
   const Accuracy fine = accuracyOf(matchSemiGlobal(left, right, nullptr, smallRange()), 23.3, 8);
   const Accuracy rounded = accuracyOf(matchSemiGlobal(left_rounded, right_rounded, nullptr, smallRange()), 23.3, 8);
   // Here: all pixels matched, 99.9 % within half a disparity, against
-  // 98 % and 90 %.
+  // 96 % and 94 %.
   EXPECT_GT(fine.completeness * fine.within_half_px, 0.98);
   EXPECT_GT(fine.completeness * fine.within_half_px, rounded.completeness * rounded.within_half_px + 0.05);
 }
