@@ -54,6 +54,13 @@ namespace {
 namespace fs = std::filesystem;
 using Side = PseudoRectification::Side;
 
+// The median of each frame's `numerators[k] / denominators[k]`.
+double medianRatio(const std::vector<double>& numerators, const std::vector<double>& denominators) {
+  std::vector<double> ratios(numerators.size());
+  for (size_t k = 0; k < ratios.size(); ++k) ratios[k] = numerators[k] / denominators[k];
+  return median(ratios);
+}
+
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -282,6 +289,9 @@ void runStereoBenchmark(const BenchOptions& options) {
         {"hullmap_matcher_alone", median(matcher_s)},
         {"hullmap_matcher_along_rows", median(rows_s)},
         {"opencv_sgbm_3way", median(sgbm_s)}}},
+      // Each frame's two times side by side: a machine that slows down for
+      // a while (a neighbour on the host) slows both.
+      {"matcher_over_sgbm_per_frame", medianRatio(matcher_s, sgbm_s)},
       {"model_bytes", stereo.modelMemoryBytes()},
       {"matcher_bytes_per_pair", static_cast<double>(workspace.bytes())},
       {"peak_resident_bytes", static_cast<double>(usage.ru_maxrss) * 1024}};

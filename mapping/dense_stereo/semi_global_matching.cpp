@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -106,11 +107,12 @@ struct PaddedCensus {
   }
 };
 
-// The per-row scratch of the costs: this row's bends at every node column,
-// and per disparity the offset of the upper right row blended and the
-// lower one's weight.
+// The per-row scratch of the costs: the rows its matches lie on at every
+// node column and their changes to the next one (rowCosts), and per
+// disparity the offset of the upper right row blended and the lower one's
+// weight.
 struct CostRowScratch {
-  std::vector<float> row_bends;
+  std::vector<float> row_targets, target_changes;
   std::vector<int> upper_row, lower_weight;
 };
 
@@ -176,9 +178,13 @@ void blendedCosts(std::uint64_t centre, const std::uint64_t* __restrict match, c
     const __m256i w = _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(weights + d)));
     const __m256i blend = _mm256_add_epi64(_mm256_slli_epi64(h0, 6), _mm256_mul_epi32(_mm256_sub_epi64(h1, h0), w));
     const __m256i quarter_bits = _mm256_srli_epi64(_mm256_add_epi64(blend, _mm256_set1_epi64x(8)), 4);
-    alignas(32) std::uint64_t lanes[4];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), quarter_bits);
-    for (int lane = 0; lane < 4; ++lane) out[d + lane] = static_cast<std::uint8_t>(lanes[lane]);
+    // Each lane's low byte, the four side by side in one 32-bit store.
+    const __m256i low_bytes = _mm256_shuffle_epi8(
+        quarter_bits, _mm256_setr_epi8(0, 8, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,  //
+                                       0, 8, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1));
+    const int four = _mm_cvtsi128_si32(_mm_unpacklo_epi16(_mm256_castsi256_si128(low_bytes),
+                                                          _mm256_extracti128_si256(low_bytes, 1)));
+    std::memcpy(out + d, &four, sizeof four);
   }
   for (; d < searched; ++d) out[d] = blendedCost(centre, match + (upper[d] - d), width, weights[d]);  // the last few
 }
@@ -233,16 +239,30 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
   std::vector<int>& lower_weight = scratch.lower_weight;
   upper_row.resize(disparities);
   lower_weight.resize(disparities);
+  // The padded row each disparity's match lies on, in kBlendSteps-ths of
+  // a row (rounded: plus half a step, then truncated, for a target that
+  // is never negative), kept inside the padding: per node column, and its
+  // change to the next node column; interpolated linearly between them.
+  const float lowest = 0.5f, highest = static_cast<float>((height + 2 * kPadding - 2) * kBlendSteps) + 0.5f;
   if (bends) {
     // Interpolated between node rows.
     const int node_row = std::min(y / bends->cell_px, bends->rows - 2);
     const float fy = std::min(1.0f, static_cast<float>(y - node_row * bends->cell_px) / bends->cell_px);
-    scratch.row_bends.resize(static_cast<size_t>(bends->columns) * disparities);
+    scratch.row_targets.resize(static_cast<size_t>(bends->columns) * disparities);
+    scratch.target_changes.resize(static_cast<size_t>(bends->columns) * disparities);
     for (int c = 0; c < bends->columns; ++c) {
       const float* above = bends->at(c, node_row);
       const float* below = bends->at(c, node_row + 1);
-      float* row = &scratch.row_bends[static_cast<size_t>(c) * disparities];
-      for (int d = 0; d < disparities; ++d) row[d] = (1 - fy) * above[d] + fy * below[d];
+      float* targets = &scratch.row_targets[static_cast<size_t>(c) * disparities];
+      for (int d = 0; d < disparities; ++d) {
+        const float bend = (1 - fy) * above[d] + fy * below[d];
+        targets[d] = std::clamp((static_cast<float>(y + kPadding) + bend) * kBlendSteps + 0.5f, lowest, highest);
+      }
+    }
+    for (int c = 0; c + 1 < bends->columns; ++c) {
+      const float* targets = &scratch.row_targets[static_cast<size_t>(c) * disparities];
+      float* changes = &scratch.target_changes[static_cast<size_t>(c) * disparities];
+      for (int d = 0; d < disparities; ++d) changes[d] = targets[d + disparities] - targets[d];
     }
   } else {
     std::fill(upper_row.begin(), upper_row.end(), (y + kPadding) * width);
@@ -254,20 +274,15 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
     if (bends) {
       const int c = std::min(x / bends->cell_px, bends->columns - 2);
       const float fx = std::min(1.0f, static_cast<float>(x - c * bends->cell_px) / bends->cell_px);
-      const float* a = &scratch.row_bends[static_cast<size_t>(c) * disparities];
-      const float* b = a + disparities;
-      int* upper = upper_row.data();
-      int* weights = lower_weight.data();
+      const float* __restrict targets = &scratch.row_targets[static_cast<size_t>(c) * disparities];
+      const float* __restrict changes = &scratch.target_changes[static_cast<size_t>(c) * disparities];
+      int* __restrict upper = upper_row.data();
+      int* __restrict weights = lower_weight.data();
       for (int d = 0; d < disparities; ++d) {
-        // The padded row of y + bend: positive, so truncation is the floor
-        // (a loop that vectorises), and kept inside the padding.
-        const float target = std::clamp(static_cast<float>(y + kPadding) + (1 - fx) * a[d] + fx * b[d], 0.0f,
-                                        static_cast<float>(height + 2 * kPadding - 2));
-        const int whole = static_cast<int>(target);
-        const int weight = static_cast<int>((target - whole) * kBlendSteps + 0.5f);  // 0 to kBlendSteps
-        const int carry = weight / kBlendSteps;  // a weight of one: the next row, whole
-        upper[d] = (whole + carry) * width;
-        weights[d] = weight - carry * kBlendSteps;
+        // Never negative: unsigned, for a shift and a mask.
+        const auto target = static_cast<unsigned>(static_cast<int>(targets[d] + fx * changes[d]));
+        upper[d] = static_cast<int>(target / kBlendSteps) * width;
+        weights[d] = static_cast<int>(target % kBlendSteps);
       }
     }
     // Restricted pointers: a byte store may alias anything, and the loop
