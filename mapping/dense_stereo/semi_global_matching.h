@@ -12,7 +12,7 @@ namespace hullmap {
 // Semi-global matching (Hirschmüller 2008) of two pseudo-rectified grey
 // images, along the epipolar curves rather than the rows:
 // - the matching cost of left pixel (x, y) at disparity d is the Hamming
-//   distance of its 9 x 7 modified census (census.h, its samples 3 px
+//   distance of its 9 x 7 modified census (census.h, its samples 2 px
 //   apart, on the images slightly blurred) to the right image's at
 //   (x - d, y + bend(x, y, d)), the bend's fraction blending the two
 //   rows around it;
@@ -45,21 +45,25 @@ namespace hullmap {
 // speckles, 73.9 %, 1.8 % and 0.8 mm, with a mean error of 1.5 mm (the
 // speckles alone, measured with a 17 px alignment window, took the mean
 // from 2.1 to 1.5 mm: the islands they drop are wrong matches). Then the
-// census samples 3 px apart instead of 1 (a 25 x 19 px window, which also
-// keeps its matches further from the pictures' black borders), 74.5 %,
-// 3.1 % and 0.7 mm (on a blurred image neighbouring pixels tell nearly
-// the same; the wider window sees more of the paint's stipple); a blur of
-// 2 px, 77.6 %, 1.7 % and 0.6 mm, but a mean of 1.5 mm (2.6 times the
-// median: islands of wrong matches, up to a thousand pixels); and 1,200 px
-// speckles, 77.5 %, 1.6 %, 0.6 mm and a mean of 1.05 mm, 0.39 % of the
-// estimates more than 5 % off. (Samples 2 px apart gave at most 75.6 %;
-// 4 px apart, 76.7 % with 0.54 % more than 5 % off; a blur of 1.5 or
-// 2.5 px, 77.8 % with 0.45 % or 76.5 % with 0.33 %.)
+// census's samples further apart (census.h: on a blurred image
+// neighbouring pixels tell nearly the same, and a wider window sees more
+// of the paint's stipple; the window also keeps its matches further from
+// the pictures' black borders): 2 px apart with a blur of 3 px and 1,200 px
+// speckles, 75.6 %, 1.6 % and 0.7 mm, a mean of 1.1 mm; 3 px apart with a
+// blur of 2 px, 77.5 %, 1.6 % and 0.6 mm, a mean of 1.05 mm (with 600 px
+// speckles the mean was 1.5 mm, 2.6 times the median: islands of wrong
+// matches up to a thousand pixels); 4 px apart, 76.7 %, with 0.54 % of
+// the estimates more than 5 % off. Over the whole dive, the mesh chose
+// between the two best (`fuse` and `mesh` on all 130 frames, then `eval
+// mesh`, F-score at 1 / 2 / 5 mm): 2 px apart 0.805 / 0.867 / 0.925, 3 px
+// apart 0.801 / 0.860 / 0.917 (the 9 x 7 window, 0.805 / 0.871 / 0.927):
+// the wider window rounds off the sea chest's grating, whose bars the
+// mesh needs more than the flat plates need the last points of coverage.
 struct SemiGlobalOptions {
   int min_disparity = 0;          // searched: min_disparity .. min_disparity + disparities - 1
   int disparities = 128;
-  double prefilter_sigma_px = 2.0;  // a Gaussian blur before the census (0: none)
-  int census_step_px = 3;         // between the census window's samples
+  double prefilter_sigma_px = 3.0;  // a Gaussian blur before the census (0: none)
+  int census_step_px = 2;         // between the census window's samples
   int p1 = 40;                    // penalties, in census bits
   int p2 = 255;
   double uniqueness = 0.02;       // the best at least this fraction below the next best

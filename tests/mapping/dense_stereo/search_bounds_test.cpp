@@ -36,8 +36,8 @@ SemiGlobalOptions searchRange() {
 TEST(SearchBounds, APixelIsMatchableWhereItsCensusWindowShowsThePicture) {
   const auto [map_x, map_y] = tablesWithLeftBorder(20);
   const cv::Mat1b matchable = matchablePixels(map_x, map_y, {kWidth, kHeight}, searchRange());
-  // The 9 x 7 samples, 3 px apart, widened by the blur's 3 px reach: 15 px
-  // across, 12 px down.
+  // The 9 x 7 samples, 2 px apart, widened by the blur's 3 px reach: 11 px
+  // across, 9 px down.
   const int step = searchRange().census_step_px;
   const int reach_x = CensusImage::kHalfWidth * step + 3, reach_y = CensusImage::kHalfHeight * step + 3;
   EXPECT_EQ(matchable(60, 20 + reach_x - 1), 0);
@@ -57,7 +57,7 @@ TEST(SearchBounds, KeepsOnlyMatchesWhoseWholeSearchRunsInsideTheRightPicture) {
   DisparityMap matches{cv::Mat1f(kHeight, kWidth, 25.0f), cv::Mat1f(kHeight, kWidth, 1.0f)};
   keepMatchesSearchedInsideThePictures(matches, left, right, nullptr, options);
   // The nearest end of the search, disparity 10 + 39, must land on a
-  // matchable right pixel: column x - 49 at least 20 + 15.
+  // matchable right pixel: column x - 49 at least 20 + 11.
   const int reach_x = CensusImage::kHalfWidth * options.census_step_px + 3;
   const int reach_y = CensusImage::kHalfHeight * options.census_step_px + 3;
   const int first_kept = 20 + reach_x + options.min_disparity + options.disparities - 1;
