@@ -14,8 +14,7 @@ void censusTransform(const cv::Mat& image, CensusImage& census, int step_px) {
   census.width = image.cols;
   census.height = image.rows;
   census.bits.resize(image.total());  // every bit written below
-  const int step = step_px;
-  const int hw = CensusImage::kHalfWidth * step, hh = CensusImage::kHalfHeight * step;  // the reach, px
+  const int hw = CensusImage::reachX(step_px), hh = CensusImage::reachY(step_px);
   // In 32-bit integers, whatever the image's depth: a 16-bit window's sum
   // needs them, and one loop serves both depths. "Darker than the mean" is
   // kBits x pixel < sum, exact in integers and so unchanged by any gain
@@ -37,13 +36,13 @@ void censusTransform(const cv::Mat& image, CensusImage& census, int step_px) {
       // The window's sum, separably: each column's 7 samples, then 9 such columns.
       std::int32_t* __restrict columns = column_sums.data();
       std::fill(column_sums.begin(), column_sums.end(), 0);
-      for (int dy = -hh; dy <= hh; dy += step) {
+      for (int dy = -hh; dy <= hh; dy += step_px) {
         const std::int32_t* __restrict row = padded.ptr<std::int32_t>(y + hh + dy);
         for (int x = 0; x < padded_width; ++x) columns[x] += row[x];
       }
       std::int32_t* __restrict sum = window_sums.data();
       std::fill(window_sums.begin(), window_sums.end(), 0);
-      for (int dx = -hw; dx <= hw; dx += step) {
+      for (int dx = -hw; dx <= hw; dx += step_px) {
         const std::int32_t* __restrict column = columns + hw + dx;
         for (int x = 0; x < width; ++x) sum[x] += column[x];
       }
@@ -55,8 +54,8 @@ void censusTransform(const cv::Mat& image, CensusImage& census, int step_px) {
       std::fill(high_bits.begin(), high_bits.end(), 0);
       std::fill(low_bits.begin(), low_bits.end(), 0);
       int sample = 0;
-      for (int dy = -hh; dy <= hh; dy += step) {
-        for (int dx = -hw; dx <= hw; dx += step, ++sample) {
+      for (int dy = -hh; dy <= hh; dy += step_px) {
+        for (int dx = -hw; dx <= hw; dx += step_px, ++sample) {
           const std::int32_t* __restrict pixel = padded_times_bits.ptr<std::int32_t>(y + hh + dy) + hw + dx;
           std::uint32_t* __restrict bits = sample < CensusImage::kBits - kLowBits ? high : low;
           for (int x = 0; x < width; ++x) bits[x] = bits[x] << 1 | static_cast<std::uint32_t>(pixel[x] < sum[x]);

@@ -27,6 +27,10 @@ namespace hullmap {
 struct CensusImage {
   static constexpr int kHalfWidth = 4, kHalfHeight = 3;  // in samples
   static constexpr int kBits = (2 * kHalfWidth + 1) * (2 * kHalfHeight + 1);  // 63
+  // How far the window reaches from its centre, px, with its samples
+  // `step_px` apart.
+  static constexpr int reachX(int step_px) { return kHalfWidth * step_px; }
+  static constexpr int reachY(int step_px) { return kHalfHeight * step_px; }
   int width = 0, height = 0;
   std::vector<std::uint64_t> bits;  // row by row
 

@@ -52,8 +52,7 @@ cv::Mat1b matchablePixels(const cv::Mat& map_x, const cv::Mat& map_y, const Imag
   // kernel spans about three sigmas); outside the image counts as border.
   const int blur = static_cast<int>(std::ceil(3 * options.prefilter_sigma_px));
   const int step = options.census_step_px;
-  const cv::Size window(2 * (CensusImage::kHalfWidth * step + blur) + 1,
-                        2 * (CensusImage::kHalfHeight * step + blur) + 1);
+  const cv::Size window(2 * (CensusImage::reachX(step) + blur) + 1, 2 * (CensusImage::reachY(step) + blur) + 1);
   cv::Mat1b matchable;
   cv::erode(shows, matchable, cv::getStructuringElement(cv::MORPH_RECT, window), cv::Point(-1, -1), 1,
             cv::BORDER_CONSTANT, cv::Scalar(0));

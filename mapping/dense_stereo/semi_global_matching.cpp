@@ -108,11 +108,10 @@ struct PaddedCensus {
 };
 
 // The per-row scratch of the costs: the rows its matches lie on at every
-// node column and their changes to the next one (rowCosts), and per
-// disparity the offset of the upper right row blended and the lower one's
-// weight.
+// node column (rowCosts), and per disparity the offset of the upper right
+// row blended and the lower one's weight.
 struct CostRowScratch {
-  std::vector<float> row_targets, target_changes;
+  std::vector<float> row_targets;
   std::vector<int> upper_row, lower_weight;
 };
 
@@ -241,15 +240,14 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
   lower_weight.resize(disparities);
   // The padded row each disparity's match lies on, in kBlendSteps-ths of
   // a row (rounded: plus half a step, then truncated, for a target that
-  // is never negative), kept inside the padding: per node column, and its
-  // change to the next node column; interpolated linearly between them.
+  // is never negative), kept inside the padding: per node column,
+  // interpolated linearly between them.
   const float lowest = 0.5f, highest = static_cast<float>((height + 2 * kPadding - 2) * kBlendSteps) + 0.5f;
   if (bends) {
     // Interpolated between node rows.
     const int node_row = std::min(y / bends->cell_px, bends->rows - 2);
     const float fy = std::min(1.0f, static_cast<float>(y - node_row * bends->cell_px) / bends->cell_px);
     scratch.row_targets.resize(static_cast<size_t>(bends->columns) * disparities);
-    scratch.target_changes.resize(static_cast<size_t>(bends->columns) * disparities);
     for (int c = 0; c < bends->columns; ++c) {
       const float* above = bends->at(c, node_row);
       const float* below = bends->at(c, node_row + 1);
@@ -258,11 +256,6 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
         const float bend = (1 - fy) * above[d] + fy * below[d];
         targets[d] = std::clamp((static_cast<float>(y + kPadding) + bend) * kBlendSteps + 0.5f, lowest, highest);
       }
-    }
-    for (int c = 0; c + 1 < bends->columns; ++c) {
-      const float* targets = &scratch.row_targets[static_cast<size_t>(c) * disparities];
-      float* changes = &scratch.target_changes[static_cast<size_t>(c) * disparities];
-      for (int d = 0; d < disparities; ++d) changes[d] = targets[d + disparities] - targets[d];
     }
   } else {
     std::fill(upper_row.begin(), upper_row.end(), (y + kPadding) * width);
@@ -275,12 +268,12 @@ void rowCosts(const CensusImage& left, const PaddedCensus& right, const BendTabl
       const int c = std::min(x / bends->cell_px, bends->columns - 2);
       const float fx = std::min(1.0f, static_cast<float>(x - c * bends->cell_px) / bends->cell_px);
       const float* __restrict targets = &scratch.row_targets[static_cast<size_t>(c) * disparities];
-      const float* __restrict changes = &scratch.target_changes[static_cast<size_t>(c) * disparities];
+      const float* __restrict next = targets + disparities;  // the next node column's
       int* __restrict upper = upper_row.data();
       int* __restrict weights = lower_weight.data();
       for (int d = 0; d < disparities; ++d) {
         // Never negative: unsigned, for a shift and a mask.
-        const auto target = static_cast<unsigned>(static_cast<int>(targets[d] + fx * changes[d]));
+        const auto target = static_cast<unsigned>(static_cast<int>(targets[d] + fx * (next[d] - targets[d])));
         upper[d] = static_cast<int>(target / kBlendSteps) * width;
         weights[d] = static_cast<int>(target % kBlendSteps);
       }

@@ -39,7 +39,7 @@ TEST(SearchBounds, APixelIsMatchableWhereItsCensusWindowShowsThePicture) {
   // The 9 x 7 samples, 2 px apart, widened by the blur's 3 px reach: 11 px
   // across, 9 px down.
   const int step = searchRange().census_step_px;
-  const int reach_x = CensusImage::kHalfWidth * step + 3, reach_y = CensusImage::kHalfHeight * step + 3;
+  const int reach_x = CensusImage::reachX(step) + 3, reach_y = CensusImage::reachY(step) + 3;
   EXPECT_EQ(matchable(60, 20 + reach_x - 1), 0);
   EXPECT_EQ(matchable(60, 20 + reach_x), 255);
   EXPECT_EQ(matchable(reach_y - 1, 100), 0);
@@ -58,8 +58,8 @@ TEST(SearchBounds, KeepsOnlyMatchesWhoseWholeSearchRunsInsideTheRightPicture) {
   keepMatchesSearchedInsideThePictures(matches, left, right, nullptr, options);
   // The nearest end of the search, disparity 10 + 39, must land on a
   // matchable right pixel: column x - 49 at least 20 + 11.
-  const int reach_x = CensusImage::kHalfWidth * options.census_step_px + 3;
-  const int reach_y = CensusImage::kHalfHeight * options.census_step_px + 3;
+  const int reach_x = CensusImage::reachX(options.census_step_px) + 3;
+  const int reach_y = CensusImage::reachY(options.census_step_px) + 3;
   const int first_kept = 20 + reach_x + options.min_disparity + options.disparities - 1;
   EXPECT_TRUE(std::isnan(matches.disparity(60, first_kept - 1)));
   EXPECT_EQ(matches.confidence(60, first_kept - 1), 0);
