@@ -69,12 +69,14 @@ void writeHeatMapPng(const std::string& path, const ImageField& field, const std
   cv::putText(canvas, title, {8, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   // Scale bar: the colour map from its lowest value to its highest.
   const int bar_top = kHeader + map.rows + 10, bar_width = canvas.cols - 120;
-  for (int x = 0; x < bar_width; ++x) {
-    cv::Mat1b level(1, 1, static_cast<uchar>(255.0 * x / std::max(1, bar_width - 1)));
-    cv::Mat colour;
-    cv::applyColorMap(level, colour, cv::COLORMAP_TURBO);
-    cv::line(canvas, {8 + x, bar_top}, {8 + x, bar_top + 14}, colour.at<cv::Vec3b>(0, 0));
-  }
+  // (One colour map call for the whole bar: a call per column built its
+  // lookup table a thousand times, a third of a second per picture.)
+  cv::Mat1b bar_levels(1, bar_width);
+  for (int x = 0; x < bar_width; ++x) bar_levels(0, x) = static_cast<uchar>(255.0 * x / std::max(1, bar_width - 1));
+  cv::Mat bar;
+  cv::applyColorMap(bar_levels, bar, cv::COLORMAP_TURBO);
+  cv::Mat bar_area = canvas(cv::Rect(8, bar_top, bar_width, 15));
+  cv::repeat(bar, bar_area.rows, 1, bar_area);
   const std::string lowest_text = scale_kind == HeatMapScale::kFromZero ? "0" : valueText(range.lowest, unit);
   cv::putText(canvas, lowest_text, {8, bar_top + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(canvas, valueText(range.highest, unit), {bar_width - 40, bar_top + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45,

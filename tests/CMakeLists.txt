@@ -72,7 +72,7 @@ target_link_libraries(bench_projection PRIVATE hullmap_camera hullmap_rig benchm
 hullmap_test(test_census mapping/dense_stereo/census_test.cpp hullmap_mapping)
 hullmap_test(test_semi_global_matching mapping/dense_stereo/semi_global_matching_test.cpp hullmap_mapping OpenMP::OpenMP_CXX)
 hullmap_test(test_search_bounds mapping/dense_stereo/search_bounds_test.cpp hullmap_mapping)
-hullmap_test(test_subpixel_refinement mapping/dense_stereo/subpixel_refinement_test.cpp hullmap_mapping)
+hullmap_test(test_subpixel_refinement mapping/dense_stereo/subpixel_refinement_test.cpp hullmap_mapping OpenMP::OpenMP_CXX)
 hullmap_test(test_refractive_stereo mapping/dense_stereo/refractive_stereo_test.cpp hullmap_mapping hullmap_rig hullmap_simulator)
 hullmap_test(test_multi_view_fusion mapping/fusion/multi_view_fusion_test.cpp hullmap_fusion hullmap_rig)
 hullmap_test(test_cloud_filters mapping/fusion/cloud_filters_test.cpp hullmap_fusion)

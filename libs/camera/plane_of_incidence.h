@@ -245,6 +245,18 @@ bool airDirectionThroughPort(const T* point, const T* port, const T* indices,
                           scalarPart(indices[1]), scalarPart(indices[2])};
   const double rho_value = std::sqrt(scalarPart(rho2));
   const double z_value = scalarPart(z);
+  if constexpr (std::is_same_v<T, double>) {
+    // Every index the same (a camera in air): the ray runs straight from
+    // the lens centre, tau = rho / z, and the direction is the point's.
+    // (Jets keep the general solve: their derivatives with respect to the
+    // indices are not those of a straight ray.)
+    if (layers.air == layers.port && layers.port == layers.water) {
+      const double exit_radius = (layers.distance + layers.thickness) * rho_value / z_value;
+      if (!(exit_radius <= 0.5 * aperture_diameter)) return false;
+      for (int i = 0; i < 3; ++i) air_direction[i] = point[i];
+      return true;
+    }
+  }
   double tau_value;
   if (table != nullptr) {
     tau_value = solveAirSlope(layers, rho_value, scalarPart(h),

@@ -94,6 +94,13 @@ PseudoRectification::PseudoRectification(const StereoRig& rig, const PseudoRecti
   rectified_from_left_rotation << x.transpose(), y.transpose(), z.transpose();
   rectified_from_left_.rotation = Eigen::Quaterniond(rectified_from_left_rotation).normalized();
   rectified_from_left_.translation = -(rectified_from_left_.rotation * left_centre_);
+  const RigidTransform left_from_rectified = rectified_from_left_.inverse();
+  // The right virtual centre's rectified frame is the left one's moved by the baseline along x.
+  RigidTransform shifted;
+  shifted.translation = Eigen::Vector3d(baseline_m_, 0, 0);
+  camera_from_rectified_[0] = left_from_rectified;
+  camera_from_rectified_[1] = rig.right_from_left * left_from_rectified * shifted;
+  for (int side = 0; side < 2; ++side) rectified_from_camera_[side] = camera_from_rectified_[side].inverse();
 
   // The principal point puts the two optical axes, on average, at the
   // image's centre. The focal length: a flat port squeezes the edges of
@@ -133,19 +140,14 @@ Eigen::Vector3d PseudoRectification::virtualCentre(Side side) const {
 }
 
 RigidTransform PseudoRectification::cameraFromRectified(Side side) const {
-  const RigidTransform left_from_rectified = rectified_from_left_.inverse();
-  if (side == Side::kLeft) return left_from_rectified;
-  // The right virtual centre's rectified frame is the left one's moved by the baseline along x.
-  RigidTransform shifted;
-  shifted.translation = Eigen::Vector3d(baseline_m_, 0, 0);
-  return rig_.right_from_left * left_from_rectified * shifted;
+  return camera_from_rectified_[side == Side::kLeft ? 0 : 1];
 }
 
 std::optional<Eigen::Vector2d> PseudoRectification::rawFromPseudo(Side side, const Eigen::Vector2d& pseudo,
                                                                   Channel channel) const {
   const Eigen::Vector3d on_reference((pseudo.x() - principal_point_.x()) / focal_px_ * reference_m_,
                                      (pseudo.y() - principal_point_.y()) / focal_px_ * reference_m_, reference_m_);
-  return camera(side).projectToImagePlane(cameraFromRectified(side) * on_reference, channel);
+  return camera(side).projectToImagePlane(camera_from_rectified_[side == Side::kLeft ? 0 : 1] * on_reference, channel);
 }
 
 std::optional<Ray> PseudoRectification::rawWaterRay(Side side, const Eigen::Vector2d& raw, Channel channel) const {
@@ -159,7 +161,7 @@ std::optional<Eigen::Vector2d> PseudoRectification::onReferencePlane(Side side, 
                                                                      Channel channel) const {
   const std::optional<Ray> ray = rawWaterRay(side, raw, channel);
   if (!ray) return std::nullopt;
-  const RigidTransform rectified_from_camera = cameraFromRectified(side).inverse();
+  const RigidTransform& rectified_from_camera = rectified_from_camera_[side == Side::kLeft ? 0 : 1];
   const Eigen::Vector3d origin = rectified_from_camera * ray->origin;
   const Eigen::Vector3d direction = rectified_from_camera.rotation * ray->direction;
   const double along = (reference_m_ - origin.z()) / direction.z();

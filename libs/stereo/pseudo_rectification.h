@@ -102,6 +102,9 @@ class PseudoRectification {
   double baseline_m_ = 0;
   Eigen::Vector3d left_centre_, right_centre_;  // virtual centres, each in its camera's frame
   RigidTransform rectified_from_left_;          // origin at the left virtual centre
+  // cameraFromRectified and its inverse per side (left, right), worked out
+  // once: every pixel of the remap tables needs them.
+  RigidTransform camera_from_rectified_[2], rectified_from_camera_[2];
 };
 
 }  // namespace hullmap

@@ -47,32 +47,38 @@
 
 namespace hullmap {
 
-// The cost volume and the path sums, [y][x][d], left uninitialised until
-// written: zeroing them first took a sixth of a pair's time, and fresh
-// pages from the kernel (cleared by it) a fifth, hence kept between pairs.
+// The path sums and, in a workspace kept between pairs, the matching
+// costs, [y][x][d], left uninitialised until written: zeroing them first
+// took a sixth of a pair's time, and fresh pages from the kernel (cleared
+// by it) a fifth, hence kept between pairs. Without a workspace kept, each
+// sweep works out every row's costs again rather than keeping them for
+// the other: that costs a tenth more of the matcher's time on the demo
+// dive, but in a process that matches one pair the kernel clearing the
+// cost volume's fresh pages would cost more (a third of the memory).
 struct MatchingWorkspace::Buffers {
   cv::Mat left_smooth, right_smooth;  // the images blurred, written by GaussianBlur only
   CensusImage left_census, right_census;
   std::vector<std::uint64_t> padded_right_census;  // see PaddedCensus
   size_t voxels = 0;
-  std::optional<LargeBuffer<std::uint8_t>> costs;
   std::optional<LargeBuffer<std::uint16_t>> sums;
+  std::optional<LargeBuffer<std::uint8_t>> costs;  // only in a workspace kept between pairs
   cv::Mat1s disparity16;  // the winners in 16ths, for the speckle filter
 
-  void reserve(size_t needed) {
-    if (needed <= voxels) return;
-    costs.reset();
-    sums.reset();
-    costs.emplace(needed);
-    sums.emplace(needed);
-    voxels = needed;
+  void reserve(size_t needed, bool with_costs) {
+    if (needed > voxels) {
+      sums.reset();
+      costs.reset();
+      sums.emplace(needed);
+      voxels = needed;
+    }
+    if (with_costs && !costs) costs.emplace(voxels);
   }
 };
 
 MatchingWorkspace::MatchingWorkspace() : buffers_(std::make_unique<Buffers>()) {}
 MatchingWorkspace::~MatchingWorkspace() = default;
 size_t MatchingWorkspace::bytes() const {
-  return buffers_->voxels * (sizeof(std::uint8_t) + sizeof(std::uint16_t));
+  return buffers_->voxels * (sizeof(std::uint16_t) + (buffers_->costs ? sizeof(std::uint8_t) : 0));
 }
 
 namespace {
@@ -451,8 +457,8 @@ struct SweepContext {
   const CensusImage& left_census;
   const PaddedCensus& right_census;
   const BendTable* bends;
-  std::uint8_t* costs;        // [y][x][d]: each sweep's for the rows it stores, read by both
   std::uint16_t* sums;        // [y][x][d]: one sweep's four paths, for the other to add
+  std::uint8_t* costs;        // [y][x][d]: each sweep's for the rows it stores, read by both; or null
   const cv::Mat& left;        // the left image, for the penalties' edges
   int width, height, disparities, first;
   int p1, p2;                 // in cost units
@@ -470,10 +476,11 @@ struct SweepContext {
 // min L(p - r) + P2) - min L(p - r).
 //
 // The two sweeps meet: for its first `stored_rows` rows the sweep works
-// out the matching costs and writes its paths' sums to the shared volume;
-// on the rest, which the other sweep has already passed, it adds the
-// other's sums to its own and chooses the row's winners at once, while
-// the row is in the cache.
+// out the matching costs (into the cost volume, where there is one) and
+// writes its paths' sums to the shared volume; on the rest, which the
+// other sweep has already passed, it reads the costs the other kept (or
+// works them out again), adds the other's sums to its own and chooses
+// the row's winners at once, while the row is in the cache.
 HULLMAP_VECTOR_CLONES
 void sweep(SweepContext& context, int down, int stored_rows) {
   const int width = context.width, height = context.height, disparities = context.disparities;
@@ -495,24 +502,25 @@ void sweep(SweepContext& context, int down, int stored_rows) {
   WinnerScratch winner_scratch;
   std::vector<std::uint16_t> partial(disparities);  // the first paths' sum at the pixel
   CostRowScratch cost_scratch;
+  std::vector<std::uint8_t> own_row_costs(context.costs ? 0 : static_cast<size_t>(width) * disparities);  // [x][d]
   const int first_x = down > 0 ? 0 : width - 1;
   for (int k = 0; k < height; ++k) {
     const int y = down > 0 ? k : height - 1 - k;
     const bool storing = k < stored_rows;
     if (!storing) {
-      // The other sweep must have written this row's costs and its sums.
+      // The other sweep must have written this row's sums (and costs).
       const int other_rows_needed = down > 0 ? height - y : y + 1;
       while (context.rows_done[1 - me].load(std::memory_order_acquire) < other_rows_needed) std::this_thread::yield();
     }
     const size_t row_offset = static_cast<size_t>(y) * width * disparities;
-    if (storing) {
-      // The row's costs are this sweep's to work out, and still in the
-      // cache when its paths read them; the other sweep reads them later.
+    std::uint8_t* row_costs = context.costs ? context.costs + row_offset : own_row_costs.data();
+    if (storing || !context.costs) {
+      // Still in the cache when this sweep's paths read them.
       rowCosts(context.left_census, context.right_census, context.bends, context.first, disparities, y, cost_scratch,
-               context.costs + row_offset);
+               row_costs);
     }
     for (int x = first_x; x >= 0 && x < width; x += down) {
-      const std::uint8_t* cost = context.costs + row_offset + static_cast<size_t>(x) * disparities;
+      const std::uint8_t* cost = row_costs + static_cast<size_t>(x) * disparities;
       // Where each path comes from (its values and minimum) and goes to.
       const std::int16_t* from[4];
       std::int16_t from_minimum[4];
@@ -574,7 +582,7 @@ void sweep(SweepContext& context, int down, int stored_rows) {
     }
     std::swap(previous, current);
     if (!storing) {
-      chooseRowWinners(row_sums.data(), context.costs + row_offset, width, context.first, disparities, context.options,
+      chooseRowWinners(row_sums.data(), row_costs, width, context.first, disparities, context.options,
                        winner_scratch,
                        {context.disparity.ptr<float>(y), context.confidence.ptr<float>(y),
                         context.disparity16.ptr<short>(y)});
@@ -600,7 +608,7 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
   const int width = left.cols, height = left.rows, disparities = options.disparities;
   MatchingWorkspace own_workspace;
   MatchingWorkspace::Buffers& buffers = (workspace ? *workspace : own_workspace).buffers();
-  buffers.reserve(static_cast<size_t>(width) * height * disparities);
+  buffers.reserve(static_cast<size_t>(width) * height * disparities, workspace != nullptr);
   // Census bits of a flat, noisy patch flip with the noise; a slight blur
   // first steadies them (on the simulator's demo dive sigma 1 px doubles
   // the pixels that pass the checks, 7.7 % to 14.8 %, for a median error
@@ -624,7 +632,8 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
   cv::Mat1s& disparity16 = buffers.disparity16;
   disparity16.create(height, width);
   disparity16.setTo(-16);
-  SweepContext context{buffers.left_census, right_census, bends, buffers.costs->get(), buffers.sums->get(),
+  SweepContext context{buffers.left_census, right_census, bends, buffers.sums->get(),
+                       buffers.costs ? buffers.costs->get() : nullptr,
                        left, width, height, disparities, options.min_disparity,
                        options.p1 * kCostScale, options.p2 * kCostScale, options,
                        disparity, confidence, disparity16, {}};

@@ -82,7 +82,7 @@ struct DisparityMap {
   cv::Mat1f confidence;  // 0 (ambiguous) to 1 (one clear minimum); 0 where invalid
 };
 
-// The matcher's scratch memory (a cost byte and a 16-bit path sum per
+// The matcher's scratch memory (a 16-bit path sum and a cost byte per
 // pixel and disparity, 300 MB at 1024 x 768 and 128 disparities), kept
 // between pairs: fresh pages cost the kernel a fifth of a pair's time to
 // clear. One per pair matched at a time; it grows to the largest pair.
@@ -107,9 +107,11 @@ class MatchingWorkspace {
 // size and type: 8-bit grey (CV_8UC1) or 16-bit fine grey (CV_16UC1, in
 // kFineGreyLevels steps of an 8-bit level); at least 3 disparities from
 // min_disparity >= 0 (InputError
-// otherwise). Two threads, one sweeping down the image and one up; a
-// workspace of width x height x disparities x 3 bytes, the caller's if
-// given, else one of its own.
+// otherwise). Two threads, one sweeping down the image and one up. With
+// the caller's workspace it takes width x height x disparities x 3 bytes
+// of it; without one, 2 bytes of its own, working each row's costs out
+// once per sweep instead of keeping them (the same disparities, a tenth
+// slower, a third less fresh memory for the kernel to clear).
 DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const BendTable* bends,
                              const SemiGlobalOptions& options = {}, MatchingWorkspace* workspace = nullptr);
 

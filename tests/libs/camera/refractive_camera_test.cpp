@@ -142,6 +142,22 @@ TEST(RefractiveCamera, EqualIndicesGiveExactlyThePinhole) {
   }
 }
 
+// With every index equal a ray runs straight through the port and leaves
+// it (d + t) tan(angle) from the port's axis: a point whose straight ray
+// leaves outside the clear aperture is not seen, one just inside is.
+TEST(RefractiveCamera, EqualIndicesKeepTheApertureOfTheStraightRay) {
+  FlatPort port = testing::makePort(7.0);
+  port.diameter_m = 0.03;
+  const RefractiveCamera camera(testing::makeLens(LensKind::kPinhole), port,
+                                Media::uniform(RefractiveIndices{1.0, 1.0, 1.0}));
+  const double limit = 0.5 * port.diameter_m / (port.distance_m + port.thickness_m);  // tan of the widest angle
+  const Eigen::Vector3d across = port.normal.unitOrthogonal();
+  for (double slope : {0.0, 0.5 * limit, 0.99 * limit, 1.01 * limit, 2 * limit}) {
+    const Eigen::Vector3d point = 0.7 * (port.normal + slope * across);
+    EXPECT_EQ(camera.projectToImagePlane(point, Channel::kGreen).has_value(), slope < limit) << slope / limit;
+  }
+}
+
 TEST(RefractiveCamera, PortParallelToTheImageIsRadiallySymmetric) {
   // Square pixels, no distortion, principal point at the image centre.
   const Lens lens(ImageSize{1000, 1000}, Intrinsics{430, 430, 499.5, 499.5}, Distortion{});

@@ -103,7 +103,7 @@ TEST(SemiGlobalMatching, GivesTheSameDisparitiesOnOneThreadAndWithAReusedWorkspa
   EXPECT_EQ(cv::norm(left, left_before, cv::NORM_INF), 0.0);  // the input left as it was
   MatchingWorkspace workspace;
   matchSemiGlobal(other_left, other_right, nullptr, smallRange(), &workspace);
-  EXPECT_EQ(workspace.bytes(), static_cast<size_t>(320 * 240 * 48 * 3));
+  EXPECT_EQ(workspace.bytes(), static_cast<size_t>(320 * 240 * 48 * 3));  // a 16-bit sum and a cost per pixel and disparity
   const int levels = omp_get_max_active_levels();
   omp_set_max_active_levels(0);  // every parallel region on one thread
   const DisparityMap one_thread = matchSemiGlobal(left, right, nullptr, smallRange(), &workspace);

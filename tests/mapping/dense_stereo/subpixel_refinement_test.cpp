@@ -2,6 +2,7 @@
 #include "dense_stereo/subpixel_refinement.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -122,6 +123,21 @@ TEST(SubpixelRefinement, KeepsTheMatchersValueWhereTheAlignmentSlidesAway) {
   std::printf("kept %d of %d\n", kept, valid);
   EXPECT_EQ(too_far, 0);
   EXPECT_GT(kept, valid / 2);
+}
+
+// The plane fits' box sums are moved down strips of rows of a fixed
+// height, whatever the threads: one thread gives the same bytes as several.
+TEST(SubpixelRefinement, GivesTheSameDisparitiesOnOneThreadAsOnSeveral) {
+  const Pair pair = pairOf(SinusoidTexture(5, 30.0), 30.0, 0.08, 1.2, -10);
+  DisparityMap several = startingMatches(pair, 0.4, 6);
+  DisparityMap one = several;
+  one.disparity = several.disparity.clone();
+  refineDisparities(pair.left, pair.right, nullptr, {}, several);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  refineDisparities(pair.left, pair.right, nullptr, {}, one);
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(sameDisparities(several.disparity, one.disparity));
 }
 
 TEST(SubpixelRefinement, TurnedOffChangesNothing) {
