@@ -137,7 +137,27 @@ struct PerspectiveRectification {
     for (int v = 0; v < size.height; ++v) {
       for (int u = 0; u < size.width; ++u) raw.emplace_back(static_cast<float>(u), static_cast<float>(v));
     }
-    cv::undistortPoints(raw, rectified, k1, d1, r1, p1);
+    // The fitted distortion inverted by OpenCV's fixed-point iteration: its
+    // default five steps left up to 240 px of error in this rig's corners
+    // (the fit's distortion is strong there), which handed corner pixels
+    // the depths of other pixels and credited this baseline with a corner
+    // completeness it did not have. Iterated to a hundredth of a pixel,
+    // then each result projected back through the fitted lens: a pixel
+    // that does not come back to within a tenth of a pixel gets no depth.
+    cv::undistortPoints(raw, rectified, k1, d1, r1, p1,
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 0.01));
+    const cv::Matx33d to_ray = cv::Matx33d(r1).t() * cv::Matx33d(p1(cv::Rect(0, 0, 3, 3))).inv();
+    std::vector<cv::Point3f> rays;
+    rays.reserve(rectified.size());
+    for (const cv::Point2f& p : rectified) {
+      const cv::Vec3d ray = to_ray * cv::Vec3d(p.x, p.y, 1.0);
+      rays.emplace_back(static_cast<float>(ray[0] / ray[2]), static_cast<float>(ray[1] / ray[2]), 1.0f);
+    }
+    std::vector<cv::Point2f> back;
+    cv::projectPoints(rays, cv::Vec3d::all(0), cv::Vec3d::all(0), k1, d1, back);
+    for (size_t i = 0; i < raw.size(); ++i) {
+      if (!(cv::norm(back[i] - raw[i]) <= 0.1)) rectified[i] = cv::Point2f(-1, -1);  // rawDepth skips it
+    }
     raw_to_rectified = cv::Mat(rectified).reshape(2, size.height).clone();
     // The far end's disparity, f b / z, a few short as hullmap's search starts.
     min_disparity = std::max(0, static_cast<int>(std::floor(p1.at<double>(0, 0) * rig.baselineM() / max_depth_m)) - 4);
