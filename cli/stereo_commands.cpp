@@ -120,8 +120,14 @@ void runPair(const PairOptions& options) {
   for (int v = 0; v < result.depth.rows; ++v) {
     for (int u = 0; u < result.depth.cols; ++u) valid += result.depth(v, u) > 0;
   }
-  writeImageFile(options.output, result.depth, ExistingFile::kKeep);
-  writeImageFile(confidence_path, result.confidence, ExistingFile::kKeep);
+  // The two TIFFs encoded and written beside the preview (each file
+  // written whole or not at all).
+  std::future<void> depth_file = std::async(std::launch::async, [&] {
+    writeImageFile(options.output, result.depth, ExistingFile::kKeep);
+  });
+  std::future<void> confidence_file = std::async(std::launch::async, [&] {
+    writeImageFile(confidence_path, result.confidence, ExistingFile::kKeep);
+  });
   ImageField field{result.depth.cols, result.depth.rows, 1, {}};
   field.values.reserve(result.depth.total());
   for (int v = 0; v < result.depth.rows; ++v) {
@@ -129,6 +135,8 @@ void runPair(const PairOptions& options) {
   }
   writeHeatMapPng(preview_path, field, "depth (colours span the 5th to 95th percentile)", "m", ExistingFile::kKeep,
                   HeatMapScale::kOwnRange);
+  depth_file.get();
+  confidence_file.get();
   if (!options.ply.empty()) writePointCloud(options.ply, stereo, result.depth, left);
   std::printf("%s: depth for %.1f %% of the pixels in %.2f s (confidence %s, preview %s%s%s)\n", options.output.c_str(),
               100.0 * valid / result.depth.total(), seconds, confidence_path.c_str(), preview_path.c_str(),

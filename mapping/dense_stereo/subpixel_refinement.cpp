@@ -196,6 +196,9 @@ constexpr float kMid = 128;
 // The sums over the window for the step from (disparity, gain, offset):
 // the right image sampled bilinearly at x + i - (disparity + sx i + sy j)
 // on the rows from `right_rows` (+ j + r), `fy` of the way to the next.
+// kOnRows: the partners lie on the rows themselves (fy and bend_rate 0,
+// as for a rig in air): the rows below are not read, for the same sums.
+template <bool kOnRows>
 AlignmentSums windowSums(const WindowSamples& window, const float* __restrict left_values, const float* right_rows,
                          int right_stride, int last_column, float x_minus_disparity, const Eigen::Vector2f& slope,
                          float fy, float bend_rate, float gain, float offset) {
@@ -216,12 +219,19 @@ AlignmentSums windowSums(const WindowSamples& window, const float* __restrict le
       const float fx = xr - static_cast<float>(x0);
       const int above = rows[lane] + x0;
       const float a = right_rows[above], b = right_rows[above + 1];
-      const float c = right_rows[above + right_stride], e = right_rows[above + right_stride + 1];
-      // Bilinear, with its derivatives along x and y from the same four pixels.
-      const float upper_value = a + fx * (b - a), lower_value = c + fx * (e - c);
-      const float value = upper_value + fy * (lower_value - upper_value);
-      const float dx = (b - a) + fy * ((e - c) - (b - a));
-      const float dy = lower_value - upper_value;
+      float value, dx, dy;
+      if constexpr (kOnRows) {
+        value = a + fx * (b - a);
+        dx = b - a;
+        dy = 0;
+      } else {
+        const float c = right_rows[above + right_stride], e = right_rows[above + right_stride + 1];
+        // Bilinear, with its derivatives along x and y from the same four pixels.
+        const float upper_value = a + fx * (b - a), lower_value = c + fx * (e - c);
+        value = upper_value + fy * (lower_value - upper_value);
+        dx = (b - a) + fy * ((e - c) - (b - a));
+        dy = lower_value - upper_value;
+      }
       const float centred = value - kMid;
       // d(residual) / d(disparity, gain, offset): moving the match to a
       // larger disparity moves it left and by bend_rate down.
@@ -280,9 +290,10 @@ struct Refiner {
         return std::nullopt;  // the window's partner leaves the right image
       }
       const int upper_row = static_cast<int>(std::floor(top));
-      const AlignmentSums h = windowSums(window, left_values.data(), right[upper_row], static_cast<int>(right.step1()),
-                                         right.cols - 1, static_cast<float>(x) - disparity, slope,
-                                         top - static_cast<float>(upper_row), bend_rate, gain, offset);
+      const auto sums = curves ? windowSums<false> : windowSums<true>;
+      const AlignmentSums h = sums(window, left_values.data(), right[upper_row], static_cast<int>(right.step1()),
+                                   right.cols - 1, static_cast<float>(x) - disparity, slope,
+                                   top - static_cast<float>(upper_row), bend_rate, gain, offset);
       const float* v = h.value;
       using Sum = AlignmentSums;
       Eigen::Matrix3f normal;
