@@ -52,9 +52,10 @@ namespace hullmap {
 // took a sixth of a pair's time, and fresh pages from the kernel (cleared
 // by it) a fifth, hence kept between pairs. Without a workspace kept, each
 // sweep works out every row's costs again rather than keeping them for
-// the other: that costs a tenth more of the matcher's time on the demo
-// dive, but in a process that matches one pair the kernel clearing the
-// cost volume's fresh pages would cost more (a third of the memory).
+// the other: that took a tenth to a sixth more of the matcher's time on
+// the demo dive (0.114 to 0.124 s against 0.105 s a pair), but in a
+// process that matches one pair the kernel clearing the cost volume's
+// fresh pages would cost more (a third of the memory).
 struct MatchingWorkspace::Buffers {
   cv::Mat left_smooth, right_smooth;  // the images blurred, written by GaussianBlur only
   CensusImage left_census, right_census;

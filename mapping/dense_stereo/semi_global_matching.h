@@ -111,7 +111,7 @@ class MatchingWorkspace {
 // the caller's workspace it takes width x height x disparities x 3 bytes
 // of it; without one, 2 bytes of its own, working each row's costs out
 // once per sweep instead of keeping them (the same disparities, a tenth
-// slower, a third less fresh memory for the kernel to clear).
+// to a sixth slower, a third less fresh memory for the kernel to clear).
 DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const BendTable* bends,
                              const SemiGlobalOptions& options = {}, MatchingWorkspace* workspace = nullptr);
 
