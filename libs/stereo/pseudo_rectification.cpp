@@ -139,7 +139,7 @@ Eigen::Vector3d PseudoRectification::virtualCentre(Side side) const {
   return side == Side::kLeft ? left_centre_ : right_centre_;
 }
 
-RigidTransform PseudoRectification::cameraFromRectified(Side side) const {
+const RigidTransform& PseudoRectification::cameraFromRectified(Side side) const {
   return camera_from_rectified_[side == Side::kLeft ? 0 : 1];
 }
 
@@ -147,7 +147,7 @@ std::optional<Eigen::Vector2d> PseudoRectification::rawFromPseudo(Side side, con
                                                                   Channel channel) const {
   const Eigen::Vector3d on_reference((pseudo.x() - principal_point_.x()) / focal_px_ * reference_m_,
                                      (pseudo.y() - principal_point_.y()) / focal_px_ * reference_m_, reference_m_);
-  return camera(side).projectToImagePlane(camera_from_rectified_[side == Side::kLeft ? 0 : 1] * on_reference, channel);
+  return camera(side).projectToImagePlane(cameraFromRectified(side) * on_reference, channel);
 }
 
 std::optional<Ray> PseudoRectification::rawWaterRay(Side side, const Eigen::Vector2d& raw, Channel channel) const {

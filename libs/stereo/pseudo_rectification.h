@@ -85,7 +85,7 @@ class PseudoRectification {
   std::optional<Ray> rawWaterRay(Side side, const Eigen::Vector2d& raw, Channel channel) const;
 
   // A camera's frame from the rectified frame of its own virtual centre.
-  RigidTransform cameraFromRectified(Side side) const;
+  const RigidTransform& cameraFromRectified(Side side) const;
   const RefractiveCamera& camera(Side side) const { return side == Side::kLeft ? rig_.left : rig_.right; }
 
  private:

@@ -270,6 +270,7 @@ struct Refiner {
     left_values.resize(window.count());
     const float* centre = &left(y, x);
     for (int k = 0; k < window.count(); ++k) left_values[k] = centre[window.left_offset[k]];
+    const auto sums = curves ? windowSums<false> : windowSums<true>;
     float disparity = start, gain = 1, offset = kMid;
     for (int iteration = 0; iteration < options.iterations; ++iteration) {
       // The partner's row offset and how it changes with the disparity,
@@ -290,7 +291,6 @@ struct Refiner {
         return std::nullopt;  // the window's partner leaves the right image
       }
       const int upper_row = static_cast<int>(std::floor(top));
-      const auto sums = curves ? windowSums<false> : windowSums<true>;
       const AlignmentSums h = sums(window, left_values.data(), right[upper_row], static_cast<int>(right.step1()),
                                    right.cols - 1, static_cast<float>(x) - disparity, slope,
                                    top - static_cast<float>(upper_row), bend_rate, gain, offset);
