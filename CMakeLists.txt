@@ -16,7 +16,13 @@ option(HULLMAP_BUILD_TESTS "Build the GoogleTest tests and benchmarks" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
+# imgcodecs for the tests only: they read the program's files back with
+# OpenCV's decoders, as a user's tools would. The program itself codes its
+# images with the formats' own libraries (libs/dataset/image_codecs.h).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(TIFF REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)

@@ -28,11 +28,12 @@ add_library(hullmap_commands
   number_checks.cpp
   eval_commands.cpp
   depth_errors.cpp
-  exit_codes.cpp)
+  exit_codes.cpp
+  process_memory.cpp)
 target_include_directories(hullmap_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_commands
   PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing CLI11::CLI11
-  PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgcodecs opencv_imgproc)
+  PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgproc)
 
 # bench mesh runs the Open3D peer script from the source tree.
 set_property(SOURCE bench_mesh.cpp APPEND PROPERTY COMPILE_DEFINITIONS HULLMAP_PEERS_DIR="${PROJECT_SOURCE_DIR}/scripts/peers")

@@ -30,7 +30,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "calibration/opencv_conversion.h"
@@ -40,8 +39,9 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/robust_statistics.h"
-#include "dataset/loaded_dive.h"
+#include "dataset/depth_map_file.h"
 #include "dataset/image_file.h"
+#include "dataset/loaded_dive.h"
 #include "dense_stereo/refractive_stereo.h"
 #include "dense_stereo/search_bounds.h"
 #include "depth_errors.h"
@@ -235,9 +235,7 @@ void runStereoBenchmark(const BenchOptions& options) {
   Progress progress("bench stereo", frames);
   auto readTruth = [&](const std::string& side, int k) {
     const std::string path = (root / "ground_truth" / "depth" / (side + "_" + frameFileStem(k) + ".tiff")).string();
-    const cv::Mat truth = cv::imread(path, cv::IMREAD_UNCHANGED);
-    if (truth.empty() || truth.type() != CV_32FC1) throw InputError(path + ": no float32 ground-truth depth map");
-    return cv::Mat1f(truth);
+    return readDepthMapFile(path);
   };
   auto timed = [](std::vector<double>& seconds, auto&& work) {
     const auto start = std::chrono::steady_clock::now();

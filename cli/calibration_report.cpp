@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "calibration_report.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "dataset/image_codecs.h"
 #include "heat_map.h"
 
 namespace hullmap::cli {
@@ -47,9 +48,7 @@ double writeCornerCoveragePng(const std::string& path, const std::vector<BoardVi
                               "% of cells hold corners (red: none)";
   cv::putText(canvas, caption, cv::Point(10, static_cast<int>(30 * scale)), cv::FONT_HERSHEY_SIMPLEX, scale,
               cv::Scalar(255, 255, 255), std::max(1, static_cast<int>(scale * 2)), cv::LINE_AA);
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", canvas, png)) throw RuntimeFailure(path + ": the PNG could not be encoded");
-  writeFileAtomically(path, std::string(png.begin(), png.end()), existing);
+  writeFileAtomically(path, encodePng(canvas, PngContent::kChart), existing);
   return fraction;
 }
 

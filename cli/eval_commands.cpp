@@ -6,10 +6,10 @@
 #include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
 #include "core/error.h"
+#include "dataset/depth_map_file.h"
 #include "depth_errors.h"
 #include "heat_map.h"
 #include "stereo/covisibility.h"
@@ -20,12 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-cv::Mat1f readDepth(const fs::path& path) {
-  const cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (image.empty()) throw InputError(path.string() + ": cannot be read as a depth map");
-  if (image.type() != CV_32FC1) throw InputError(path.string() + ": not a single-channel float32 depth map");
-  return image;
-}
+cv::Mat1f readDepth(const fs::path& path) { return readDepthMapFile(path.string()); }
 
 struct EvalOptions {
   std::string ground_truth, estimate, error_map, rig;

@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "dataset/image_codecs.h"
 
 namespace hullmap::cli {
 
@@ -82,9 +82,7 @@ void writeHeatMapPng(const std::string& path, const ImageField& field, const std
   cv::putText(canvas, valueText(range.highest, unit), {bar_width - 40, bar_top + 34}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
               {0, 0, 0}, 1, cv::LINE_AA);
 
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", canvas, png)) throw RuntimeFailure(path + ": PNG encoding failed");
-  writeFileAtomically(path, std::string(png.begin(), png.end()), existing);
+  writeFileAtomically(path, encodePng(canvas, PngContent::kChart), existing);
 }
 
 }  // namespace hullmap::cli

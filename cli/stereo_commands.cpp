@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <future>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
 #include "core/atomic_file.h"

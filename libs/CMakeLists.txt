@@ -2,7 +2,7 @@
 # "folder/file.h" from libs/.
 
 add_library(hullmap_core core/atomic_file.cpp core/csv.cpp core/json_field.cpp core/progress.cpp
-  core/staging_folder.cpp core/output_check.cpp)
+  core/staging_folder.cpp core/output_check.cpp core/huge_pages.cpp)
 target_include_directories(hullmap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_core PUBLIC nlohmann_json::nlohmann_json)
 
@@ -60,6 +60,9 @@ add_library(hullmap_dataset
   dataset/dive.cpp
   dataset/trajectory.cpp
   dataset/image_file.cpp
+  dataset/png_codec.cpp
+  dataset/jpeg_codec.cpp
+  dataset/tiff_codec.cpp
   dataset/dive_check.cpp
   dataset/dive_init.cpp
   dataset/loaded_dive.cpp
@@ -67,7 +70,7 @@ add_library(hullmap_dataset
   dataset/ply_file.cpp
   dataset/fused_cloud.cpp
   dataset/triangle_mesh.cpp)
-target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgcodecs)
+target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE PNG::PNG JPEG::JPEG TIFF::TIFF)
 
 # Calibration: board detection, the lens in air, the port under water.
 add_library(hullmap_calibration
@@ -112,4 +115,4 @@ add_library(hullmap_simulator
   simulator/simulate.cpp)
 target_link_libraries(hullmap_simulator
   PUBLIC hullmap_dataset hullmap_stereo hullmap_calibration opencv_core
-  PRIVATE OpenMP::OpenMP_CXX opencv_imgcodecs)
+  PRIVATE OpenMP::OpenMP_CXX)

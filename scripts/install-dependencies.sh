@@ -8,7 +8,8 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev        # linear algebra everywhere
   libceres-dev         # non-linear least squares (calibration, fitting, bundle adjustment)
-  libopencv-dev        # image I/O, OpenCV calibration files
+  libopencv-dev        # image processing, calibration, OpenCV calibration files
+  libpng-dev libjpeg-dev libtiff-dev  # image files, coded with the formats' own libraries
   nlohmann-json3-dev   # rig files and reports
   libcli11-dev         # the command line
   libgtest-dev libgmock-dev libbenchmark-dev

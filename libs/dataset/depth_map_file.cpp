@@ -2,16 +2,17 @@
 #include "dataset/depth_map_file.h"
 
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "dataset/dive.h"
+#include "dataset/image_codecs.h"
 
 namespace hullmap {
 namespace {
 
-// The map decoded, or the reason it cannot be (`problem`).
+// The map decoded, or the reason it cannot be (`problem`); of any size
+// where `width` is negative.
 cv::Mat decodeMap(const std::string& path, int width, int height, std::string& problem) {
   std::string bytes;
   try {
@@ -28,13 +29,11 @@ cv::Mat decodeMap(const std::string& path, int width, int height, std::string& p
     problem = "is not a TIFF file";
     return {};
   }
-  const cv::Mat image =
-      cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
-  if (image.empty()) {
-    problem = "is not a whole TIFF image";
-  } else if (image.type() != CV_32FC1) {
+  const cv::Mat image = decodeTiff(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), problem);
+  if (!problem.empty()) return {};
+  if (image.type() != CV_32FC1) {
     problem = "is not a one-channel float32 image";
-  } else if (image.cols != width || image.rows != height) {
+  } else if (width >= 0 && (image.cols != width || image.rows != height)) {
     problem = "is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", the rig's camera " +
               std::to_string(width) + "x" + std::to_string(height);
   }
@@ -52,6 +51,8 @@ std::string depthMapFileProblem(const std::string& path, int width, int height) 
   decodeMap(path, width, height, problem);
   return problem;
 }
+
+cv::Mat1f readDepthMapFile(const std::string& path) { return readDepthMapFile(path, -1, -1); }
 
 cv::Mat1f readDepthMapFile(const std::string& path, int width, int height) {
   std::string problem;

@@ -20,5 +20,7 @@ std::string depthMapFileProblem(const std::string& path, int width, int height);
 
 // The map in `path`; InputError "PATH: problem" where it is not a whole one.
 cv::Mat1f readDepthMapFile(const std::string& path, int width, int height);
+// The same, of whatever size it is.
+cv::Mat1f readDepthMapFile(const std::string& path);
 
 }  // namespace hullmap

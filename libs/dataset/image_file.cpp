@@ -8,10 +8,10 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
 #include "core/error.h"
+#include "dataset/image_codecs.h"
 
 namespace hullmap {
 namespace {
@@ -84,17 +84,8 @@ std::optional<cv::Mat> readImageFile(const std::string& path, std::string* probl
     *problem = "truncated JPEG (no end-of-image marker)";
     return std::nullopt;
   }
-  cv::Mat image;
-  try {
-    image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& error) {
-    *problem = std::string("cannot be decoded: ") + error.msg;
-    return std::nullopt;
-  }
-  if (image.empty()) {
-    *problem = "cannot be decoded";
-    return std::nullopt;
-  }
+  cv::Mat image = png ? decodePng(bytes.data(), bytes.size(), *problem) : decodeJpeg(bytes.data(), end, *problem);
+  if (image.empty()) return std::nullopt;
   return image;
 }
 
@@ -144,9 +135,21 @@ cv::Mat readImageFileOrThrow(const std::string& path) {
 }
 
 void writeImageFile(const std::filesystem::path& path, const cv::Mat& image, ExistingFile existing) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(path.extension().string(), image, bytes)) throw RuntimeFailure(path.string() + ": cannot encode");
-  writeFileAtomically(path.string(), std::string(bytes.begin(), bytes.end()), existing);
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), ::tolower);
+  std::string bytes;
+  try {
+    if (extension == ".png") {
+      bytes = encodePng(image);
+    } else if (extension == ".tiff" || extension == ".tif") {
+      bytes = encodeTiff(image);
+    } else {
+      throw InputError("writes PNG (.png) or TIFF (.tiff) files");
+    }
+  } catch (const std::runtime_error& error) {
+    throw RuntimeFailure(path.string() + ": cannot encode: " + error.what());
+  }
+  writeFileAtomically(path.string(), bytes, existing);
 }
 
 cv::Mat eightBitChannel(const cv::Mat& image, int bgr_index) {

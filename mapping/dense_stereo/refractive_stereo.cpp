@@ -40,7 +40,23 @@ cv::Mat remappedLuminance(const cv::Mat& raw, const ColourRemapTables& tables) {
   };
   if (raw.channels() < 3) return remapped(0, 1);  // grey: the green channel's geometry
   cv::Mat sum(raw.rows, raw.cols, CV_32SC1, cv::Scalar(0));
-  for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_32S);
+  const bool one_geometry = tables[0].first.data == tables[1].first.data && tables[2].first.data == tables[1].first.data;
+  if (one_geometry) {
+    // Every channel through the same tables (in air): the three remapped
+    // in one pass, each sample as its own remap gives it.
+    cv::Mat colour, fine, out, planes[3];
+    if (raw.channels() == 3) {
+      colour = raw;
+    } else {
+      cv::cvtColor(raw, colour, cv::COLOR_BGRA2BGR);
+    }
+    colour.convertTo(fine, CV_16U, colour.depth() == CV_16U ? 1 : kFineGreyLevels);
+    cv::remap(fine, out, tables[1].first, tables[1].second, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+    cv::split(out, planes);
+    for (const cv::Mat& plane : planes) cv::add(sum, plane, sum, cv::noArray(), CV_32S);
+  } else {
+    for (int channel = 0; channel < 3; ++channel) cv::add(sum, remapped(channel, channel), sum, cv::noArray(), CV_32S);
+  }
   cv::Mat luminance;
   sum.convertTo(luminance, CV_16U, 1.0 / 3);
   return luminance;

@@ -47,40 +47,33 @@
 
 namespace hullmap {
 
-// The path sums and, in a workspace kept between pairs, the matching
+// In a workspace kept between pairs, the path sums and the matching
 // costs, [y][x][d], left uninitialised until written: zeroing them first
 // took a sixth of a pair's time, and fresh pages from the kernel (cleared
-// by it) a fifth, hence kept between pairs. Without a workspace kept, each
-// sweep works out every row's costs again rather than keeping them for
-// the other: that took a tenth to a sixth more of the matcher's time on
-// the demo dive (0.114 to 0.124 s against 0.105 s a pair), but in a
-// process that matches one pair the kernel clearing the cost volume's
-// fresh pages would cost more (a third of the memory).
+// by it) a fifth, hence kept between pairs. Without a workspace the
+// sweeps keep a block of rows at a time instead (sweepOwnHalf).
 struct MatchingWorkspace::Buffers {
   cv::Mat left_smooth, right_smooth;  // the images blurred, written by GaussianBlur only
   CensusImage left_census, right_census;
   std::vector<std::uint64_t> padded_right_census;  // see PaddedCensus
   size_t voxels = 0;
   std::optional<LargeBuffer<std::uint16_t>> sums;
-  std::optional<LargeBuffer<std::uint8_t>> costs;  // only in a workspace kept between pairs
+  std::optional<LargeBuffer<std::uint8_t>> costs;
   cv::Mat1s disparity16;  // the winners in 16ths, for the speckle filter
 
-  void reserve(size_t needed, bool with_costs) {
-    if (needed > voxels) {
-      sums.reset();
-      costs.reset();
-      sums.emplace(needed);
-      voxels = needed;
-    }
-    if (with_costs && !costs) costs.emplace(voxels);
+  void reserve(size_t needed) {
+    if (needed <= voxels) return;
+    sums.reset();
+    costs.reset();
+    sums.emplace(needed);
+    costs.emplace(needed);
+    voxels = needed;
   }
 };
 
 MatchingWorkspace::MatchingWorkspace() : buffers_(std::make_unique<Buffers>()) {}
 MatchingWorkspace::~MatchingWorkspace() = default;
-size_t MatchingWorkspace::bytes() const {
-  return buffers_->voxels * (sizeof(std::uint16_t) + (buffers_->costs ? sizeof(std::uint8_t) : 0));
-}
+size_t MatchingWorkspace::bytes() const { return buffers_->voxels * (sizeof(std::uint16_t) + sizeof(std::uint8_t)); }
 
 namespace {
 
@@ -319,6 +312,17 @@ class PathRows {
   std::int16_t& minimum(int x) { return minima_[x]; }
   std::int16_t minimum(int x) const { return minima_[x]; }
 
+  // Its values and minima as one run of numbers, for a copy kept elsewhere.
+  size_t storedSize() const { return values_.size() + minima_.size(); }
+  std::int16_t* storeTo(std::int16_t* out) const {
+    return std::copy(minima_.begin(), minima_.end(), std::copy(values_.begin(), values_.end(), out));
+  }
+  const std::int16_t* loadFrom(const std::int16_t* in) {
+    std::copy(in, in + values_.size(), values_.begin());
+    std::copy(in + values_.size(), in + storedSize(), minima_.begin());
+    return in + storedSize();
+  }
+
  private:
   int stride_;
   std::vector<std::int16_t> values_, minima_;
@@ -411,10 +415,11 @@ void chooseRowWinners(const std::uint16_t* sums, const std::uint8_t* costs, int 
 // registers still hold all their values (with four a pass they spilled,
 // with one a pass the costs were read four times). The four paths of
 // a sweep are summed as they go: the first pair starts `partial`; the
-// second adds it and writes the four paths' sum to the shared sums
-// (kStore) or, with the other sweep's four `stored` added, the eight paths'
-// sum to the row's totals (kTotal).
-enum class PathSum { kStart, kStore, kTotal };
+// second adds it and writes the four paths' sum to the other sweep's
+// `stored` (kStore) or, with the other sweep's four `stored` added, the
+// eight paths' sum to the row's totals (kTotal). A sweep that only
+// carries its paths on sums nothing (kNone).
+enum class PathSum { kNone, kStart, kStore, kTotal };
 struct TwoPaths {
   const std::int16_t* in[2];
   std::int16_t in_min[2], jump[2];
@@ -453,107 +458,107 @@ inline void stepTwoPaths(const std::uint8_t* __restrict cost, TwoPaths& paths, s
   paths.smallest[1] = smallest1;
 }
 
-// Everything a sweep reads and writes.
+// Everything the sweeps read.
 struct SweepContext {
   const CensusImage& left_census;
   const PaddedCensus& right_census;
   const BendTable* bends;
-  std::uint16_t* sums;        // [y][x][d]: one sweep's four paths, for the other to add
-  std::uint8_t* costs;        // [y][x][d]: each sweep's for the rows it stores, read by both; or null
   const cv::Mat& left;        // the left image, for the penalties' edges
   int width, height, disparities, first;
   int p1, p2;                 // in cost units
   const SemiGlobalOptions& options;
+};
+
+// What the sweeps write: each row's winners.
+struct SweepOutput {
   cv::Mat1f& disparity;
   cv::Mat1f& confidence;
   cv::Mat1s& disparity16;
-  std::atomic<int> rows_done[2];  // rows each sweep has finished, down (0) and up (1)
+  RowOutput row(int y) const { return {disparity.ptr<float>(y), confidence.ptr<float>(y), disparity16.ptr<short>(y)}; }
 };
 
 // Four of the eight paths (Hirschmüller 2008), row after row down the
 // image (down = +1) or up it: along the row in the sweep's direction, and
 // from the previous row straight and along both diagonals. For each
 // disparity L(p, d) = C(p, d) + min(L(p - r, d), L(p - r, d -+ 1) + P1,
-// min L(p - r) + P2) - min L(p - r).
-//
-// The two sweeps meet: for its first `stored_rows` rows the sweep works
-// out the matching costs (into the cost volume, where there is one) and
-// writes its paths' sums to the shared volume; on the rest, which the
-// other sweep has already passed, it reads the costs the other kept (or
-// works them out again), adds the other's sums to its own and chooses
-// the row's winners at once, while the row is in the cache.
-HULLMAP_VECTOR_CLONES
-void sweep(SweepContext& context, int down, int stored_rows) {
-  const int width = context.width, height = context.height, disparities = context.disparities;
-  const int p1 = context.p1;
-  const int me = down > 0 ? 0 : 1;
-  // In whole 8-bit grey levels, whatever the image's depth (the penalty's
-  // scale, jumpPenalty, is in them).
-  const bool fine = context.left.depth() == CV_16U;
-  auto intensity = [&](int x, int y) {
-    return fine ? context.left.at<std::uint16_t>(y, x) / kFineGreyLevels : context.left.at<unsigned char>(y, x);
-  };
-  // [path][x]: the previous row's values and the current row's; a path that
-  // starts at a pixel (at the image's edge) comes from a row of zeros,
-  // for which the step gives L = C.
-  std::vector<PathRows> previous(3, PathRows(width, disparities)), current = previous;
-  const PathRows start(1, disparities);
-  PathRows along(1, disparities), along_next(1, disparities);
-  std::vector<std::uint16_t> row_sums(static_cast<size_t>(width) * disparities);
-  WinnerScratch winner_scratch;
-  std::vector<std::uint16_t> partial(disparities);  // the first paths' sum at the pixel
-  CostRowScratch cost_scratch;
-  std::vector<std::uint8_t> own_row_costs(context.costs ? 0 : static_cast<size_t>(width) * disparities);  // [x][d]
-  const int first_x = down > 0 ? 0 : width - 1;
-  for (int k = 0; k < height; ++k) {
-    const int y = down > 0 ? k : height - 1 - k;
-    const bool storing = k < stored_rows;
-    if (!storing) {
-      // The other sweep must have written this row's sums (and costs).
-      const int other_rows_needed = down > 0 ? height - y : y + 1;
-      while (context.rows_done[1 - me].load(std::memory_order_acquire) < other_rows_needed) std::this_thread::yield();
-    }
-    const size_t row_offset = static_cast<size_t>(y) * width * disparities;
-    std::uint8_t* row_costs = context.costs ? context.costs + row_offset : own_row_costs.data();
-    if (storing || !context.costs) {
-      // Still in the cache when this sweep's paths read them.
-      rowCosts(context.left_census, context.right_census, context.bends, context.first, disparities, y, cost_scratch,
-               row_costs);
-    }
+// min L(p - r) + P2) - min L(p - r). Its state between rows is the last
+// row's values of the three paths that come from it (the path along a row
+// starts afresh at each); a copy of it lets the sweep start again there.
+class PathSweep {
+ public:
+  PathSweep(const SweepContext& context, int down)
+      : context_(context),
+        down_(down),
+        first_row_(down > 0 ? 0 : context.height - 1),
+        previous_(3, PathRows(context.width, context.disparities)),
+        current_(previous_),
+        start_(1, context.disparities),
+        along_(1, context.disparities),
+        along_next_(1, context.disparities),
+        partial_(context.disparities) {}
+
+  int down() const { return down_; }
+  // Its state (previous_) as one run of numbers, and back.
+  size_t stateSize() const { return previous_.size() * previous_[0].storedSize(); }
+  void saveState(std::int16_t* out) const {
+    for (const PathRows& path : previous_) out = path.storeTo(out);
+  }
+  void restoreState(const std::int16_t* in) {
+    for (PathRows& path : previous_) in = path.loadFrom(in);
+  }
+
+  // Row y, the next in the sweep's direction (or the first, or the one
+  // after a restored state), with its matching costs ([x][d]). kStore
+  // writes the four paths' sums to `stored_row`; kTotal adds those the
+  // other sweep stored there and writes the eight paths' to `total_row`.
+  // (Inlined into each caller's vector versions.)
+  template <PathSum kSum>
+  [[gnu::always_inline]] inline void stepRow(int y, const std::uint8_t* row_costs, std::uint16_t* stored_row,
+                                     std::uint16_t* total_row) {
+    const int width = context_.width, disparities = context_.disparities, p1 = context_.p1, p2 = context_.p2;
+    const int down = down_, first_x = down > 0 ? 0 : width - 1;
+    const bool first_row = y == first_row_;
+    // In whole 8-bit grey levels, whatever the image's depth (the penalty's
+    // scale, jumpPenalty, is in them).
+    const cv::Mat& left = context_.left;
+    const bool fine = left.depth() == CV_16U;
+    auto intensity = [&](int x, int row) {
+      return fine ? left.at<std::uint16_t>(row, x) / kFineGreyLevels : left.at<unsigned char>(row, x);
+    };
+    PathRows* previous = previous_.data();
+    PathRows* current = current_.data();
     for (int x = first_x; x >= 0 && x < width; x += down) {
       const std::uint8_t* cost = row_costs + static_cast<size_t>(x) * disparities;
-      // Where each path comes from (its values and minimum) and goes to.
+      // Where each path comes from (its values and minimum) and goes to;
+      // a path that starts at a pixel (at the image's edge) comes from a
+      // row of zeros, for which the step gives L = C.
       const std::int16_t* from[4];
       std::int16_t from_minimum[4];
       int jump[4];
-      from[0] = x == first_x ? start.values(0) : along.values(0);
-      from_minimum[0] = x == first_x ? start.minimum(0) : along.minimum(0);
-      jump[0] = x == first_x ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(x - down, y)));
+      from[0] = x == first_x ? start_.values(0) : along_.values(0);
+      from_minimum[0] = x == first_x ? start_.minimum(0) : along_.minimum(0);
+      jump[0] = x == first_x ? 0 : jumpPenalty(p1, p2, std::abs(intensity(x, y) - intensity(x - down, y)));
       for (int path = 0; path < 3; ++path) {
         // From the previous row (above going down, below going up): left of x, at x, right of it.
         const int from_x = x + (path - 1);
-        const bool starts = k == 0 || from_x < 0 || from_x >= width;
-        from[path + 1] = starts ? start.values(0) : previous[path].values(from_x);
-        from_minimum[path + 1] = starts ? start.minimum(0) : previous[path].minimum(from_x);
-        jump[path + 1] =
-            starts ? 0 : jumpPenalty(p1, context.p2, std::abs(intensity(x, y) - intensity(from_x, y - down)));
+        const bool starts = first_row || from_x < 0 || from_x >= width;
+        from[path + 1] = starts ? start_.values(0) : previous[path].values(from_x);
+        from_minimum[path + 1] = starts ? start_.minimum(0) : previous[path].minimum(from_x);
+        jump[path + 1] = starts ? 0 : jumpPenalty(p1, p2, std::abs(intensity(x, y) - intensity(from_x, y - down)));
       }
-      std::int16_t* to[4] = {along_next.values(0), current[0].values(x), current[1].values(x), current[2].values(x)};
-      std::int16_t* to_minimum[4] = {&along_next.minimum(0), &current[0].minimum(x), &current[1].minimum(x),
+      std::int16_t* to[4] = {along_next_.values(0), current[0].values(x), current[1].values(x), current[2].values(x)};
+      std::int16_t* to_minimum[4] = {&along_next_.minimum(0), &current[0].minimum(x), &current[1].minimum(x),
                                      &current[2].minimum(x)};
-      std::uint16_t* stored = context.sums + row_offset + static_cast<size_t>(x) * disparities;
-      std::uint16_t* total = row_sums.data() + static_cast<size_t>(x) * disparities;
-      if (!storing) {
-        // The other sweep wrote these sums long ago, out of the caches:
-        // asked for a few pixels ahead, they arrive in time.
+      std::uint16_t* stored = stored_row ? stored_row + static_cast<size_t>(x) * disparities : nullptr;
+      std::uint16_t* total = total_row ? total_row + static_cast<size_t>(x) * disparities : nullptr;
+      if constexpr (kSum == PathSum::kTotal) {
+        // The other sweep wrote these sums a while ago, perhaps out of the
+        // caches: asked for a few pixels ahead, they arrive in time.
         constexpr int kPixelsAhead = 4;
         const int ahead_x = x + kPixelsAhead * down;
         if (ahead_x >= 0 && ahead_x < width) {
-          const char* ahead =
-              reinterpret_cast<const char*>(context.sums + row_offset + static_cast<size_t>(ahead_x) * disparities);
-          for (size_t byte = 0; byte < disparities * sizeof(std::uint16_t); byte += 64) {
-            __builtin_prefetch(ahead + byte);
-          }
+          const char* ahead = reinterpret_cast<const char*>(stored_row + static_cast<size_t>(ahead_x) * disparities);
+          for (size_t byte = 0; byte < disparities * sizeof(std::uint16_t); byte += 64) __builtin_prefetch(ahead + byte);
         }
       }
       auto pathsOf = [&](int first_path) {
@@ -569,26 +574,148 @@ void sweep(SweepContext& context, int down, int stored_rows) {
       };
       TwoPaths first_pair = pathsOf(0), second_pair = pathsOf(2);
       const auto penalty = static_cast<std::int16_t>(p1);
-      stepTwoPaths<PathSum::kStart>(cost, first_pair, penalty, disparities, partial.data(), stored, total);
-      if (storing) {
-        stepTwoPaths<PathSum::kStore>(cost, second_pair, penalty, disparities, partial.data(), stored, total);
-      } else {
-        stepTwoPaths<PathSum::kTotal>(cost, second_pair, penalty, disparities, partial.data(), stored, total);
-      }
+      constexpr PathSum kFirst = kSum == PathSum::kNone ? PathSum::kNone : PathSum::kStart;
+      stepTwoPaths<kFirst>(cost, first_pair, penalty, disparities, partial_.data(), stored, total);
+      stepTwoPaths<kSum>(cost, second_pair, penalty, disparities, partial_.data(), stored, total);
       for (int i = 0; i < 2; ++i) {
         *to_minimum[i] = first_pair.smallest[i];
         *to_minimum[2 + i] = second_pair.smallest[i];
       }
-      std::swap(along, along_next);
+      std::swap(along_, along_next_);
     }
-    std::swap(previous, current);
-    if (!storing) {
-      chooseRowWinners(row_sums.data(), row_costs, width, context.first, disparities, context.options,
-                       winner_scratch,
-                       {context.disparity.ptr<float>(y), context.confidence.ptr<float>(y),
-                        context.disparity16.ptr<short>(y)});
+    std::swap(previous_, current_);
+  }
+
+ private:
+  const SweepContext& context_;
+  int down_, first_row_;
+  std::vector<PathRows> previous_, current_;  // [path][x]: the previous row's values and the current row's
+  const PathRows start_;      // zeros
+  PathRows along_, along_next_;
+  std::vector<std::uint16_t> partial_;  // the first paths' sum at the pixel
+};
+
+// The row of a sweep's k-th step.
+int rowOfStep(const PathSweep& sweep, int k, int height) { return sweep.down() > 0 ? k : height - 1 - k; }
+
+// With a workspace kept between pairs: the two sweeps meet. For its first
+// `stored_rows` rows the sweep works out the matching costs into the
+// shared cost volume and writes its paths' sums to the shared sum volume;
+// on the rest, which the other sweep has already passed, it reads the
+// costs the other kept, adds the other's sums to its own and chooses the
+// row's winners at once, while the row is in the cache. `rows_done`
+// counts the rows each has finished, down (0) and up (1).
+struct SharedVolumes {
+  std::uint16_t* sums;   // [y][x][d]: one sweep's four paths, for the other to add
+  std::uint8_t* costs;   // [y][x][d]
+  std::atomic<int> rows_done[2];
+};
+HULLMAP_VECTOR_CLONES
+void sweepSharingVolumes(const SweepContext& context, SharedVolumes& volumes, const SweepOutput& output, int down,
+                         int stored_rows) {
+  const int width = context.width, height = context.height, disparities = context.disparities;
+  const int me = down > 0 ? 0 : 1;
+  PathSweep paths(context, down);
+  std::vector<std::uint16_t> row_sums(static_cast<size_t>(width) * disparities);
+  WinnerScratch winner_scratch;
+  CostRowScratch cost_scratch;
+  for (int k = 0; k < height; ++k) {
+    const int y = rowOfStep(paths, k, height);
+    const size_t row_offset = static_cast<size_t>(y) * width * disparities;
+    std::uint8_t* row_costs = volumes.costs + row_offset;
+    std::uint16_t* stored = volumes.sums + row_offset;
+    if (k < stored_rows) {
+      // Still in the cache when this sweep's paths read them.
+      rowCosts(context.left_census, context.right_census, context.bends, context.first, disparities, y, cost_scratch,
+               row_costs);
+      paths.stepRow<PathSum::kStore>(y, row_costs, stored, nullptr);
+    } else {
+      // The other sweep must have written this row's sums and costs.
+      const int other_rows_needed = down > 0 ? height - y : y + 1;
+      while (volumes.rows_done[1 - me].load(std::memory_order_acquire) < other_rows_needed) std::this_thread::yield();
+      paths.stepRow<PathSum::kTotal>(y, row_costs, stored, row_sums.data());
+      chooseRowWinners(row_sums.data(), row_costs, width, context.first, disparities, context.options, winner_scratch,
+                       output.row(y));
     }
-    context.rows_done[me].store(k + 1, std::memory_order_release);
+    volumes.rows_done[me].store(k + 1, std::memory_order_release);
+  }
+}
+
+// Without a workspace (one pair in a process, whose fresh pages the kernel
+// must clear, a tenth of a millisecond to milliseconds per MB on a virtual
+// machine): the sums of only a block of rows at a time. Each sweep first
+// carries its paths over its own half of the image (the upper half going
+// down), keeping its state every kBlockRows rows (a checkpoint). Then it
+// goes on over the other half, block by block: the other sweep's paths
+// over the block are worked out again from the other's checkpoint, their
+// sums kept, and this sweep adds its own to them and chooses the winners.
+// A sixth of the memory of the sum volume's or less (about 65 MB at 1282
+// x 1110 and 128 disparities, against 364 MB), for half as many path
+// steps again; the same sums, so the same disparities.
+constexpr int kBlockRows = 32;
+
+// The rows of a sweep's own half: its first `ownRows` steps.
+int ownRows(const PathSweep& sweep, int height) { return sweep.down() > 0 ? height / 2 : height - height / 2; }
+
+// A sweep's states at the start of each block of its own half.
+class Checkpoints {
+ public:
+  Checkpoints(const PathSweep& sweep, int height)
+      : state_size_(sweep.stateSize()),
+        states_(state_size_ * static_cast<size_t>((ownRows(sweep, height) + kBlockRows - 1) / kBlockRows)) {}
+  std::int16_t* at(int block) { return states_.get() + block * state_size_; }
+  const std::int16_t* at(int block) const { return states_.get() + block * state_size_; }
+
+ private:
+  size_t state_size_;
+  LargeBuffer<std::int16_t> states_;
+};
+
+HULLMAP_VECTOR_CLONES
+void sweepOwnHalf(const SweepContext& context, PathSweep& paths, Checkpoints& checkpoints) {
+  std::vector<std::uint8_t> row_costs(static_cast<size_t>(context.width) * context.disparities);
+  CostRowScratch cost_scratch;
+  for (int k = 0; k < ownRows(paths, context.height); ++k) {
+    if (k % kBlockRows == 0) paths.saveState(checkpoints.at(k / kBlockRows));
+    const int y = rowOfStep(paths, k, context.height);
+    rowCosts(context.left_census, context.right_census, context.bends, context.first, context.disparities, y,
+             cost_scratch, row_costs.data());
+    paths.stepRow<PathSum::kNone>(y, row_costs.data(), nullptr, nullptr);
+  }
+}
+
+// `paths` as sweepOwnHalf left it; `other_checkpoints` those of the other
+// direction's own half, which this one now crosses.
+HULLMAP_VECTOR_CLONES
+void sweepOtherHalf(const SweepContext& context, const SweepOutput& output, PathSweep& paths,
+                    const Checkpoints& other_checkpoints) {
+  const int width = context.width, height = context.height, disparities = context.disparities;
+  const size_t row_voxels = static_cast<size_t>(width) * disparities;
+  PathSweep other(context, -paths.down());
+  const int other_rows = ownRows(other, height);
+  LargeBuffer<std::uint8_t> block_costs(kBlockRows * row_voxels);
+  LargeBuffer<std::uint16_t> block_sums(kBlockRows * row_voxels);
+  std::vector<std::uint16_t> row_sums(row_voxels);
+  CostRowScratch cost_scratch;
+  WinnerScratch winner_scratch;
+  // The other's blocks in this sweep's order: its last block first.
+  for (int block = (other_rows - 1) / kBlockRows; block >= 0; --block) {
+    const int begin = block * kBlockRows, end = std::min(begin + kBlockRows, other_rows);  // the other's steps
+    other.restoreState(other_checkpoints.at(block));
+    for (int k = begin; k < end; ++k) {
+      const int y = rowOfStep(other, k, height);
+      std::uint8_t* row_costs = &block_costs[(k - begin) * row_voxels];
+      rowCosts(context.left_census, context.right_census, context.bends, context.first, disparities, y, cost_scratch,
+               row_costs);
+      other.stepRow<PathSum::kStore>(y, row_costs, &block_sums[(k - begin) * row_voxels], nullptr);
+    }
+    for (int k = end - 1; k >= begin; --k) {
+      const int y = rowOfStep(other, k, height);
+      const std::uint8_t* row_costs = &block_costs[(k - begin) * row_voxels];
+      paths.stepRow<PathSum::kTotal>(y, row_costs, &block_sums[(k - begin) * row_voxels], row_sums.data());
+      chooseRowWinners(row_sums.data(), row_costs, width, context.first, disparities, context.options, winner_scratch,
+                       output.row(y));
+    }
   }
 }
 
@@ -607,9 +734,8 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
     throw InputError("semi-global matching: the bend table does not cover the disparities searched");
   }
   const int width = left.cols, height = left.rows, disparities = options.disparities;
-  MatchingWorkspace own_workspace;
+  MatchingWorkspace own_workspace;  // for the census images; its volumes stay empty
   MatchingWorkspace::Buffers& buffers = (workspace ? *workspace : own_workspace).buffers();
-  buffers.reserve(static_cast<size_t>(width) * height * disparities, workspace != nullptr);
   // Census bits of a flat, noisy patch flip with the noise; a slight blur
   // first steadies them (on the simulator's demo dive sigma 1 px doubles
   // the pixels that pass the checks, 7.7 % to 14.8 %, for a median error
@@ -633,24 +759,44 @@ DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const Be
   cv::Mat1s& disparity16 = buffers.disparity16;
   disparity16.create(height, width);
   disparity16.setTo(-16);
-  SweepContext context{buffers.left_census, right_census, bends, buffers.sums->get(),
-                       buffers.costs ? buffers.costs->get() : nullptr,
-                       left, width, height, disparities, options.min_disparity,
-                       options.p1 * kCostScale, options.p2 * kCostScale, options,
-                       disparity, confidence, disparity16, {}};
-  context.rows_done[0] = context.rows_done[1] = 0;
+  const SweepContext context{buffers.left_census, right_census, bends, left, width, height, disparities,
+                             options.min_disparity, options.p1 * kCostScale, options.p2 * kCostScale, options};
+  const SweepOutput output{disparity, confidence, disparity16};
+  if (workspace) {
+    buffers.reserve(static_cast<size_t>(width) * height * disparities);
+    SharedVolumes volumes{buffers.sums->get(), buffers.costs->get(), {}};
+    volumes.rows_done[0] = volumes.rows_done[1] = 0;
 #pragma omp parallel num_threads(2)
-  {
-    if (omp_get_num_threads() == 2) {
-      // They meet in the middle: each stores the half it reaches first.
-      if (omp_get_thread_num() == 0) {
-        sweep(context, +1, height / 2);
-      } else {
-        sweep(context, -1, height - height / 2);
+    {
+      if (omp_get_num_threads() == 2) {
+        // They meet in the middle: each stores the half it reaches first.
+        if (omp_get_thread_num() == 0) {
+          sweepSharingVolumes(context, volumes, output, +1, height / 2);
+        } else {
+          sweepSharingVolumes(context, volumes, output, -1, height - height / 2);
+        }
+      } else {  // one thread (inside another parallel region): all down, then all up
+        sweepSharingVolumes(context, volumes, output, +1, height);
+        sweepSharingVolumes(context, volumes, output, -1, 0);
       }
-    } else {  // one thread (inside another parallel region): all down, then all up
-      sweep(context, +1, height);
-      sweep(context, -1, 0);
+    }
+  } else {
+    PathSweep down(context, +1), up(context, -1);
+    Checkpoints down_checkpoints(down, height), up_checkpoints(up, height);
+#pragma omp parallel num_threads(2)
+    {
+      if (omp_get_num_threads() == 2) {
+        const bool going_down = omp_get_thread_num() == 0;
+        PathSweep& paths = going_down ? down : up;
+        sweepOwnHalf(context, paths, going_down ? down_checkpoints : up_checkpoints);
+#pragma omp barrier
+        sweepOtherHalf(context, output, paths, going_down ? up_checkpoints : down_checkpoints);
+      } else {  // one thread: both halves' first passes, then both second ones
+        sweepOwnHalf(context, down, down_checkpoints);
+        sweepOwnHalf(context, up, up_checkpoints);
+        sweepOtherHalf(context, output, down, up_checkpoints);
+        sweepOtherHalf(context, output, up, down_checkpoints);
+      }
     }
   }
   // Islands of disparity too small to be surfaces.

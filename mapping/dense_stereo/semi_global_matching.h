@@ -109,9 +109,11 @@ class MatchingWorkspace {
 // min_disparity >= 0 (InputError
 // otherwise). Two threads, one sweeping down the image and one up. With
 // the caller's workspace it takes width x height x disparities x 3 bytes
-// of it; without one, 2 bytes of its own, working each row's costs out
-// once per sweep instead of keeping them (the same disparities, a tenth
-// to a sixth slower, a third less fresh memory for the kernel to clear).
+// of it; without one, the sums of a block of rows at a time and the
+// sweeps' states every block (about a sixth of that at 1282 x 1110 and
+// 128 disparities), working out half the path steps twice: the same
+// disparities, for a process that matches one pair and whose fresh pages
+// the kernel would otherwise clear.
 DisparityMap matchSemiGlobal(const cv::Mat& left, const cv::Mat& right, const BendTable* bends,
                              const SemiGlobalOptions& options = {}, MatchingWorkspace* workspace = nullptr);
 

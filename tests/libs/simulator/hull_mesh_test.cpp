@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <unordered_map>
 
 #include "core/atomic_file.h"
+#include "dataset/depth_map_file.h"
 #include "dataset/trajectory.h"
 #include "rig/default_rig.h"
 #include "simulator/hull_scene.h"
@@ -172,7 +172,7 @@ TEST(HullMesh, TheGroundTruthDepthLiesOnTheGroundTruthMesh) {
     const RigidTransform world_from_camera = std::string(side) == "left"
                                                  ? poses[0].world_from_camera
                                                  : poses[0].world_from_camera * rig.right_from_left.inverse();
-    const cv::Mat depth = cv::imread((truth / "depth" / (std::string(side) + "_000000.tiff")).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat depth = readDepthMapFile((truth / "depth" / (std::string(side) + "_000000.tiff")).string());
     ASSERT_EQ(depth.type(), CV_32FC1);
     for (int v = 3; v < depth.rows; v += 9) {
       for (int u = 5; u < depth.cols; u += 9) {

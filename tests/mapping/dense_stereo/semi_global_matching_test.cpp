@@ -91,27 +91,42 @@ TEST(SemiGlobalMatching, FollowsTheEpipolarCurvesOffTheRows) {
   EXPECT_GT(along.completeness * along.within_half_px, rows.completeness * rows.within_half_px);
 }
 
+bool sameBytes(const DisparityMap& a, const DisparityMap& b) {
+  // NaN compares unequal to itself: compare the bytes.
+  return a.disparity.size() == b.disparity.size() &&
+         std::memcmp(a.disparity.data, b.disparity.data, a.disparity.total() * sizeof(float)) == 0 &&
+         std::memcmp(a.confidence.data, b.confidence.data, a.confidence.total() * sizeof(float)) == 0;
+}
+
 // On one thread (inside another parallel region) the two sweeps run one
 // after the other instead of meeting in the middle; a reused workspace
-// holds the last pair's sums. Neither changes a single disparity, and the
-// images given stay as they were.
-TEST(SemiGlobalMatching, GivesTheSameDisparitiesOnOneThreadAndWithAReusedWorkspace) {
-  const auto [left, right] = shiftedPair(23.3, 0);
+// holds the last pair's sums; without a workspace the sweeps keep a block
+// of rows' sums at a time and work the other's paths out again. None of
+// these changes a single disparity, and the images given stay as they
+// were. 241 rows: halves of 120 and 121 rows, neither a whole number of
+// the blocks of 32.
+TEST(SemiGlobalMatching, GivesTheSameDisparitiesWithOrWithoutAWorkspaceOnOneThreadOrTwo) {
+  const auto [full_left, full_right] = shiftedPair(23.3, 0);
   const auto [other_left, other_right] = shiftedPair(17.6, 0);
+  cv::Mat1b left, right;
+  cv::vconcat(full_left, full_left.rowRange(0, 1), left);
+  cv::vconcat(full_right, full_right.rowRange(0, 1), right);
   const cv::Mat1b left_before = left.clone();
   const DisparityMap two_threads = matchSemiGlobal(left, right, nullptr, smallRange());
   EXPECT_EQ(cv::norm(left, left_before, cv::NORM_INF), 0.0);  // the input left as it was
   MatchingWorkspace workspace;
   matchSemiGlobal(other_left, other_right, nullptr, smallRange(), &workspace);
   EXPECT_EQ(workspace.bytes(), static_cast<size_t>(320 * 240 * 48 * 3));  // a 16-bit sum and a cost per pixel and disparity
+  const DisparityMap two_threads_in_workspace = matchSemiGlobal(left, right, nullptr, smallRange(), &workspace);
   const int levels = omp_get_max_active_levels();
   omp_set_max_active_levels(0);  // every parallel region on one thread
-  const DisparityMap one_thread = matchSemiGlobal(left, right, nullptr, smallRange(), &workspace);
+  const DisparityMap one_thread_in_workspace = matchSemiGlobal(left, right, nullptr, smallRange(), &workspace);
+  const DisparityMap one_thread = matchSemiGlobal(left, right, nullptr, smallRange());
   omp_set_max_active_levels(levels);
-  // NaN compares unequal to itself: compare the bytes.
-  ASSERT_EQ(one_thread.disparity.size(), two_threads.disparity.size());
-  EXPECT_EQ(std::memcmp(one_thread.disparity.data, two_threads.disparity.data, two_threads.disparity.total() * sizeof(float)), 0);
-  EXPECT_EQ(cv::norm(one_thread.confidence, two_threads.confidence, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(sameBytes(two_threads_in_workspace, two_threads));
+  EXPECT_TRUE(sameBytes(one_thread_in_workspace, two_threads));
+  EXPECT_TRUE(sameBytes(one_thread, two_threads));
+  EXPECT_GT(cv::countNonZero(two_threads.confidence > 0), 241 * 200);  // it matched: the comparisons compare something
 }
 
 TEST(SemiGlobalMatching, LeavesATexturelessImageUnmatched) {
