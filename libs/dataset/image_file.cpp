@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <vector>
 
@@ -60,7 +59,16 @@ std::optional<cv::Mat> readImageFile(const std::string& path, std::string* probl
     *problem = errno == ENOENT ? "missing" : std::string("cannot be read: ") + std::strerror(errno);
     return std::nullopt;
   }
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Read whole at once (a byte at a time, through stream iterators, took
+  // 10 ms for a 2.4 MB frame).
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  std::vector<unsigned char> bytes(static_cast<size_t>(std::max<std::streamoff>(size, 0)));
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
+    *problem = "cannot be read";
+    return std::nullopt;
+  }
   if (bytes.empty()) {
     *problem = "empty file";
     return std::nullopt;

@@ -144,6 +144,7 @@ std::string encodePng(const cv::Mat& image, PngContent content) {
     throw InputError("PNG holds 8 or 16-bit images with 1, 3 or 4 channels");
   }
   std::string out;
+  out.reserve(image.total() * image.elemSize() / 2);  // a guess at the compressed size, to grow by few copies
   std::vector<png_bytep> rows;
   PngMessages messages;
   if (!encodeInto(image, content, out, rows, messages)) throw RuntimeFailure("PNG encoding failed: " + messages.error);

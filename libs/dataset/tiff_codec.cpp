@@ -139,6 +139,7 @@ std::string encodeTiff(const cv::Mat& image) {
     throw InputError("TIFF maps are one-channel 8-bit, 16-bit or float32 images");
   }
   std::string out;
+  out.reserve(image.total() * image.elemSize() + 4096);  // the samples and the directory: written without a copy
   MemoryFile file;
   file.sink = &out;
   {
