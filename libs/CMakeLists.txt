@@ -2,7 +2,7 @@
 # "folder/file.h" from libs/.
 
 add_library(hullmap_core core/atomic_file.cpp core/csv.cpp core/json_field.cpp core/progress.cpp
-  core/staging_folder.cpp core/output_check.cpp core/huge_pages.cpp)
+  core/staging_folder.cpp core/output_check.cpp core/huge_pages.cpp core/reproducible_heap.cpp)
 target_include_directories(hullmap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_core PUBLIC nlohmann_json::nlohmann_json)
 

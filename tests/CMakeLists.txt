@@ -28,6 +28,7 @@ hullmap_test(test_staging_folder libs/core/staging_folder_test.cpp hullmap_core)
 hullmap_test(test_output_check libs/core/output_check_test.cpp hullmap_core)
 hullmap_test(test_lanes libs/core/lanes_test.cpp hullmap_core)
 hullmap_test(test_ordered_work libs/core/ordered_work_test.cpp hullmap_core Threads::Threads)
+hullmap_test(test_reproducible_heap libs/core/reproducible_heap_test.cpp hullmap_core Threads::Threads)
 hullmap_test(test_seawater libs/optics/seawater_test.cpp hullmap_optics)
 hullmap_test(test_pressure libs/optics/pressure_test.cpp hullmap_optics)
 hullmap_test(test_air libs/optics/air_test.cpp hullmap_optics)
@@ -79,7 +80,7 @@ hullmap_test(test_multi_view_fusion mapping/fusion/multi_view_fusion_test.cpp hu
 hullmap_test(test_cloud_filters mapping/fusion/cloud_filters_test.cpp hullmap_fusion)
 
 # The meshing stage.
-hullmap_test(test_meshing meshing/meshing_test.cpp hullmap_meshing OpenMP::OpenMP_CXX)
+hullmap_test(test_meshing meshing/meshing_test.cpp hullmap_meshing OpenMP::OpenMP_CXX Threads::Threads)
 hullmap_test(test_mesh_evaluation meshing/mesh_evaluation_test.cpp hullmap_meshing)
 hullmap_test(test_cloud_tiles meshing/tiling/cloud_tiles_test.cpp hullmap_meshing)
 hullmap_test(test_tiled_reconstruction meshing/tiling/tiled_reconstruction_test.cpp hullmap_meshing)

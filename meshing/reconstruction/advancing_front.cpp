@@ -4,7 +4,10 @@
 #include <CGAL/Advancing_front_surface_reconstruction.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <boost/iterator/function_output_iterator.hpp>
 #include <cmath>
+
+#include "core/reproducible_heap.h"
 
 namespace hullmap {
 namespace {
@@ -41,17 +44,21 @@ std::vector<std::array<std::uint32_t, 3>> advancingFrontSurface(const std::vecto
   std::vector<Point> cgal_points;
   cgal_points.reserve(points.size());
   for (const Eigen::Vector3f& p : points) cgal_points.emplace_back(p.x(), p.y(), p.z());
-  std::vector<std::array<std::size_t, 3>> facets;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
   if (cgal_points.size() >= 3) {
-    CGAL::advancing_front_surface_reconstruction(cgal_points.begin(), cgal_points.end(), std::back_inserter(facets),
+    // The front keeps its candidates ordered by pointer where their
+    // priorities tie: on a heap of its own, started afresh, the surface
+    // is the same whatever the thread did before (core/reproducible_heap.h).
+    const ReproducibleHeapScope heap;
+    auto keep = [&triangles](const std::array<std::size_t, 3>& facet) {
+      const ReproducibleHeapScope::Pause pause;  // the triangles outlive the heap
+      triangles.push_back({static_cast<std::uint32_t>(facet[0]), static_cast<std::uint32_t>(facet[1]),
+                           static_cast<std::uint32_t>(facet[2])});
+    };
+    CGAL::advancing_front_surface_reconstruction(cgal_points.begin(), cgal_points.end(),
+                                                 boost::make_function_output_iterator(keep),
                                                  BoundedPerimeter{options.max_perimeter_m}, options.radius_ratio_bound,
                                                  options.beta);
-  }
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  triangles.reserve(facets.size());
-  for (const auto& facet : facets) {
-    triangles.push_back({static_cast<std::uint32_t>(facet[0]), static_cast<std::uint32_t>(facet[1]),
-                         static_cast<std::uint32_t>(facet[2])});
   }
   return triangles;
 }

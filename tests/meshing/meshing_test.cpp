@@ -7,7 +7,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <memory>
 #include <random>
+#include <thread>
 
 #include "cleanup/mesh_cleanup.h"
 #include "reconstruction/advancing_front.h"
@@ -147,6 +149,29 @@ TEST(AdvancingFront, CoversAPlateAndLeavesWhatWasNotSeenOpen) {
   for (const auto& f : faces) {
     for (std::uint32_t v : f) ASSERT_LT(v, points.size());
   }
+}
+
+// Points on an exact grid, half of them lifted a little: many candidate
+// triangles tie, and CGAL orders tied candidates by pointer. The surface
+// is the same whatever the thread allocated before (core/reproducible_heap.h).
+TEST(AdvancingFront, GivesTheSameSurfaceWhateverItsThreadDidBefore) {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i <= 60; ++i) {
+    for (int j = 0; j <= 60; ++j) points.emplace_back(0.001f * i, 0.001f * j, (i + j) % 2 ? 0.0002f : 0.0f);
+  }
+  const auto first = advancingFrontSurface(points, AdvancingFrontOptions{});
+  std::vector<std::array<std::uint32_t, 3>> after_other_work;
+  std::thread thread([&] {
+    std::vector<std::unique_ptr<std::vector<float>>> clutter;
+    for (int i = 0; i < 20000; ++i) {
+      clutter.push_back(std::make_unique<std::vector<float>>(1 + i % 97));
+      if (i % 3 == 0) clutter[i / 3].reset();
+    }
+    after_other_work = advancingFrontSurface(points, AdvancingFrontOptions{});
+  });
+  thread.join();
+  EXPECT_GT(first.size(), 6000u);
+  EXPECT_EQ(after_other_work, first);
 }
 
 TEST(MeshCleanup, FillsSmallHolesKeepsLargeOnesAndDecimatesAFlatPlate) {
