@@ -72,8 +72,10 @@ void prepareProcessMemory() {
   // is the next one's memory, its pages already faulted in.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  static HugePageImageAllocator allocator;
-  cv::Mat::setDefaultAllocator(&allocator);
+  // Never destroyed: images freed while the program exits (OpenCV's own
+  // static ones among them) still need it.
+  static HugePageImageAllocator* const allocator = new HugePageImageAllocator;
+  cv::Mat::setDefaultAllocator(allocator);
 }
 
 }  // namespace hullmap::cli
