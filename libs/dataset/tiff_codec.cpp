@@ -78,7 +78,7 @@ std::unique_ptr<TIFF, CloseTiff> openInMemory(MemoryFile& file, const char* mode
   const std::unique_ptr<TIFFOpenOptions, FreeOptions> options(TIFFOpenOptionsAlloc());
   TIFFOpenOptionsSetErrorHandlerExtR(options.get(), recordError, &file);
   TIFFOpenOptionsSetWarningHandlerExtR(options.get(), ignoreWarning, &file);
-  return std::unique_ptr<TIFF, CloseTiff>(TIFFClientOpenExt("memory", mode, &file, readBytes, writeBytes, seekTo,
+  return std::unique_ptr<TIFF, CloseTiff>(TIFFClientOpenExt("TIFF", mode, &file, readBytes, writeBytes, seekTo,
                                                             closeNothing, sizeOf, mapNothing, unmapNothing,
                                                             options.get()));
 }

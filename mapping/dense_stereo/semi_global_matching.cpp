@@ -649,7 +649,7 @@ void sweepSharingVolumes(const SweepContext& context, SharedVolumes& volumes, co
 // goes on over the other half, block by block: the other sweep's paths
 // over the block are worked out again from the other's checkpoint, their
 // sums kept, and this sweep adds its own to them and chooses the winners.
-// A sixth of the memory of the sum volume's or less (about 65 MB at 1282
+// A sixth of the memory of the sum volume or less (about 67 MB at 1282
 // x 1110 and 128 disparities, against 364 MB), for half as many path
 // steps again; the same sums, so the same disparities.
 constexpr int kBlockRows = 32;
