@@ -83,7 +83,8 @@ bool inReservedSpace(const void* pointer) {
   return space && p >= space && p < space + kSlotBytes * kSlots;
 }
 
-// The block of `bytes` at `top`, committing the address space it needs.
+// Makes the thread's slot readable and writable up to `end`, in steps of
+// kCommitStep (address space beyond the slot: bad_alloc).
 void commitUpTo(ThreadHeap& heap, const char* end) {
   if (end <= heap.committed) return;
   if (end > heap.base + kSlotBytes) throw std::bad_alloc();

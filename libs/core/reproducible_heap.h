@@ -47,8 +47,9 @@ class ReproducibleHeapScope {
     bool was_active_;
   };
 
-  // The bytes of the thread's heap handed out so far in this scope (blocks
-  // and their headers, less nothing freed): for tests and reports.
+  // How far this scope has taken fresh blocks from the thread's range, in
+  // bytes (headers included; freed blocks reused do not add to it); 0
+  // outside a scope. For tests and reports.
   static std::uint64_t bytesTaken();
 };
 
