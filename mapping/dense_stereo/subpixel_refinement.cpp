@@ -154,14 +154,20 @@ class DisparitySlopes {
 // and so the depths are the same bytes on every target.
 constexpr int kSumLanes = 8;
 
-// The window's pixels, row after row, padded to whole groups of lanes with
-// pixels of weight 0 (the centre, so that they read valid memory).
+// The window's pixels in groups of kSumLanes. The first groups are runs of
+// kSumLanes neighbours along a window row (for a window of 9 px a side,
+// its columns -4 to 3): their partners lie side by side in the right
+// image, so that they can be read with a few plain vector loads rather
+// than a gather (see windowSums). The pixels left over (the column 4 of
+// every row) follow, padded to a whole group with pixels of weight 0 (the
+// centre, so that they read valid memory).
 struct WindowSamples {
   std::vector<float> i, j;        // offsets from the centre pixel
   std::vector<float> weight;      // 1, or 0 for the padding
   std::vector<int> right_row;     // (j + r) rows of the right image down from the window's top row, in floats
   std::vector<int> left_offset;   // from the centre pixel in the left image, in floats
   int pixels = 0;                 // without the padding
+  int run_samples = 0;            // the samples in runs along a row: the first run_samples / kSumLanes groups
 
   WindowSamples(int r, size_t left_stride, size_t right_stride) {
     auto add = [&](int row, int column, float w) {
@@ -171,14 +177,26 @@ struct WindowSamples {
       right_row.push_back((row + r) * static_cast<int>(right_stride));
       left_offset.push_back(row * static_cast<int>(left_stride) + column);
     };
+    const int side = 2 * r + 1, runs_per_row = side / kSumLanes, run_columns = runs_per_row * kSumLanes;
     for (int row = -r; row <= r; ++row) {
-      for (int column = -r; column <= r; ++column) add(row, column, 1);
+      for (int column = -r; column < -r + run_columns; ++column) add(row, column, 1);
+    }
+    run_samples = static_cast<int>(i.size());
+    for (int row = -r; row <= r; ++row) {
+      for (int column = -r + run_columns; column <= r; ++column) add(row, column, 1);
     }
     pixels = static_cast<int>(i.size());
     while (i.size() % kSumLanes != 0) add(0, 0, 0);
   }
   int count() const { return static_cast<int>(i.size()); }
 };
+
+// How far outside the right image (in columns, either side) the alignment
+// may read: its image is padded by this much. A partner's column is
+// checked to lie inside the image, but the loads of a run read a column
+// or two either side of it, and the check's rounding may let a sample's
+// right-hand neighbour be the column just past the last.
+constexpr int kRightPadding = 4;
 
 // The Gauss-Newton sums of one step: the normal equations' upper triangle
 // (disparity, gain, offset; the offset's own is the pixel count) and the
@@ -193,65 +211,115 @@ struct AlignmentSums {
 // float normal equations stay well conditioned.
 constexpr float kMid = 128;
 
+// The lanes' shares of the sums, and what each sample adds to them.
+template <bool kOnRows>
+struct LaneSums {
+  float fy, bend_rate, gain, offset;
+  float lanes[AlignmentSums::kCount][kSumLanes] = {};
+
+  // The sample `fx` of the way from a to b on its upper row and from c to
+  // e on the row below (unread kOnRows), against the left pixel `left`.
+  void add(int lane, float fx, float a, float b, float c, float e, float weight, float left) {
+    float value, dx, dy;
+    if constexpr (kOnRows) {
+      value = a + fx * (b - a);
+      dx = b - a;
+      dy = 0;
+    } else {
+      // Bilinear, with its derivatives along x and y from the same four pixels.
+      const float upper_value = a + fx * (b - a), lower_value = c + fx * (e - c);
+      value = upper_value + fy * (lower_value - upper_value);
+      dx = (b - a) + fy * ((e - c) - (b - a));
+      dy = lower_value - upper_value;
+    }
+    const float centred = value - kMid;
+    // d(residual) / d(disparity, gain, offset): moving the match to a
+    // larger disparity moves it left and by bend_rate down.
+    const float residual = weight * (gain * centred + offset - left);
+    const float jd = weight * (gain * (bend_rate * dy - dx)), jg = weight * centred;
+    lanes[AlignmentSums::kDD][lane] += jd * jd;
+    lanes[AlignmentSums::kDG][lane] += jd * jg;
+    lanes[AlignmentSums::kDO][lane] += jd;
+    lanes[AlignmentSums::kGG][lane] += jg * jg;
+    lanes[AlignmentSums::kGO][lane] += jg;
+    lanes[AlignmentSums::kBD][lane] += jd * residual;
+    lanes[AlignmentSums::kBG][lane] += jg * residual;
+    lanes[AlignmentSums::kBO][lane] += residual;
+  }
+
+  AlignmentSums total() const {
+    AlignmentSums sums;
+    for (int t = 0; t < AlignmentSums::kCount; ++t) {
+      for (int lane = 0; lane < kSumLanes; ++lane) sums.value[t] += lanes[t][lane];
+    }
+    return sums;
+  }
+};
+
+// The pixel `delta` columns from `run[lane]`, for a delta of -1, 0 or 1:
+// three plain loads and two blends where the lanes are vectorised.
+inline float shifted(const float* run, int lane, int delta) {
+  return delta < 0 ? run[lane - 1] : (delta > 0 ? run[lane + 1] : run[lane]);
+}
+
+// A run's samples step along the right image's row by 1 - slope_x per
+// lane: below this slope the partner of lane k lies within a column of
+// column k past lane 0's (7 of these slopes are under a column).
+constexpr float kRunSlope = 0.125f;
+
 // The sums over the window for the step from (disparity, gain, offset):
 // the right image sampled bilinearly at x + i - (disparity + sx i + sy j)
 // on the rows from `right_rows` (+ j + r), `fy` of the way to the next.
 // kOnRows: the partners lie on the rows themselves (fy and bend_rate 0,
 // as for a rig in air): the rows below are not read, for the same sums.
+//
+// Why runs: a gather of eight pixels costs as much as a dozen plain
+// loads (on CPUs with the gather data sampling fix, several times
+// that), and the gathers were most of the alignment's time. A run's
+// partners are side by side, so lane k's pixel is column k, k - 1 or
+// k + 1 of a row read from lane 0's partner on: the same pixels a gather
+// reads, so the same sums.
 template <bool kOnRows>
 AlignmentSums windowSums(const WindowSamples& window, const float* __restrict left_values, const float* right_rows,
-                         int right_stride, int last_column, float x_minus_disparity, const Eigen::Vector2f& slope,
-                         float fy, float bend_rate, float gain, float offset) {
+                         int right_stride, float x_minus_disparity, const Eigen::Vector2f& slope, float fy,
+                         float bend_rate, float gain, float offset) {
   const float step_x = 1 - slope.x(), step_y = -slope.y();
-  float lanes[AlignmentSums::kCount][kSumLanes] = {};
+  LaneSums<kOnRows> sums{fy, bend_rate, gain, offset};
+  const int runs_end = std::abs(slope.x()) < kRunSlope ? window.run_samples : 0;
   for (int group = 0; group < window.count(); group += kSumLanes) {
     const float* __restrict si = window.i.data() + group;
     const float* __restrict sj = window.j.data() + group;
     const float* __restrict weight = window.weight.data() + group;
     const int* __restrict rows = window.right_row.data() + group;
     const float* __restrict left = left_values + group;
+    // xr >= 0 (checked by the caller): truncation is the floor.
+    if (group < runs_end) {
+      const int first = static_cast<int>(x_minus_disparity + step_x * si[0] + step_y * sj[0]);
+      const float* upper = right_rows + rows[0] + first;
+      const float* lower = upper + right_stride;
 #pragma omp simd
-    for (int lane = 0; lane < kSumLanes; ++lane) {
-      const float xr = x_minus_disparity + step_x * si[lane] + step_y * sj[lane];
-      // xr >= 0 (checked by the caller): truncation is the floor; the
-      // bound guards against the check rounding the other way by an ulp.
-      const int x0 = std::min(static_cast<int>(xr), last_column - 1);
-      const float fx = xr - static_cast<float>(x0);
-      const int above = rows[lane] + x0;
-      const float a = right_rows[above], b = right_rows[above + 1];
-      float value, dx, dy;
-      if constexpr (kOnRows) {
-        value = a + fx * (b - a);
-        dx = b - a;
-        dy = 0;
-      } else {
-        const float c = right_rows[above + right_stride], e = right_rows[above + right_stride + 1];
-        // Bilinear, with its derivatives along x and y from the same four pixels.
-        const float upper_value = a + fx * (b - a), lower_value = c + fx * (e - c);
-        value = upper_value + fy * (lower_value - upper_value);
-        dx = (b - a) + fy * ((e - c) - (b - a));
-        dy = lower_value - upper_value;
+      for (int lane = 0; lane < kSumLanes; ++lane) {
+        const float xr = x_minus_disparity + step_x * si[lane] + step_y * sj[lane];
+        const int x0 = static_cast<int>(xr);
+        const int delta = x0 - first - lane;
+        const float a = shifted(upper, lane, delta), b = shifted(upper + 1, lane, delta);
+        const float c = kOnRows ? 0.0f : shifted(lower, lane, delta), e = kOnRows ? 0.0f : shifted(lower + 1, lane, delta);
+        sums.add(lane, xr - static_cast<float>(x0), a, b, c, e, weight[lane], left[lane]);
       }
-      const float centred = value - kMid;
-      // d(residual) / d(disparity, gain, offset): moving the match to a
-      // larger disparity moves it left and by bend_rate down.
-      const float residual = weight[lane] * (gain * centred + offset - left[lane]);
-      const float jd = weight[lane] * (gain * (bend_rate * dy - dx)), jg = weight[lane] * centred;
-      lanes[AlignmentSums::kDD][lane] += jd * jd;
-      lanes[AlignmentSums::kDG][lane] += jd * jg;
-      lanes[AlignmentSums::kDO][lane] += jd;
-      lanes[AlignmentSums::kGG][lane] += jg * jg;
-      lanes[AlignmentSums::kGO][lane] += jg;
-      lanes[AlignmentSums::kBD][lane] += jd * residual;
-      lanes[AlignmentSums::kBG][lane] += jg * residual;
-      lanes[AlignmentSums::kBO][lane] += residual;
+    } else {
+#pragma omp simd
+      for (int lane = 0; lane < kSumLanes; ++lane) {
+        const float xr = x_minus_disparity + step_x * si[lane] + step_y * sj[lane];
+        const int x0 = static_cast<int>(xr);
+        const int above = rows[lane] + x0;
+        const float a = right_rows[above], b = right_rows[above + 1];
+        const float c = kOnRows ? 0.0f : right_rows[above + right_stride];
+        const float e = kOnRows ? 0.0f : right_rows[above + right_stride + 1];
+        sums.add(lane, xr - static_cast<float>(x0), a, b, c, e, weight[lane], left[lane]);
+      }
     }
   }
-  AlignmentSums sums;
-  for (int t = 0; t < AlignmentSums::kCount; ++t) {
-    for (int lane = 0; lane < kSumLanes; ++lane) sums.value[t] += lanes[t][lane];
-  }
-  return sums;
+  return sums.total();
 }
 
 struct Refiner {
@@ -292,7 +360,7 @@ struct Refiner {
       }
       const int upper_row = static_cast<int>(std::floor(top));
       const AlignmentSums h = sums(window, left_values.data(), right[upper_row], static_cast<int>(right.step1()),
-                                   right.cols - 1, static_cast<float>(x) - disparity, slope,
+                                   static_cast<float>(x) - disparity, slope,
                                    top - static_cast<float>(upper_row), bend_rate, gain, offset);
       const float* v = h.value;
       using Sum = AlignmentSums;
@@ -335,7 +403,10 @@ void refineDisparities(const cv::Mat& left, const cv::Mat& right, const Epipolar
   // and its convergence test are in them.
   const double scale = left.depth() == CV_16U ? 1.0 / kFineGreyLevels : 1.0;
   left.convertTo(left_grey, CV_32F, scale);
-  right.convertTo(right_grey, CV_32F, scale);
+  cv::Mat right_padded;
+  cv::copyMakeBorder(right, right_padded, 0, 0, kRightPadding, kRightPadding, cv::BORDER_REPLICATE);
+  right_padded.convertTo(right_padded, CV_32F, scale);
+  right_grey = cv::Mat1f(right_padded)(cv::Rect(kRightPadding, 0, right.cols, right.rows));
   const cv::Mat1f matched = matches.disparity.clone();  // the slopes come from the matcher's values alone
   const WindowSamples window(options.window_radius_px, left_grey.step1(), right_grey.step1());
   const Refiner refiner{left_grey, right_grey, curves, options, window};

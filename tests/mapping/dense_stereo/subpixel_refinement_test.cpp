@@ -102,6 +102,18 @@ TEST(SubpixelRefinement, FollowsASlantedSurfaceAndAGainBetweenTheCameras) {
   EXPECT_LT(medianError(matches, pair), 0.03);
 }
 
+// Below a slope of 1/8 px per pixel a window row's partners are read with
+// plain loads, above it with gathers: both follow their slant.
+TEST(SubpixelRefinement, FollowsASteepSlantAsWellAsAShallowOne) {
+  const SinusoidTexture texture(5, 30.0);
+  for (const double slope : {0.1, 0.2}) {
+    const Pair pair = pairOf(texture, 30.0 + 160 * slope, slope);
+    DisparityMap matches = startingMatches(pair, 0.4, 7);
+    refineDisparities(pair.left, pair.right, nullptr, {}, matches);
+    EXPECT_LT(medianError(matches, pair), 0.03) << "slope " << slope;
+  }
+}
+
 // Started 3 px from the truth, the alignment slides towards it (or to a
 // nearer minimum of the texture): every value that would move more than
 // max_shift_px keeps the matcher's, and none moves further.
