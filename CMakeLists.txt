@@ -27,6 +27,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
+# Debian's PCL config looks for VTK (an optional dependency of its 2d
+# module, which features pulls in), and VTK's config then fails for want of
+# MPI: fusion needs neither, so VTK is not looked for. The filters for the
+# tests, which compare fusion's with PCL's own.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
+find_package(PCL 1.13 REQUIRED COMPONENTS common features filters)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # The model never reads errno after a maths call; without this flag every

@@ -21,6 +21,7 @@ void addEvalCommands(CLI::App& app);
 void addFuseCommand(CLI::App& app);
 void addPointsCommand(CLI::App& app);
 void addMeshCommand(CLI::App& app);
+void addRestoreCommand(CLI::App& app);
 // `eval mesh`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);
 

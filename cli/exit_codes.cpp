@@ -58,6 +58,7 @@ int runHullmap(int argc, char** argv) {
   addFuseCommand(app);
   addPointsCommand(app);
   addMeshCommand(app);
+  addRestoreCommand(app);
   addEvalCommands(app);
   addBenchCommands(app);
   try {

@@ -2,9 +2,10 @@
 # "folder/file.h" from libs/.
 
 add_library(hullmap_core core/atomic_file.cpp core/csv.cpp core/json_field.cpp core/progress.cpp
-  core/staging_folder.cpp core/output_check.cpp core/huge_pages.cpp core/reproducible_heap.cpp)
+  core/staging_folder.cpp core/output_check.cpp core/huge_pages.cpp core/reproducible_heap.cpp
+  core/neighbour_grid.cpp)
 target_include_directories(hullmap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hullmap_core PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(hullmap_core PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX)
 
 add_library(hullmap_camera
   camera/camera_model.cpp
@@ -16,7 +17,9 @@ add_library(hullmap_camera
   camera/perspective_approximation.cpp
   camera/batch_projection.cpp
   camera/gauss_newton_projection.cpp
-  camera/media_groups.cpp)
+  camera/media_groups.cpp
+  camera/pixel_rays.cpp
+  camera/paraxial_viewpoint.cpp)
 target_link_libraries(hullmap_camera
   PUBLIC hullmap_core Eigen3::Eigen
   PRIVATE Ceres::ceres OpenMP::OpenMP_CXX)
@@ -69,8 +72,24 @@ add_library(hullmap_dataset
   dataset/depth_map_file.cpp
   dataset/ply_file.cpp
   dataset/fused_cloud.cpp
-  dataset/triangle_mesh.cpp)
-target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE PNG::PNG JPEG::JPEG TIFF::TIFF)
+  dataset/triangle_mesh.cpp
+  dataset/frame_poses.cpp
+  dataset/frame_list.cpp)
+target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgproc PNG::PNG JPEG::JPEG TIFF::TIFF)
+
+# Geometry on meshes: where rays meet them.
+add_library(hullmap_geometry geometry/mesh_ray_caster.cpp)
+target_link_libraries(hullmap_geometry PUBLIC hullmap_dataset Eigen3::Eigen)
+
+# Image restoration: chromatic aberration and the port's distortion undone
+# with the surface each pixel sees.
+add_library(hullmap_restoration
+  restoration/surface_in_view.cpp
+  restoration/image_restoration.cpp
+  restoration/dive_restoration.cpp)
+target_link_libraries(hullmap_restoration
+  PUBLIC hullmap_geometry hullmap_dataset opencv_core
+  PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # Calibration: board detection, the lens in air, the port under water.
 add_library(hullmap_calibration

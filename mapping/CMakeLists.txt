@@ -31,15 +31,9 @@ endif()
 set_property(SOURCE dense_stereo/semi_global_matching.cpp APPEND PROPERTY
   COMPILE_DEFINITIONS HULLMAP_WIDEST_VECTOR_VERSION=${HULLMAP_WIDEST_VECTOR_VERSION})
 
-# Depth-map fusion. PCL only in cloud_filters.cpp: its headers take long to
-# compile, and no other file needs them.
-# Debian's PCL config looks for VTK (an optional dependency of its 2d
-# module, which features pulls in), and VTK's config then fails for want of
-# MPI: fusion needs neither, so VTK is not looked for.
-set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
-find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features filters)
+# Depth-map fusion. PCL (found at the top) only in cloud_filters.cpp: its
+# headers take long to compile, and no other file needs them.
 add_library(hullmap_fusion
-  fusion/pixel_rays.cpp
   fusion/fusion_frame.cpp
   fusion/multi_view_fusion.cpp
   fusion/voxel_merge.cpp

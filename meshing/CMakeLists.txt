@@ -6,7 +6,6 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 add_library(hullmap_meshing
   reconstruction/point_thinning.cpp
-  reconstruction/neighbour_grid.cpp
   reconstruction/point_smoothing.cpp
   reconstruction/advancing_front.cpp
   reconstruction/scale_space.cpp

@@ -55,8 +55,14 @@ if [ ! -e "$dive/report/mesh_errors.json" ]; then
     --error-map "$dive/report/mesh_error_map.png" > "$dive/report/mesh_errors.json.partial"
   mv "$dive/report/mesh_errors.json.partial" "$dive/report/mesh_errors.json"
 fi
+# Two frames restored with the mesh: chromatic aberration removed, and the
+# distortion-free view of a virtual pinhole (written whole or not at all).
+if [ ! -e "$dive/restored" ]; then
+  ./build/hullmap restore "$dive" --poses "$poses" --mesh "$dive/mesh/mesh.ply" --out "$dive/restored" --frames 0,65
+fi
 echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth and cloud errors JSON, heat maps)," \
   "$dive/stereo/depth (every frame's depth and confidence TIFFs)," \
   "$dive/stereo (frame 000000: depth TIFF, confidence, heat map PNG, point cloud PLY)," \
   "$dive/fusion/cloud.ply (the fused cloud), $dive/mesh/mesh.ply (the hull mesh: open it in MeshLab or CloudCompare)," \
-  "$dive/report/mesh_errors.json and mesh_error_map.png (the mesh against the true hull)"
+  "$dive/report/mesh_errors.json and mesh_error_map.png (the mesh against the true hull)," \
+  "$dive/restored (frames 0 and 65 without chromatic aberration, and as a pinhole would see them)"

@@ -2,6 +2,7 @@
 #include "dataset/loaded_dive.h"
 
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "dataset/dive_check.h"
@@ -32,6 +33,21 @@ cv::Mat LoadedDive::readImage(size_t index, bool left) const {
     throw InputError(message);
   }
   return image;
+}
+
+cv::Mat3b LoadedDive::readColourImage(size_t index, bool left) const {
+  cv::Mat raw = readImage(index, left);
+  if (raw.depth() == CV_16U) raw.convertTo(raw, CV_8U, 1.0 / 257);
+  cv::Mat3b colour;
+  switch (dive.encoding) {
+    case ImageEncoding::kRgb: colour = raw; break;
+    case ImageEncoding::kMono: cv::cvtColor(raw, colour, cv::COLOR_GRAY2BGR); break;
+    case ImageEncoding::kBayerRggb: cv::cvtColor(raw, colour, cv::COLOR_BayerRGGB2BGR); break;
+    case ImageEncoding::kBayerBggr: cv::cvtColor(raw, colour, cv::COLOR_BayerBGGR2BGR); break;
+    case ImageEncoding::kBayerGrbg: cv::cvtColor(raw, colour, cv::COLOR_BayerGRBG2BGR); break;
+    case ImageEncoding::kBayerGbrg: cv::cvtColor(raw, colour, cv::COLOR_BayerGBRG2BGR); break;
+  }
+  return colour;
 }
 
 LoadedDive loadDive(const std::string& folder) {

@@ -44,6 +44,9 @@ struct LoadedDive {
   // file, checked again as at loading (the folder may have changed since):
   // InputError naming the file otherwise.
   cv::Mat readImage(size_t index, bool left) const;
+  // ... as 8-bit BGR, as the stages that colour things read it: Bayer
+  // raw demosaiced, grey repeated in the three channels, 16 bits scaled to 8.
+  cv::Mat3b readColourImage(size_t index, bool left) const;
 };
 
 // Loads a dive folder; InputError naming the folder and listing every

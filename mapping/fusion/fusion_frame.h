@@ -7,7 +7,7 @@
 #include <optional>
 
 #include "camera/refractive_camera.h"
-#include "fusion/pixel_rays.h"
+#include "camera/pixel_rays.h"
 #include "stereo/stereo_rig.h"
 
 namespace hullmap {

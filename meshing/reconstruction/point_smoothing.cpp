@@ -7,7 +7,7 @@
 #include <cmath>
 #include <optional>
 
-#include "reconstruction/neighbour_grid.h"
+#include "core/neighbour_grid.h"
 
 namespace hullmap {
 namespace {

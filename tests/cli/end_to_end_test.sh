@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -317,6 +317,27 @@ check "the depth points lie on the hull" awk '/"precision_5mm"/ { gsub(/,/, "", 
 run 2 points "$work/sim3f" --depth "$work/sim3f-depth" --poses "$work/poses-short.tum" --out "$work/points-x.ply"
 check "points names a frame without a pose" grep -q "no pose within 1 ms" "$work/err"
 check "nothing is written for refused points" test ! -e "$work/points-x.ply"
+# Restoration with the tiny dive's mesh, and its refusals.
+run 0 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored3" --frames 1-2
+check "restore writes both cameras' corrected and pinhole images" \
+  test -s "$work/restored3/corrected/left/000001.png" -a -s "$work/restored3/corrected/right/000002.png" \
+  -a -s "$work/restored3/pinhole/left/000002.png" -a -s "$work/restored3/pinhole/right/000001.json"
+check "and not the frame left out" test ! -e "$work/restored3/corrected/left/000000.png"
+check "the pinhole's intrinsics beside its image" grep -q '"fx"' "$work/restored3/pinhole/left/000001.json"
+check "the misalignment left against the true depth is under 0.1 px" \
+  awk '/"red_after"|"blue_after"/ { after = 1 } after && /"max_px"/ { gsub(/,/, "", $2); found++; if ($2 >= 0.1) exit 1; after = 0 } END { exit found != 2 }' \
+  "$work/restored3/restore.json"
+run 2 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored3"
+check "an existing restore folder is not overwritten" grep -q "restored3" "$work/err"
+run 2 restore "$work/sim3f" --poses "$poses3" --mesh "$work/cloud3.ply" --out "$work/restored-x"
+check "a mesh without faces is named" grep -q "cloud3.ply" "$work/err"
+run 2 restore "$work/sim3f" --poses "$work/poses-short.tum" --mesh "$work/mesh3.ply" --out "$work/restored-x"
+check "restore names a frame without a pose" grep -q "no pose within 1 ms" "$work/err"
+run 2 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored-x" --frames 2-5
+check "a frame the dive does not have is named" grep -q "frames 0 to 2, not 5" "$work/err"
+run 2 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/no-such-folder/restored"
+check "an unwritable restore folder is named" grep -q "no-such-folder" "$work/err"
+check "nothing is written for a refused restore" test ! -e "$work/restored-x" -a ! -e "$work/no-such-folder"
 # The meshing benchmark beside Open3D, on the tiny dive (a few seconds a method).
 run 0 bench mesh --dive "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/bench-mesh" \
   --stride 4 --poisson-depth 8

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "fusion/pixel_rays.h"
+#include "camera/pixel_rays.h"
 
 namespace hullmap {
 
@@ -27,6 +27,12 @@ std::optional<Eigen::Vector3f> PixelRays::pointAtDepth(int u, int v, float z) co
   const float along = (z - origins_[i].z()) / direction.z();
   if (!(along > 0)) return std::nullopt;
   return origins_[i] + along * direction;
+}
+
+std::optional<PixelRays::FloatRay> PixelRays::ray(int u, int v) const {
+  const size_t i = static_cast<size_t>(v) * width_ + u;
+  if (!(directions_[i].z() > 0)) return std::nullopt;
+  return FloatRay{origins_[i], directions_[i]};
 }
 
 }  // namespace hullmap

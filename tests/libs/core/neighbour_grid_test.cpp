@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "reconstruction/neighbour_grid.h"
+#include "core/neighbour_grid.h"
 
 #include <gtest/gtest.h>
 
@@ -71,6 +71,37 @@ TEST(NeighbourGrid, FindsExactlyTheNearestAsComparingWithEveryPointDoes) {
   }
 }
 
+// Every point's nearest others, nearest first (ties by index), by comparing
+// with every point.
+std::vector<NeighbourGrid::Neighbour> bruteForceNearestOthers(const std::vector<Eigen::Vector3f>& points,
+                                                              std::uint32_t point, int k) {
+  std::vector<NeighbourGrid::Neighbour> all;
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (i != point) all.emplace_back(NeighbourGrid::squaredDistance(points[i], points[point]), i);
+  }
+  const size_t kept = std::min(all.size(), static_cast<size_t>(k));
+  std::partial_sort(all.begin(), all.begin() + kept, all.end());
+  all.resize(kept);
+  return all;
+}
+
+TEST(NeighbourGrid, FindsEveryPointsNearestOthersAsComparingWithEveryPointDoes) {
+  const std::vector<Eigen::Vector3f> points = scannedSheet();
+  for (int k : {1, 25, 300}) {
+    const NeighbourGrid grid(points, k, NeighbourGrid::Queries::kEveryPoint);
+    std::vector<std::vector<NeighbourGrid::Neighbour>> found(points.size());
+    std::vector<int> visits(points.size(), 0);
+    grid.forEachPointsNearest(k, [&](std::uint32_t point, const std::vector<NeighbourGrid::Neighbour>& nearest) {
+      found[point] = nearest;
+      ++visits[point];  // each point is visited once, so no two threads write one element
+    });
+    for (std::uint32_t point = 0; point < points.size(); ++point) {
+      ASSERT_EQ(visits[point], 1) << "k " << k << ", point " << point;
+      ASSERT_EQ(found[point], bruteForceNearestOthers(points, point, k)) << "k " << k << ", point " << point;
+    }
+  }
+}
+
 TEST(NeighbourGrid, ReturnsEveryPointWhenAskedForMoreThanItHolds) {
   const std::vector<Eigen::Vector3f> points = {{0, 0, 0}, {0.001f, 0, 0}, {0, 0.002f, 0}, {0, 0, 0}};
   const NeighbourGrid grid(points, 10);
@@ -79,10 +110,18 @@ TEST(NeighbourGrid, ReturnsEveryPointWhenAskedForMoreThanItHolds) {
   EXPECT_EQ(indicesOf(found), (std::vector<std::uint32_t>{0, 1, 2, 3}));
   grid.nearest({0, 0, 0}, 2, found);  // the point and its duplicate
   EXPECT_EQ(indicesOf(found), (std::vector<std::uint32_t>{0, 3}));
+  int visited = 0;
+  grid.forEachPointsNearest(10, [&](std::uint32_t, const std::vector<NeighbourGrid::Neighbour>& nearest) {
+    EXPECT_EQ(nearest.size(), 3u);  // the other three
+#pragma omp atomic
+    ++visited;
+  });
+  EXPECT_EQ(visited, 4);
   const std::vector<Eigen::Vector3f> none;
   const NeighbourGrid empty(none, 4);
   empty.nearest({0, 0, 0}, 4, found);
   EXPECT_TRUE(found.empty());
+  empty.forEachPointsNearest(4, [&](std::uint32_t, const std::vector<NeighbourGrid::Neighbour>&) { ADD_FAILURE(); });
 }
 
 }  // namespace

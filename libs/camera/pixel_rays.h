@@ -23,6 +23,12 @@ class PixelRays {
   // The point of pixel (u, v)'s ray at camera-frame depth z; nullopt where
   // the pixel sees no water or its ray does not reach z.
   std::optional<Eigen::Vector3f> pointAtDepth(int u, int v, float z) const;
+  // Pixel (u, v)'s ray: where it leaves the port, and its unit direction;
+  // nullopt where the pixel sees no water.
+  struct FloatRay {
+    Eigen::Vector3f origin, direction;
+  };
+  std::optional<FloatRay> ray(int u, int v) const;
 
  private:
   int width_, height_;
