@@ -33,6 +33,8 @@ find_package(Threads REQUIRED)
 # tests, which compare fusion's with PCL's own.
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.13 REQUIRED COMPONENTS common features filters)
+# glTF export, and the tests that read it back.
+find_package(TinyGLTF REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # The model never reads errno after a maths call; without this flag every
@@ -76,6 +78,7 @@ add_compile_options(-ffp-contract=off -Wno-psabi)
 add_subdirectory(libs)
 add_subdirectory(mapping)
 add_subdirectory(meshing)
+add_subdirectory(texturing)
 add_subdirectory(cli)
 
 if(HULLMAP_BUILD_TESTS)

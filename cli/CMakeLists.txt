@@ -25,6 +25,7 @@ add_library(hullmap_commands
   points_command.cpp
   mesh_command.cpp
   restore_command.cpp
+  gltf_command.cpp
   eval_mesh_command.cpp
   number_checks.cpp
   eval_commands.cpp
@@ -33,7 +34,7 @@ add_library(hullmap_commands
   process_memory.cpp)
 target_include_directories(hullmap_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_commands
-  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing hullmap_restoration CLI11::CLI11
+  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing hullmap_restoration hullmap_texturing CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgproc)
 
 # bench mesh runs the Open3D peer script from the source tree.

@@ -22,6 +22,7 @@ void addFuseCommand(CLI::App& app);
 void addPointsCommand(CLI::App& app);
 void addMeshCommand(CLI::App& app);
 void addRestoreCommand(CLI::App& app);
+void addGltfCommand(CLI::App& app);
 // `eval mesh`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);
 

@@ -59,6 +59,7 @@ int runHullmap(int argc, char** argv) {
   addPointsCommand(app);
   addMeshCommand(app);
   addRestoreCommand(app);
+  addGltfCommand(app);
   addEvalCommands(app);
   addBenchCommands(app);
   try {

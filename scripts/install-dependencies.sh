@@ -18,6 +18,7 @@ packages=(
   libcgal-dev          # surface reconstruction (GPL: the reason hullmap is GPL-3.0-or-later)
   libopenmesh-dev      # mesh cleanup and quadric decimation
   python3-open3d       # the meshing peer that bench mesh runs beside hullmap
+  libtinygltf-dev libstb-dev  # glTF export (tinygltf's header includes stb_image)
 )
 
 missing=()
@@ -27,14 +28,25 @@ for package in "${packages[@]}"; do
   fi
 done
 
+# Node.js and npm run the Khronos glTF-Validator in the tests. A machine
+# may have them from elsewhere (NodeSource's nodejs carries its own npm):
+# Debian's are installed only where there is no npm at all.
+if ! command -v npm >/dev/null 2>&1; then missing+=(nodejs npm); fi
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-dependencies: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-dependencies: installing ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-dependencies: installing ${missing[*]}"
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+# npm packages, pinned by their lock files, into the source tree (ignored by git).
+validator=$(dirname "$0")/gltf-validator
+if [ ! -d "$validator/node_modules/gltf-validator" ]; then
+  echo "install-dependencies: installing the glTF-Validator (npm)"
+  npm ci --prefix "$validator" --no-audit --no-fund
+fi

@@ -92,3 +92,10 @@ hullmap_test(test_meshing meshing/meshing_test.cpp hullmap_meshing OpenMP::OpenM
 hullmap_test(test_mesh_evaluation meshing/mesh_evaluation_test.cpp hullmap_meshing)
 hullmap_test(test_cloud_tiles meshing/tiling/cloud_tiles_test.cpp hullmap_meshing)
 hullmap_test(test_tiled_reconstruction meshing/tiling/tiled_reconstruction_test.cpp hullmap_meshing)
+
+# The glTF export, checked by the Khronos glTF-Validator (installed by
+# scripts/install-dependencies.sh) and read back with tinygltf.
+hullmap_test(test_glb_export texturing/gltf/glb_export_test.cpp hullmap_texturing TinyGLTF::TinyGLTF stb)
+target_include_directories(test_glb_export SYSTEM PRIVATE /usr/include/stb)
+target_compile_definitions(test_glb_export PRIVATE
+  HULLMAP_GLTF_VALIDATOR="${PROJECT_SOURCE_DIR}/scripts/gltf-validator/validate.mjs")

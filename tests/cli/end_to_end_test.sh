@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -317,6 +317,18 @@ check "the depth points lie on the hull" awk '/"precision_5mm"/ { gsub(/,/, "", 
 run 2 points "$work/sim3f" --depth "$work/sim3f-depth" --poses "$work/poses-short.tum" --out "$work/points-x.ply"
 check "points names a frame without a pose" grep -q "no pose within 1 ms" "$work/err"
 check "nothing is written for refused points" test ! -e "$work/points-x.ply"
+# The mesh as glTF, passed by the Khronos validator, and its refusals.
+validates() {  # validates GLB: the Khronos validator finds no error and no warning (its report in $work/validator.json)
+  node "$(dirname "$0")/../../scripts/gltf-validator/validate.mjs" "$1" >"$work/validator.json"
+}
+run 0 gltf "$work/mesh3.ply" --out "$work/model3.glb" --dive "$work/sim3f"
+check "the model passes the glTF validator with nothing to report" validates "$work/model3.glb"
+check "the model names its dive" grep -aq '"first_timestamp_s"' "$work/model3.glb"
+run 2 gltf "$work/mesh3.ply" --out "$work/model3.glb"
+check "an existing model is not overwritten" grep -q "model3.glb" "$work/err"
+run 2 gltf "$work/cloud3.ply" --out "$work/model-x.glb"
+check "a cloud without faces is refused" grep -q "cloud3.ply" "$work/err"
+check "nothing is written for a refused model" test ! -e "$work/model-x.glb"
 # Restoration with the tiny dive's mesh, and its refusals.
 run 0 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored3" --frames 1-2
 check "restore writes both cameras' corrected and pinhole images" \
