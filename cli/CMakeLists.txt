@@ -26,6 +26,7 @@ add_library(hullmap_commands
   mesh_command.cpp
   restore_command.cpp
   gltf_command.cpp
+  texture_command.cpp
   eval_mesh_command.cpp
   number_checks.cpp
   eval_commands.cpp

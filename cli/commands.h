@@ -23,6 +23,7 @@ void addPointsCommand(CLI::App& app);
 void addMeshCommand(CLI::App& app);
 void addRestoreCommand(CLI::App& app);
 void addGltfCommand(CLI::App& app);
+void addTextureCommand(CLI::App& app);
 // `eval mesh`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);
 

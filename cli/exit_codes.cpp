@@ -60,6 +60,7 @@ int runHullmap(int argc, char** argv) {
   addMeshCommand(app);
   addRestoreCommand(app);
   addGltfCommand(app);
+  addTextureCommand(app);
   addEvalCommands(app);
   addBenchCommands(app);
   try {

@@ -55,9 +55,12 @@ if [ ! -e "$dive/report/mesh_errors.json" ]; then
     --error-map "$dive/report/mesh_error_map.png" > "$dive/report/mesh_errors.json.partial"
   mv "$dive/report/mesh_errors.json.partial" "$dive/report/mesh_errors.json"
 fi
-# The hull model as glTF (vertex colours until the texturing stage exists).
-if [ ! -e "$dive/mesh/model.glb" ]; then
-  ./build/hullmap gltf "$dive/mesh/mesh.ply" --out "$dive/mesh/model.glb" --dive "$dive"
+# The textured hull model as glTF.
+mkdir -p "$dive/texture"
+if [ ! -e "$dive/texture/model.glb" ]; then
+  ./build/hullmap texture "$dive" --mesh "$dive/mesh/mesh.ply" --poses "$poses" --out "$dive/texture/model.glb" \
+    > "$dive/texture/summary.json.partial"
+  mv "$dive/texture/summary.json.partial" "$dive/texture/summary.json"
 fi
 # Two frames restored with the mesh: chromatic aberration removed, and the
 # distortion-free view of a virtual pinhole (written whole or not at all).
@@ -69,5 +72,5 @@ echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth
   "$dive/stereo (frame 000000: depth TIFF, confidence, heat map PNG, point cloud PLY)," \
   "$dive/fusion/cloud.ply (the fused cloud), $dive/mesh/mesh.ply (the hull mesh: open it in MeshLab or CloudCompare)," \
   "$dive/report/mesh_errors.json and mesh_error_map.png (the mesh against the true hull)," \
-  "$dive/mesh/model.glb (the hull model: open it in any glTF viewer)," \
+  "$dive/texture/model.glb (the textured hull model: open it in any glTF viewer)," \
   "$dive/restored (frames 0 and 65 without chromatic aberration, and as a pinhole would see them)"

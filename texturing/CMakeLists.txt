@@ -1,10 +1,17 @@
-# The texturing stage: (so far) the hull model as glTF.
+# The texturing stage: the views of a dive, which faces each sees, the view
+# of each face, the texture atlas, and the model as glTF.
 # Debian's tinygltf (found at the top) is a shared library; its header
 # includes stb_image (from /usr/include/stb) and nlohmann's json. The
 # implementation macros are not defined here: the library holds the code.
-add_library(hullmap_texturing gltf/glb_export.cpp)
+add_library(hullmap_texturing
+  views/texture_views.cpp
+  visibility/face_visibility.cpp
+  selection/view_selection.cpp
+  atlas/texture_atlas.cpp
+  gltf/glb_export.cpp
+  dive_texturing.cpp)
 target_include_directories(hullmap_texturing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hullmap_texturing SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(hullmap_texturing
-  PUBLIC hullmap_dataset nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE TinyGLTF::TinyGLTF stb)
+  PUBLIC hullmap_dataset hullmap_geometry opencv_core nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE TinyGLTF::TinyGLTF stb OpenMP::OpenMP_CXX)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
+#include "camera/media_groups.h"
 #include "core/error.h"
 #include "dataset/dive_check.h"
 #include "dataset/image_file.h"
@@ -33,6 +34,26 @@ cv::Mat LoadedDive::readImage(size_t index, bool left) const {
     throw InputError(message);
   }
   return image;
+}
+
+LoadedDive::FrameRigs LoadedDive::frameRigs() const {
+  std::vector<Media> media;
+  for (size_t k = 0; k < dive.frames.size(); ++k) {
+    const std::optional<Media> water = mediaAt(k, nullptr);
+    media.push_back(water ? *water : rig.left.media());
+  }
+  FrameRigs rigs;
+  rigs.rig_of.resize(media.size());
+  rigs.run_of.resize(media.size());
+  const std::vector<std::vector<size_t>> runs = groupByWater(media, kSharedModelIndexTolerance);
+  for (size_t run = 0; run < runs.size(); ++run) {
+    auto shared = std::make_shared<const StereoRig>(optics ? withMedia(rig, media[runs[run].front()]) : rig);
+    for (const size_t k : runs[run]) {
+      rigs.rig_of[k] = shared;
+      rigs.run_of[k] = run;
+    }
+  }
+  return rigs;
 }
 
 cv::Mat3b LoadedDive::readColourImage(size_t index, bool left) const {

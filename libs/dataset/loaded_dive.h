@@ -2,6 +2,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -39,6 +40,17 @@ struct LoadedDive {
   // time when the dive has one, else the dive's own water. nullopt when
   // the rig gives its media as numbers (there is nothing to compute).
   std::optional<Media> mediaAt(size_t index, optics::Warnings* warnings) const;
+
+  // The rig of every frame, with that frame's water: one rig for each run
+  // of frames whose water's indices stay within kSharedModelIndexTolerance
+  // (camera/media_groups.h), so that what is built from a camera once (a
+  // table of rays) can be shared along the run. `run_of[k]` numbers frame
+  // k's run (0, 1, ...).
+  struct FrameRigs {
+    std::vector<std::shared_ptr<const StereoRig>> rig_of;
+    std::vector<size_t> run_of;
+  };
+  FrameRigs frameRigs() const;
 
   // One image of frame `index` (`left` true: the left one) as it is in its
   // file, checked again as at loading (the folder may have changed since):

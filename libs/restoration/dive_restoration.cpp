@@ -9,7 +9,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "camera/media_groups.h"
 #include "camera/pixel_rays.h"
 #include "core/atomic_file.h"
 #include "core/elapsed.h"
@@ -127,33 +126,24 @@ DiveRestorationSummary restoreDive(const DiveRestorationOptions& options) {
   }
   const MeshRayCaster caster(mesh);
 
-  // The cameras of each water the dive's frames meet, made once.
-  std::vector<Media> media;
-  for (size_t k = 0; k < loaded.dive.frames.size(); ++k) {
-    const std::optional<Media> water = loaded.mediaAt(k, nullptr);
-    media.push_back(water ? *water : loaded.rig.left.media());
-  }
-  std::vector<size_t> group_of(media.size(), 0);
-  const std::vector<std::vector<size_t>> groups = groupByWater(media, kSharedModelIndexTolerance);
-  for (size_t g = 0; g < groups.size(); ++g) {
-    for (size_t k : groups[g]) group_of[k] = g;
-  }
-  std::map<size_t, std::array<RestoringCamera, 2>> cameras;  // by water group, made when first needed
+  // The cameras of each run of frames in alike water, made when first needed.
+  const LoadedDive::FrameRigs rigs = loaded.frameRigs();
+  std::map<size_t, std::array<RestoringCamera, 2>> cameras;
 
   const fs::path true_depth_folder = fs::path(options.dive) / "ground_truth" / "depth";
   DiveRestorationSummary summary;
   Misalignments red, blue;
   Progress progress("restore: frames", static_cast<long>(frames.size()));
   for (const size_t k : frames) {
-    const size_t group = group_of[k];
-    if (!cameras.count(group)) {
-      const StereoRig rig = loaded.optics ? withMedia(loaded.rig, media[groups[group].front()]) : loaded.rig;
-      cameras.emplace(group, std::array<RestoringCamera, 2>{restoringCamera(rig.left), restoringCamera(rig.right)});
+    const size_t run = rigs.run_of[k];
+    if (!cameras.count(run)) {
+      const StereoRig& rig = *rigs.rig_of[k];
+      cameras.emplace(run, std::array<RestoringCamera, 2>{restoringCamera(rig.left), restoringCamera(rig.right)});
     }
     const RigidTransform world_from_right = poses[k] * loaded.rig.right_from_left.inverse();
     for (int side = 0; side < 2; ++side) {
       const bool left = side == 0;
-      const RestoringCamera& restoring = cameras.at(group)[side];
+      const RestoringCamera& restoring = cameras.at(run)[side];
       const RigidTransform& world_from_camera = left ? poses[k] : world_from_right;
       const cv::Mat3b raw = loaded.readColourImage(k, left);
       const cv::Mat3f surface = surfaceInView(*restoring.rays, world_from_camera, caster);

@@ -3,7 +3,6 @@
 
 #include <cstdio>
 
-#include "camera/media_groups.h"
 #include "core/error.h"
 #include "dataset/depth_map_file.h"
 #include "dataset/frame_poses.h"
@@ -39,21 +38,18 @@ DiveFrames::DiveFrames(const std::string& dive, const std::string& depth_folder,
   const size_t frame_count = loaded_.dive.frames.size();
   poses_ = framePoses(loaded_, poses);
   checkDepthMapsPresent(depth_folder, frame_count);
-  std::vector<Media> media;
-  for (size_t k = 0; k < frame_count; ++k) {
-    const std::optional<Media> water = loaded_.mediaAt(k, nullptr);
-    media.push_back(water ? *water : loaded_.rig.left.media());
-  }
+  const LoadedDive::FrameRigs rigs = loaded_.frameRigs();
   camera_of_.resize(frame_count);
   rays_of_.resize(frame_count);
-  for (const std::vector<size_t>& group : groupByWater(media, kSharedModelIndexTolerance)) {
-    auto camera = std::make_shared<const RefractiveCamera>(
-        loaded_.optics ? withMedia(loaded_.rig, media[group.front()]).left : loaded_.rig.left);
-    auto rays = std::make_shared<const PixelRays>(*camera, Channel::kGreen);
-    for (size_t k : group) {
-      camera_of_[k] = camera;
-      rays_of_[k] = rays;
+  for (size_t k = 0; k < frame_count; ++k) {
+    // The first frame of each run of alike water makes its camera and rays.
+    if (k > 0 && rigs.run_of[k] == rigs.run_of[k - 1]) {
+      camera_of_[k] = camera_of_[k - 1];
+      rays_of_[k] = rays_of_[k - 1];
+      continue;
     }
+    camera_of_[k] = std::make_shared<const RefractiveCamera>(rigs.rig_of[k]->left);
+    rays_of_[k] = std::make_shared<const PixelRays>(*camera_of_[k], Channel::kGreen);
   }
 }
 

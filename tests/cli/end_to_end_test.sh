@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -329,6 +329,22 @@ check "an existing model is not overwritten" grep -q "model3.glb" "$work/err"
 run 2 gltf "$work/cloud3.ply" --out "$work/model-x.glb"
 check "a cloud without faces is refused" grep -q "cloud3.ply" "$work/err"
 check "nothing is written for a refused model" test ! -e "$work/model-x.glb"
+# The textured model of the tiny dive, passed by the validator, and its refusals.
+run 0 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --out "$work/textured3.glb"
+check "texture prints its summary" grep -q '"faces_textured"' "$work/out"
+check "the textured model passes the glTF validator with nothing to report" validates "$work/textured3.glb"
+check "its pages are images in the binary buffer" grep -q '"image/png"' "$work/validator.json"
+run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --out "$work/textured3.glb"
+check "an existing textured model is not overwritten" grep -q "textured3.glb" "$work/err"
+run 2 texture "$work/sim3f" --mesh "$work/cloud3.ply" --poses "$poses3" --out "$work/textured-x.glb"
+check "texture refuses a mesh without faces" grep -q "cloud3.ply" "$work/err"
+run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$work/poses-short.tum" --out "$work/textured-x.glb"
+check "texture names a frame without a pose" grep -q "no pose within 1 ms" "$work/err"
+run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --out "$work/textured-x.glb" --max-texture-px 100
+check "a page smaller than an image is refused" grep -q -- "--max-texture-px" "$work/err"
+run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --out "$work/no-such-folder/textured.glb"
+check "an unwritable model is named" grep -q "no-such-folder" "$work/err"
+check "nothing is written for a refused texture" test ! -e "$work/textured-x.glb"
 # Restoration with the tiny dive's mesh, and its refusals.
 run 0 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored3" --frames 1-2
 check "restore writes both cameras' corrected and pinhole images" \

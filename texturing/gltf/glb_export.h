@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "atlas/texture_atlas.h"
 #include "dataset/triangle_mesh.h"
 
 namespace hullmap {
@@ -25,5 +26,12 @@ namespace hullmap {
 // Written atomically; never over an existing file (InputError), and
 // InputError for a mesh without faces.
 void writeGlb(const std::string& path, const TriangleMesh& mesh, const nlohmann::json& extras);
+
+// The same for a textured mesh: one primitive per atlas page, with
+// TEXCOORD_0 and a material whose base colour texture is the page (PNG in
+// the binary buffer, with its mimeType and buffer view, not a data URI;
+// linear filtering, mipmapped, clamped), and the faces no view saw in one
+// more primitive with their vertex colours.
+void writeTexturedGlb(const std::string& path, const TexturedMesh& textured, const nlohmann::json& extras);
 
 }  // namespace hullmap

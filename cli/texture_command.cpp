@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "dive_texturing.h"
+#include "number_checks.h"
+
+namespace hullmap::cli {
+
+void addTextureCommand(CLI::App& app) {
+  auto o = std::make_shared<DiveTexturingOptions>();
+  CLI::App* texture = app.add_subcommand(
+      "texture",
+      "textures a dive's mesh from its images and writes the hull model as one self-contained glTF binary "
+      "(.glb): which faces each camera of each frame sees whole (four points of each face, each ray cast "
+      "against the mesh through the exact refractive model), each face from the view in which it is largest "
+      "(finest ground sample distance, squarest angle), faces of one view that share edges as one chart, "
+      "charts packed onto pages of at most --max-texture-px, and every texel sampled per colour channel "
+      "where that channel's own exact projection lands (no chromatic aberration in the texture). Faces no "
+      "view sees keep the mesh's vertex colours. Prints a JSON summary. Not yet: view selection as a Markov "
+      "random field, seam levelling, attenuation compensation.\n\n"
+      "Example:\n  hullmap texture demo-dive --mesh demo-dive/mesh/mesh.ply --poses demo-dive/ground_truth/poses.tum "
+      "--out demo-dive/texture/model.glb");
+  texture->add_option("dive", o->dive, "the dive folder")->required()->check(CLI::ExistingDirectory);
+  texture->add_option("--mesh", o->mesh, "the hull's mesh in the world frame (PLY, hullmap mesh's --out)")->required();
+  texture->add_option("--poses", o->poses, "TUM trajectory: world_from_camera of the left camera at each frame's time")
+      ->required();
+  texture->add_option("--out", o->output, "the model to write (.glb; must not exist)")->required();
+  texture->add_option("--max-texture-px", o->atlas.max_page_px, "the largest width and height of a texture page")
+      ->capture_default_str()
+      ->check(finiteIn(1024, 8192, "px"));
+  texture->callback([o] {
+    const DiveTexturingSummary summary = textureDive(*o);
+    nlohmann::json pages = nlohmann::json::array();
+    for (const auto& [width, height] : summary.pages) pages.push_back({width, height});
+    const nlohmann::json report = {{"model", o->output},
+                                   {"views", summary.views},
+                                   {"faces", summary.faces},
+                                   {"faces_textured", summary.faces_textured},
+                                   {"faces_unseen", summary.faces - summary.faces_textured},
+                                   {"face_views_seen", summary.face_views},
+                                   {"charts", summary.charts},
+                                   {"pages", pages},
+                                   {"texels", summary.texels},
+                                   {"seconds_visibility", summary.seconds_visibility},
+                                   {"seconds_atlas", summary.seconds_atlas},
+                                   {"seconds_writing", summary.seconds_writing},
+                                   {"seconds", summary.seconds}};
+    std::printf("%s\n", report.dump(2).c_str());
+  });
+}
+
+}  // namespace hullmap::cli

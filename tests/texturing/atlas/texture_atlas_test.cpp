@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The atlas of a painted plate seen by the default rig's left camera, whose
+// image is formed exactly: each channel of each pixel shows the paint where
+// that channel's own water ray meets the plate.
+#include "atlas/texture_atlas.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+#include "rig/default_rig.h"
+#include "selection/view_selection.h"
+
+namespace hullmap {
+namespace {
+
+constexpr double kPlateZ = 0.6;
+constexpr Channel kBgr[3] = {Channel::kBlue, Channel::kGreen, Channel::kRed};
+
+float paint(double x, double y, int bgr) {
+  const double k = 2 * M_PI / 0.01;
+  return static_cast<float>(128 + 60 * std::sin(k * x + bgr) * std::cos(k * y - 0.5 * bgr));
+}
+
+// A plate of n x n squares, two faces each, across the view.
+TriangleMesh plate(int n, double half_width) {
+  TriangleMesh mesh;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      mesh.positions.emplace_back(static_cast<float>(-half_width + 2 * half_width * i / n),
+                                  static_cast<float>(-half_width + 2 * half_width * j / n), static_cast<float>(kPlateZ));
+    }
+  }
+  const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      mesh.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      mesh.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+  return mesh;
+}
+
+cv::Mat3b rawImage(const CameraModel& camera) {
+  const ImageSize& size = camera.imageSize();
+  cv::Mat3b image(size.height, size.width, cv::Vec3b(0, 0, 0));
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int v = 0; v < size.height; ++v) {
+    for (int u = 0; u < size.width; ++u) {
+      for (int c = 0; c < 3; ++c) {
+        const std::optional<Ray> ray = camera.backproject(Eigen::Vector2d(u, v), kBgr[c]);
+        const std::optional<Eigen::Vector3d> point = ray ? ray->pointAtZ(kPlateZ) : std::nullopt;
+        if (point) image(v, u)[c] = cv::saturate_cast<uchar>(paint(point->x(), point->y(), c));
+      }
+    }
+  }
+  return image;
+}
+
+TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
+  const StereoRig rig = defaultRig();
+  auto camera = std::make_shared<const RefractiveCamera>(rig.left);
+  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
+  // Wide enough that the outer faces reach the image's corners, where the
+  // port's chromatic aberration is largest; the plate's edge faces leave
+  // the image and are seen by no view.
+  const TriangleMesh mesh = plate(8, 0.5);
+  std::vector<int> label(mesh.faces.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    bool inside = true;
+    for (const std::uint32_t vertex : mesh.faces[f]) inside = inside && camera->project(mesh.positions[vertex].cast<double>(), Channel::kGreen);
+    if (!inside) label[f] = kNoView;
+  }
+  const cv::Mat3b image = rawImage(*camera);
+  const TexturedMesh textured = buildTextureAtlas(mesh, views, label, [&](size_t) { return image; });
+  ASSERT_EQ(textured.pages.size(), 1u);
+  EXPECT_EQ(textured.charts, 1u);  // every face seen comes from the one view, and they share edges
+  EXPECT_GT(textured.untextured.faces.size(), 0u);
+  const TexturePage& page = textured.pages[0];
+  EXPECT_EQ(page.image.cols & (page.image.cols - 1), 0) << "a power of two";
+  EXPECT_EQ(page.faces.size() + textured.untextured.faces.size(), mesh.faces.size());
+
+  // Every texel inside a face: the paint where its point of the face lies.
+  std::array<double, 3> error{};
+  long texels = 0;
+  for (const auto& face : page.faces) {
+    Eigen::Vector2d uv[3];
+    for (int i = 0; i < 3; ++i) {
+      uv[i] = Eigen::Vector2d(page.uvs[face[i]].x() * page.image.cols, page.uvs[face[i]].y() * page.image.rows);
+    }
+    const double twice_area = (uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x();
+    for (int y = 0; y < page.image.rows; y += 3) {
+      for (int x = 0; x < page.image.cols; x += 3) {
+        const Eigen::Vector2d q(x + 0.5, y + 0.5);  // the texel's centre
+        Eigen::Vector3d bary;
+        for (int i = 0; i < 3; ++i) {
+          const Eigen::Vector2d &b = uv[(i + 1) % 3], &c = uv[(i + 2) % 3];
+          bary[i] = ((b - q).x() * (c - q).y() - (b - q).y() * (c - q).x()) / twice_area;
+        }
+        if (bary.minCoeff() < 0) continue;
+        Eigen::Vector3d point = Eigen::Vector3d::Zero();
+        for (int i = 0; i < 3; ++i) point += bary[i] * page.positions[face[i]].cast<double>();
+        for (int c = 0; c < 3; ++c) error[c] += std::abs(page.image(y, x)[c] - paint(point.x(), point.y(), c));
+        ++texels;
+      }
+    }
+  }
+  ASSERT_GT(texels, 10000);
+  for (double& e : error) e /= texels;
+  std::printf("mean texel error, grey levels: blue %.2f, green %.2f, red %.2f over %ld texels\n", error[0], error[1],
+              error[2], texels);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(error[c], 2.5) << "channel " << c;
+}
+
+TEST(TextureAtlas, RefusesAChartLargerThanAPage) {
+  const StereoRig rig = defaultRig();
+  auto camera = std::make_shared<const RefractiveCamera>(rig.left);
+  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
+  const TriangleMesh mesh = plate(2, 0.2);
+  const cv::Mat3b image(768, 1024, cv::Vec3b(0, 0, 0));
+  TextureAtlasOptions small;
+  small.max_page_px = 256;
+  EXPECT_THROW(buildTextureAtlas(mesh, views, std::vector<int>(mesh.faces.size(), 0), [&](size_t) { return image; }, small),
+               InputError);
+}
+
+}  // namespace
+}  // namespace hullmap

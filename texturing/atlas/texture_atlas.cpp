@@ -1,0 +1,282 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "atlas/texture_atlas.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+#include "core/error.h"
+#include "restoration/bilinear_sample.h"
+#include "selection/view_selection.h"
+
+namespace hullmap {
+namespace {
+
+// Union-find over faces, for the charts.
+class Charts {
+ public:
+  explicit Charts(size_t faces) : parent_(faces) { std::iota(parent_.begin(), parent_.end(), 0); }
+  std::uint32_t root(std::uint32_t face) {
+    while (parent_[face] != face) face = parent_[face] = parent_[parent_[face]];
+    return face;
+  }
+  void join(std::uint32_t a, std::uint32_t b) {
+    a = root(a);
+    b = root(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);  // the lowest face is the root: an order that does not depend on the joins'
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
+// A chart: its faces, its view, its corners' green projections and where it lies on its page.
+struct Chart {
+  int view = kNoView;
+  std::vector<std::uint32_t> faces;
+  std::vector<std::uint32_t> vertices;     // the mesh's, each once
+  std::vector<Eigen::Vector2d> projected;  // per vertex: pixel in the view's image
+  int x0 = 0, y0 = 0, width = 0, height = 0;  // its rectangle in the view's image, padding included
+  int page = 0, page_x = 0, page_y = 0;       // where that rectangle lies
+};
+
+constexpr Channel kBgr[3] = {Channel::kBlue, Channel::kGreen, Channel::kRed};
+
+// The faces of each view, grouped into charts through the edges they share.
+std::vector<Chart> chartsOf(const TriangleMesh& mesh, const std::vector<int>& label) {
+  Charts charts(mesh.faces.size());
+  std::unordered_map<std::uint64_t, std::uint32_t> first_face_of_edge;
+  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    if (label[f] == kNoView) continue;
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
+      const std::uint64_t edge = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+      const auto [found, inserted] = first_face_of_edge.emplace(edge, f);
+      if (!inserted && label[found->second] == label[f]) charts.join(found->second, f);
+    }
+  }
+  std::map<std::uint32_t, size_t> chart_of_root;
+  std::vector<Chart> result;
+  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    if (label[f] == kNoView) continue;
+    const auto [entry, inserted] = chart_of_root.emplace(charts.root(f), result.size());
+    if (inserted) {
+      result.emplace_back();
+      result.back().view = label[f];
+    }
+    result[entry->second].faces.push_back(f);
+  }
+  return result;
+}
+
+// The chart's corners projected into its view, and its rectangle there.
+void placeInView(Chart& chart, const TriangleMesh& mesh, const TextureView& view, int padding) {
+  std::unordered_map<std::uint32_t, size_t> index;
+  for (const std::uint32_t f : chart.faces) {
+    for (const std::uint32_t vertex : mesh.faces[f]) {
+      if (!index.emplace(vertex, chart.vertices.size()).second) continue;
+      chart.vertices.push_back(vertex);
+      const Eigen::Vector3d in_camera = view.camera_from_world * mesh.positions[vertex].cast<double>();
+      // The face was seen whole: its corners project (unbounded, for the
+      // rounding of a corner on the image's very edge).
+      const std::optional<ProjectionWithJacobian> pixel =
+          view.camera->projectWithJacobian(in_camera, Channel::kGreen, ImageBounds::kUnbounded);
+      chart.projected.push_back(pixel ? pixel->pixel : Eigen::Vector2d::Zero());
+    }
+  }
+  Eigen::Vector2d low = chart.projected.front(), high = low;
+  for (const Eigen::Vector2d& p : chart.projected) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  chart.x0 = static_cast<int>(std::floor(low.x())) - padding;
+  chart.y0 = static_cast<int>(std::floor(low.y())) - padding;
+  chart.width = static_cast<int>(std::ceil(high.x())) + padding - chart.x0 + 1;
+  chart.height = static_cast<int>(std::ceil(high.y())) + padding - chart.y0 + 1;
+}
+
+// Shelf packing, tallest charts first: each shelf as tall as its first
+// chart, charts side by side along it, a new shelf below when the width is
+// full and a new page when the height is. Returns each page's size.
+std::vector<cv::Size> pack(std::vector<Chart>& charts, int max_px) {
+  std::vector<size_t> order(charts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return charts[a].height > charts[b].height; });
+  std::vector<cv::Size> pages;
+  int x = 0, y = 0, shelf = 0;
+  for (const size_t c : order) {
+    Chart& chart = charts[c];
+    if (chart.width > max_px || chart.height > max_px) {
+      throw InputError("a chart of " + std::to_string(chart.width) + " x " + std::to_string(chart.height) +
+                       " px does not fit on a page of --max-texture-px " + std::to_string(max_px));
+    }
+    if (pages.empty() || x + chart.width > max_px) {  // a new shelf
+      y += shelf;
+      x = 0;
+      shelf = chart.height;
+      if (pages.empty() || y + chart.height > max_px) {  // a new page
+        pages.emplace_back(0, 0);
+        y = 0;
+      }
+    }
+    chart.page = static_cast<int>(pages.size() - 1);
+    chart.page_x = x;
+    chart.page_y = y;
+    x += chart.width;
+    cv::Size& page = pages.back();
+    page.width = std::max(page.width, x);
+    page.height = std::max(page.height, y + chart.height);
+  }
+  return pages;
+}
+
+// A page's side for `used` texels: a power of two (WebGL 1 viewers
+// mipmap no other size, and the validator notes any other), else, beyond
+// `max_px`, a multiple of 4 (some viewers' uploads want whole words a row).
+int pageSide(int used, int max_px) {
+  int side = 1;
+  while (side < used) side *= 2;
+  return side <= max_px ? side : (used + 3) / 4 * 4;
+}
+
+// Each texel of the chart's rectangle on its page: the point of the face
+// it lies in (or, in the padding, of the face it lies nearest), sampled per
+// channel where that channel projects it. Returns the texels sampled.
+long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& view, const cv::Mat3b& image,
+               int padding, cv::Mat3b& page) {
+  std::unordered_map<std::uint32_t, size_t> index;
+  for (size_t i = 0; i < chart.vertices.size(); ++i) index.emplace(chart.vertices[i], i);
+  // Per texel: how far inside its best face it lies (px; negative:
+  // outside), and that face's barycentric coordinates there.
+  std::vector<double> depth(static_cast<size_t>(chart.width) * chart.height, -std::numeric_limits<double>::infinity());
+  std::vector<std::pair<std::uint32_t, Eigen::Vector3d>> best(depth.size());
+  for (const std::uint32_t f : chart.faces) {
+    const Eigen::Vector2d p[3] = {chart.projected[index.at(mesh.faces[f][0])], chart.projected[index.at(mesh.faces[f][1])],
+                                  chart.projected[index.at(mesh.faces[f][2])]};
+    const double twice_area = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+    if (!(std::abs(twice_area) > 1e-12)) continue;
+    const Eigen::Vector2d low = p[0].cwiseMin(p[1]).cwiseMin(p[2]), high = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
+    const int u0 = std::max(static_cast<int>(std::floor(low.x())) - padding, chart.x0);
+    const int v0 = std::max(static_cast<int>(std::floor(low.y())) - padding, chart.y0);
+    const int u1 = std::min(static_cast<int>(std::ceil(high.x())) + padding, chart.x0 + chart.width - 1);
+    const int v1 = std::min(static_cast<int>(std::ceil(high.y())) + padding, chart.y0 + chart.height - 1);
+    // Each corner's edge length, to turn barycentric coordinates into
+    // distances from the opposite edges.
+    double edge[3];
+    for (int i = 0; i < 3; ++i) edge[i] = (p[(i + 2) % 3] - p[(i + 1) % 3]).norm();
+    for (int v = v0; v <= v1; ++v) {
+      for (int u = u0; u <= u1; ++u) {
+        const Eigen::Vector2d q(u, v);
+        Eigen::Vector3d bary;
+        for (int i = 0; i < 3; ++i) {
+          const Eigen::Vector2d& b = p[(i + 1) % 3];
+          const Eigen::Vector2d& c = p[(i + 2) % 3];
+          bary[i] = ((b - q).x() * (c - q).y() - (b - q).y() * (c - q).x()) / twice_area;
+        }
+        double inside = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < 3; ++i) inside = std::min(inside, bary[i] * std::abs(twice_area) / edge[i]);
+        if (inside < -padding) continue;
+        const size_t t = static_cast<size_t>(v - chart.y0) * chart.width + (u - chart.x0);
+        if (inside > depth[t]) {
+          depth[t] = inside;
+          best[t] = {f, bary};
+        }
+      }
+    }
+  }
+  long sampled = 0;
+  for (int y = 0; y < chart.height; ++y) {
+    for (int x = 0; x < chart.width; ++x) {
+      const size_t t = static_cast<size_t>(y) * chart.width + x;
+      if (!std::isfinite(depth[t])) continue;
+      const auto& [f, bary] = best[t];
+      Eigen::Vector3d world = Eigen::Vector3d::Zero();
+      for (int i = 0; i < 3; ++i) world += bary[i] * mesh.positions[mesh.faces[f][i]].cast<double>();
+      const Eigen::Vector3d in_camera = view.camera_from_world * world;
+      cv::Vec3b& texel = page(chart.page_y + y, chart.page_x + x);
+      for (int c = 0; c < 3; ++c) {
+        const std::optional<Eigen::Vector2d> pixel = view.camera->project(in_camera, kBgr[c]);
+        const std::optional<float> value = pixel ? bilinearSample(image, pixel->x(), pixel->y(), c) : std::nullopt;
+        if (value) texel[c] = static_cast<uchar>(std::clamp(std::lround(*value), 0l, 255l));
+      }
+      ++sampled;
+    }
+  }
+  return sampled;
+}
+
+}  // namespace
+
+TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+                               const std::vector<int>& label, const std::function<cv::Mat3b(size_t)>& image_of,
+                               const TextureAtlasOptions& options) {
+  if (label.size() != mesh.faces.size()) throw InputError("texture atlas: one view per face is needed");
+  std::vector<Chart> charts = chartsOf(mesh, label);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long c = 0; c < static_cast<long>(charts.size()); ++c) {
+    placeInView(charts[c], mesh, views[charts[c].view], options.padding_px);
+  }
+  const std::vector<cv::Size> sizes = pack(charts, options.max_page_px);
+
+  TexturedMesh result;
+  result.charts = charts.size();
+  result.pages.resize(sizes.size());
+  for (size_t p = 0; p < sizes.size(); ++p) {
+    result.pages[p].image = cv::Mat3b(pageSide(sizes[p].height, options.max_page_px),
+                                      pageSide(sizes[p].width, options.max_page_px), cv::Vec3b(0, 0, 0));
+  }
+  // The faces and texture coordinates of each page, chart after chart.
+  for (const Chart& chart : charts) {
+    TexturePage& page = result.pages[chart.page];
+    const auto first = static_cast<std::uint32_t>(page.positions.size());
+    std::unordered_map<std::uint32_t, std::uint32_t> local;
+    for (size_t i = 0; i < chart.vertices.size(); ++i) {
+      local.emplace(chart.vertices[i], first + static_cast<std::uint32_t>(i));
+      page.positions.push_back(mesh.positions[chart.vertices[i]]);
+      // Pixel centres at integers: a corner at pixel p lies at texel p - x0 + page_x + 0.5 in [0, width].
+      const Eigen::Vector2d texel = chart.projected[i] - Eigen::Vector2d(chart.x0, chart.y0) +
+                                    Eigen::Vector2d(chart.page_x, chart.page_y) + Eigen::Vector2d::Constant(0.5);
+      page.uvs.emplace_back(static_cast<float>(texel.x() / page.image.cols), static_cast<float>(texel.y() / page.image.rows));
+    }
+    for (const std::uint32_t f : chart.faces) {
+      page.faces.push_back({local.at(mesh.faces[f][0]), local.at(mesh.faces[f][1]), local.at(mesh.faces[f][2])});
+    }
+  }
+  // The texels, a view's image read once for all its charts.
+  std::vector<std::vector<size_t>> charts_of_view(views.size());
+  for (size_t c = 0; c < charts.size(); ++c) charts_of_view[charts[c].view].push_back(c);
+  long texels = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : texels)
+  for (long v = 0; v < static_cast<long>(views.size()); ++v) {
+    if (charts_of_view[v].empty()) continue;
+    const cv::Mat3b image = image_of(static_cast<size_t>(v));
+    for (const size_t c : charts_of_view[v]) {
+      // Charts' rectangles do not overlap: threads write apart.
+      texels += fillChart(charts[c], mesh, views[v], image, options.padding_px, result.pages[charts[c].page].image);
+    }
+  }
+  result.texels = texels;
+
+  // The faces no view sees, with the mesh's own colours.
+  std::unordered_map<std::uint32_t, std::uint32_t> local;
+  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    if (label[f] != kNoView) continue;
+    std::array<std::uint32_t, 3> face{};
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t vertex = mesh.faces[f][i];
+      const auto [entry, inserted] = local.emplace(vertex, static_cast<std::uint32_t>(result.untextured.positions.size()));
+      if (inserted) {
+        result.untextured.positions.push_back(mesh.positions[vertex]);
+        if (mesh.colours.size() == mesh.positions.size()) result.untextured.colours.push_back(mesh.colours[vertex]);
+      }
+      face[i] = entry->second;
+    }
+    result.untextured.faces.push_back(face);
+  }
+  return result;
+}
+
+}  // namespace hullmap

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dive_texturing.h"
+
+#include <chrono>
+
+#include "core/elapsed.h"
+#include "core/output_check.h"
+#include "core/progress.h"
+#include "dataset/frame_poses.h"
+#include "dataset/loaded_dive.h"
+#include "geometry/mesh_ray_caster.h"
+#include "gltf/glb_export.h"
+#include "selection/view_selection.h"
+#include "visibility/face_visibility.h"
+
+namespace hullmap {
+
+DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  checkNewFile(options.output);
+  const LoadedDive loaded = loadDive(options.dive);
+  const std::vector<RigidTransform> poses = framePoses(loaded, options.poses);
+  const TriangleMesh mesh = readTriangleMesh(options.mesh);
+  const std::vector<TextureView> views = textureViews(loaded, poses);
+  DiveTexturingSummary summary;
+  summary.views = views.size();
+  summary.faces = mesh.faces.size();
+
+  Progress progress("texture: visibility, atlas, model", 3);
+  const auto visibility_start = std::chrono::steady_clock::now();
+  const MeshRayCaster caster(mesh);
+  const std::vector<std::vector<FaceView>> visible = visibleViews(mesh, caster, views);
+  const std::vector<int> label = largestViewPerFace(visible);
+  for (size_t f = 0; f < visible.size(); ++f) {
+    summary.face_views += visible[f].size();
+    summary.faces_textured += label[f] != kNoView;
+  }
+  summary.seconds_visibility = secondsSince(visibility_start);
+  progress.advance();
+
+  const auto atlas_start = std::chrono::steady_clock::now();
+  const TexturedMesh textured = buildTextureAtlas(
+      mesh, views, label, [&](size_t v) { return loaded.readColourImage(views[v].frame, views[v].left); },
+      options.atlas);
+  summary.charts = textured.charts;
+  summary.texels = textured.texels;
+  for (const TexturePage& page : textured.pages) summary.pages.emplace_back(page.image.cols, page.image.rows);
+  summary.seconds_atlas = secondsSince(atlas_start);
+  progress.advance();
+
+  const auto writing_start = std::chrono::steady_clock::now();
+  nlohmann::json dive = nlohmann::json::parse(diveToJson(loaded.dive));
+  dive.erase("frames");
+  dive["folder"] = options.dive;
+  dive["frames"] = loaded.dive.frames.size();
+  dive["first_timestamp_s"] = loaded.dive.frames.front().timestamp_s;
+  dive["last_timestamp_s"] = loaded.dive.frames.back().timestamp_s;
+  const nlohmann::json extras = {
+      {"software", "hullmap 0.1.0"},
+      {"mesh", options.mesh},
+      {"poses", options.poses},
+      {"frame", "world frame, metres; the node's translation is the local origin's offset"},
+      {"texture", "each face from the view in which it is largest, each channel through its own exact projection"},
+      {"dive", dive}};
+  writeTexturedGlb(options.output, textured, extras);
+  summary.seconds_writing = secondsSince(writing_start);
+  progress.advance();
+  progress.finish();
+  summary.seconds = secondsSince(start);
+  return summary;
+}
+
+}  // namespace hullmap

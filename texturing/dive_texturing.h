@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "atlas/texture_atlas.h"
+
+namespace hullmap {
+
+struct DiveTexturingOptions {
+  std::string dive;
+  std::string poses;   // TUM: world_from_camera of the left camera
+  std::string mesh;    // PLY, world frame
+  std::string output;  // .glb, must not exist
+  TextureAtlasOptions atlas;
+};
+
+struct DiveTexturingSummary {
+  size_t views = 0, faces = 0, faces_textured = 0, face_views = 0;  // face_views: (face, view) pairs seen
+  size_t charts = 0;
+  std::vector<std::pair<int, int>> pages;  // width, height
+  long texels = 0;
+  double seconds_visibility = 0, seconds_atlas = 0, seconds_writing = 0, seconds = 0;
+};
+
+// Textures the mesh from the dive's images (both cameras of every frame)
+// and writes it as a glTF binary (gltf/glb_export.h): each face seen whole
+// by some view (visibility/face_visibility.h) takes the view in which it is
+// largest (selection/view_selection.h); the atlas samples each channel
+// through its own exact projection (atlas/texture_atlas.h). InputError
+// naming the file before any work: a dive `dive check` refuses, a frame
+// without a pose, a mesh without faces, an output that exists or cannot
+// be written. Shows progress.
+DiveTexturingSummary textureDive(const DiveTexturingOptions& options);
+
+}  // namespace hullmap
