@@ -16,19 +16,6 @@ struct GltfOptions {
   std::string mesh, output, dive;
 };
 
-// What the model is of: dive.json but for its list of frames (their count
-// and time span instead).
-nlohmann::json diveExtras(const std::string& folder) {
-  const LoadedDive loaded = loadDive(folder);
-  nlohmann::json dive = nlohmann::json::parse(diveToJson(loaded.dive));
-  dive.erase("frames");
-  dive["folder"] = folder;
-  dive["frames"] = loaded.dive.frames.size();
-  dive["first_timestamp_s"] = loaded.dive.frames.front().timestamp_s;
-  dive["last_timestamp_s"] = loaded.dive.frames.back().timestamp_s;
-  return dive;
-}
-
 }  // namespace
 
 void addGltfCommand(CLI::App& app) {
@@ -39,7 +26,7 @@ void addGltfCommand(CLI::App& app) {
       "Blender, MeshLab) and the Khronos glTF-Validator passes with nothing to report: the mesh's vertex "
       "colours (the fused cloud's, sampled per channel without the port's chromatic aberration) shown unlit, "
       "positions in a local frame whose offset is the node's translation, the dive's description in "
-      "asset.extras. Until the texturing stage exists, this is the hull model to look at.\n\n"
+      "asset.extras. For a model textured from the dive's images: hullmap texture.\n\n"
       "Example:\n  hullmap gltf demo-dive/mesh/mesh.ply --out demo-dive/mesh/model.glb --dive demo-dive");
   gltf->add_option("mesh", o->mesh, "the mesh (PLY, hullmap mesh's --out)")->required();
   gltf->add_option("--out", o->output, "the model to write (.glb; must not exist)")->required();
@@ -51,7 +38,7 @@ void addGltfCommand(CLI::App& app) {
                              {"mesh", o->mesh},
                              {"frame", "world frame, metres; the node's translation is the local origin's offset"},
                              {"colour", "per vertex, from the fused cloud"}};
-    if (!o->dive.empty()) extras["dive"] = diveExtras(o->dive);
+    if (!o->dive.empty()) extras["dive"] = diveDescription(loadDive(o->dive));
     const TriangleMesh mesh = readTriangleMesh(o->mesh);
     writeGlb(o->output, mesh, extras);
     std::printf("wrote %s: %zu vertices, %zu faces%s\n", o->output.c_str(), mesh.positions.size(), mesh.faces.size(),

@@ -49,19 +49,13 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   progress.advance();
 
   const auto writing_start = std::chrono::steady_clock::now();
-  nlohmann::json dive = nlohmann::json::parse(diveToJson(loaded.dive));
-  dive.erase("frames");
-  dive["folder"] = options.dive;
-  dive["frames"] = loaded.dive.frames.size();
-  dive["first_timestamp_s"] = loaded.dive.frames.front().timestamp_s;
-  dive["last_timestamp_s"] = loaded.dive.frames.back().timestamp_s;
   const nlohmann::json extras = {
       {"software", "hullmap 0.1.0"},
       {"mesh", options.mesh},
       {"poses", options.poses},
       {"frame", "world frame, metres; the node's translation is the local origin's offset"},
       {"texture", "each face from the view in which it is largest, each channel through its own exact projection"},
-      {"dive", dive}};
+      {"dive", diveDescription(loaded)}};
   writeTexturedGlb(options.output, textured, extras);
   summary.seconds_writing = secondsSince(writing_start);
   progress.advance();

@@ -269,4 +269,14 @@ void writeTexturedGlb(const std::string& path, const TexturedMesh& textured, con
   builder.write(path, extras);
 }
 
+nlohmann::json diveDescription(const LoadedDive& loaded) {
+  nlohmann::json dive = nlohmann::json::parse(diveToJson(loaded.dive));
+  dive.erase("frames");
+  dive["folder"] = loaded.folder;
+  dive["frames"] = loaded.dive.frames.size();
+  dive["first_timestamp_s"] = loaded.dive.frames.front().timestamp_s;
+  dive["last_timestamp_s"] = loaded.dive.frames.back().timestamp_s;
+  return dive;
+}
+
 }  // namespace hullmap

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "atlas/texture_atlas.h"
+#include "dataset/loaded_dive.h"
 #include "dataset/triangle_mesh.h"
 
 namespace hullmap {
@@ -33,5 +34,9 @@ void writeGlb(const std::string& path, const TriangleMesh& mesh, const nlohmann:
 // linear filtering, mipmapped, clamped), and the faces no view saw in one
 // more primitive with their vertex colours.
 void writeTexturedGlb(const std::string& path, const TexturedMesh& textured, const nlohmann::json& extras);
+
+// What a model of a dive is of, for its extras: the dive's folder and
+// dive.json, but for the list of frames (their count and time span instead).
+nlohmann::json diveDescription(const LoadedDive& loaded);
 
 }  // namespace hullmap

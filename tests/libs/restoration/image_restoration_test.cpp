@@ -12,20 +12,15 @@
 #include "camera/pixel_rays.h"
 #include "rig/default_rig.h"
 #include "restoration/surface_in_view.h"
+#include "support/painted_plate.h"
 
 namespace hullmap {
 namespace {
 
+using testing_support::paintedPlateImage;
+using testing_support::platePaint;
+
 constexpr double kPlateZ = 0.6;       // m, the plate's distance (camera frame = world frame)
-constexpr double kPeriodM = 0.01;     // the paint's pattern: a few pixels a period at 0.6 m
-
-// The paint at a point of the plate, per BGR channel: one pattern, shifted
-// per channel so that a channel sampled at another channel's point shows.
-float paint(double x, double y, int bgr) {
-  const double k = 2 * M_PI / kPeriodM;
-  return static_cast<float>(128 + 60 * std::sin(k * x + bgr) * std::cos(k * y - 0.5 * bgr));
-}
-
 TriangleMesh plate() {
   TriangleMesh mesh;
   const float z = static_cast<float>(kPlateZ);
@@ -41,24 +36,6 @@ std::optional<Eigen::Vector3d> onPlate(const CameraModel& camera, const Eigen::V
   return ray->pointAtZ(kPlateZ);
 }
 
-constexpr Channel kBgr[3] = {Channel::kBlue, Channel::kGreen, Channel::kRed};
-
-cv::Mat3b rawImage(const CameraModel& camera) {
-  const ImageSize& size = camera.imageSize();
-  cv::Mat3b image(size.height, size.width, cv::Vec3b(0, 0, 0));
-#pragma omp parallel for schedule(dynamic, 8)
-  for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        if (const auto point = onPlate(camera, Eigen::Vector2d(u, v), kBgr[c])) {
-          image(v, u)[c] = cv::saturate_cast<uchar>(paint(point->x(), point->y(), c));
-        }
-      }
-    }
-  }
-  return image;
-}
-
 // The mean absolute difference, per channel, between the image and the
 // paint at `truth(u, v)` (skipped where nothing), over every 3rd pixel of
 // the image's outer quarter (where the aberration is largest) or of all.
@@ -72,7 +49,7 @@ std::array<double, 3> meanError(const Image& image, const Truth& truth, bool out
       if (outer_only && std::max(std::abs(dx), std::abs(dy)) < 0.375) continue;
       const std::optional<Eigen::Vector3d> point = truth(u, v);
       if (!point) continue;
-      for (int c = 0; c < 3; ++c) sum[c] += std::abs(image(v, u)[c] - paint(point->x(), point->y(), c));
+      for (int c = 0; c < 3; ++c) sum[c] += std::abs(image(v, u)[c] - platePaint(point->x(), point->y(), c));
       ++count;
     }
   }
@@ -83,7 +60,7 @@ std::array<double, 3> meanError(const Image& image, const Truth& truth, bool out
 TEST(ImageRestoration, PutsRedAndBlueWhereGreenSeesThePlate) {
   const StereoRig rig = defaultRig();
   const RefractiveCamera& camera = rig.left;
-  const cv::Mat3b raw = rawImage(camera);
+  const cv::Mat3b raw = paintedPlateImage(camera, kPlateZ);
   const MeshRayCaster mesh(plate());
   const PixelRays rays(camera, Channel::kGreen);
   const cv::Mat3f surface = surfaceInView(rays, RigidTransform{}, mesh);
@@ -106,7 +83,7 @@ TEST(ImageRestoration, PutsRedAndBlueWhereGreenSeesThePlate) {
 TEST(ImageRestoration, TakesTheVirtualPinholesImageThroughEachChannelsOwnProjection) {
   const StereoRig rig = defaultRig();
   const RefractiveCamera& camera = rig.left;
-  const cv::Mat3b raw = rawImage(camera);
+  const cv::Mat3b raw = paintedPlateImage(camera, kPlateZ);
   const MeshRayCaster mesh(plate());
   const VirtualPinhole pinhole = virtualPinholeOf(camera);
   // The paraxial viewpoint lies a few millimetres behind the lens, on its axis.

@@ -12,18 +12,15 @@
 #include "core/error.h"
 #include "rig/default_rig.h"
 #include "selection/view_selection.h"
+#include "support/painted_plate.h"
 
 namespace hullmap {
 namespace {
 
+using testing_support::paintedPlateImage;
+using testing_support::platePaint;
+
 constexpr double kPlateZ = 0.6;
-constexpr Channel kBgr[3] = {Channel::kBlue, Channel::kGreen, Channel::kRed};
-
-float paint(double x, double y, int bgr) {
-  const double k = 2 * M_PI / 0.01;
-  return static_cast<float>(128 + 60 * std::sin(k * x + bgr) * std::cos(k * y - 0.5 * bgr));
-}
-
 // A plate of n x n squares, two faces each, across the view.
 TriangleMesh plate(int n, double half_width) {
   TriangleMesh mesh;
@@ -43,22 +40,6 @@ TriangleMesh plate(int n, double half_width) {
   return mesh;
 }
 
-cv::Mat3b rawImage(const CameraModel& camera) {
-  const ImageSize& size = camera.imageSize();
-  cv::Mat3b image(size.height, size.width, cv::Vec3b(0, 0, 0));
-#pragma omp parallel for schedule(dynamic, 8)
-  for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        const std::optional<Ray> ray = camera.backproject(Eigen::Vector2d(u, v), kBgr[c]);
-        const std::optional<Eigen::Vector3d> point = ray ? ray->pointAtZ(kPlateZ) : std::nullopt;
-        if (point) image(v, u)[c] = cv::saturate_cast<uchar>(paint(point->x(), point->y(), c));
-      }
-    }
-  }
-  return image;
-}
-
 TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
   const StereoRig rig = defaultRig();
   auto camera = std::make_shared<const RefractiveCamera>(rig.left);
@@ -73,7 +54,7 @@ TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
     for (const std::uint32_t vertex : mesh.faces[f]) inside = inside && camera->project(mesh.positions[vertex].cast<double>(), Channel::kGreen);
     if (!inside) label[f] = kNoView;
   }
-  const cv::Mat3b image = rawImage(*camera);
+  const cv::Mat3b image = paintedPlateImage(*camera, kPlateZ);
   const TexturedMesh textured = buildTextureAtlas(mesh, views, label, [&](size_t) { return image; });
   ASSERT_EQ(textured.pages.size(), 1u);
   EXPECT_EQ(textured.charts, 1u);  // every face seen comes from the one view, and they share edges
@@ -102,7 +83,7 @@ TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
         if (bary.minCoeff() < 0) continue;
         Eigen::Vector3d point = Eigen::Vector3d::Zero();
         for (int i = 0; i < 3; ++i) point += bary[i] * page.positions[face[i]].cast<double>();
-        for (int c = 0; c < 3; ++c) error[c] += std::abs(page.image(y, x)[c] - paint(point.x(), point.y(), c));
+        for (int c = 0; c < 3; ++c) error[c] += std::abs(page.image(y, x)[c] - platePaint(point.x(), point.y(), c));
         ++texels;
       }
     }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "support/temporary_folder.h"
 
 namespace hullmap {
 namespace {
@@ -55,20 +56,12 @@ Report validate(const fs::path& glb) {
   return report;
 }
 
-class GlbExport : public testing::Test {
- protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("hullmap_glb_" + std::to_string(::getpid()));
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-  fs::path folder_;
-};
+using GlbExport = testing_support::TemporaryFolderTest;
 
 TEST_F(GlbExport, PassesTheKhronosValidatorWithNothingToReport) {
   // 90,000 vertices need 32-bit indices; 400 fit 16-bit ones.
   for (const auto& [n, coloured] : {std::pair{300, true}, std::pair{20, false}}) {
-    const fs::path glb = folder_ / ("plate" + std::to_string(n) + ".glb");
+    const fs::path glb = root_ / ("plate" + std::to_string(n) + ".glb");
     writeGlb(glb.string(), wavyPlate(n, coloured), {{"software", "hullmap"}, {"dive", {{"frames", 3}}}});
     const Report report = validate(glb);
     EXPECT_TRUE(report.passed) << report.text;
@@ -79,7 +72,7 @@ TEST_F(GlbExport, PassesTheKhronosValidatorWithNothingToReport) {
 
 TEST_F(GlbExport, KeepsThePositionsInALocalFrameWhoseOffsetIsTheNodes) {
   const TriangleMesh mesh = wavyPlate(50, true);
-  const fs::path glb = folder_ / "plate.glb";
+  const fs::path glb = root_ / "plate.glb";
   writeGlb(glb.string(), mesh, {{"software", "hullmap"}});
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
@@ -113,9 +106,9 @@ TEST_F(GlbExport, KeepsThePositionsInALocalFrameWhoseOffsetIsTheNodes) {
 TEST_F(GlbExport, RefusesAMeshWithoutFacesAndAnExistingFile) {
   TriangleMesh points = wavyPlate(5, false);
   points.faces.clear();
-  EXPECT_THROW(writeGlb((folder_ / "points.glb").string(), points, {}), InputError);
-  EXPECT_FALSE(fs::exists(folder_ / "points.glb"));
-  const fs::path glb = folder_ / "plate.glb";
+  EXPECT_THROW(writeGlb((root_ / "points.glb").string(), points, {}), InputError);
+  EXPECT_FALSE(fs::exists(root_ / "points.glb"));
+  const fs::path glb = root_ / "plate.glb";
   writeGlb(glb.string(), wavyPlate(5, false), {});
   const auto size = fs::file_size(glb);
   EXPECT_THROW(writeGlb(glb.string(), wavyPlate(8, false), {}), InputError);
