@@ -39,6 +39,9 @@ enum class PngContent {
 };
 // Throws InputError for another kind of image.
 std::string encodePng(const cv::Mat& image, PngContent content = PngContent::kPhotograph);
+// Baseline JPEG of an 8-bit BGR image at `quality` (1 to 100), chroma at
+// full resolution (4:4:4). Throws InputError for another kind of image.
+std::string encodeJpeg(const cv::Mat& image, int quality);
 // Uncompressed TIFF of a one-channel 8-bit, 16-bit or float32 image.
 // Throws InputError for another kind of image.
 std::string encodeTiff(const cv::Mat& image);

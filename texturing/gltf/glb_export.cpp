@@ -85,12 +85,19 @@ std::vector<Eigen::Vector3f> unitNormals(const TriangleMesh& mesh) {
   return normals;
 }
 
+// The pages' JPEG quality, with full-resolution chroma: the demo dive's
+// model is 6.1 MB instead of 17 MB with lossless PNG pages, whose texels
+// its pages' differ from by 4.4 grey levels on average (PSNR 32.9 dB),
+// about the images' own sensor noise (4.9 grey levels from their blur);
+// quality 98 would leave 4.2 for 2.3 times the bytes.
+constexpr int kJpegQuality = 90;
+
 // The parts of a model being built, and the local origin its positions are taken from.
 class GlbBuilder {
  public:
   explicit GlbBuilder(const Eigen::Vector3d& origin) : origin_(origin), buffer_(model_) {}
 
-  // A material: unlit, double-sided, with a texture (a page's PNG in the
+  // A material: unlit, double-sided, with a texture (a page's JPEG in the
   // binary buffer) or, texture < 0, white times the vertex colours.
   int addMaterial(const std::string& name, const cv::Mat3b* texture) {
     tinygltf::Material material;
@@ -108,11 +115,11 @@ class GlbBuilder {
         sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
         model_.samplers.push_back(sampler);
       }
-      const std::string png = encodePng(*texture);
+      const std::string jpeg = encodeJpeg(*texture, kJpegQuality);
       tinygltf::Image image;
       image.name = name;
-      image.mimeType = "image/png";
-      image.bufferView = buffer_.addView(png.data(), png.size(), 0);
+      image.mimeType = "image/jpeg";
+      image.bufferView = buffer_.addView(jpeg.data(), jpeg.size(), 0);
       model_.images.push_back(image);
       tinygltf::Texture gltf_texture;
       gltf_texture.sampler = 0;

@@ -29,8 +29,8 @@ namespace hullmap {
 void writeGlb(const std::string& path, const TriangleMesh& mesh, const nlohmann::json& extras);
 
 // The same for a textured mesh: one primitive per atlas page, with
-// TEXCOORD_0 and a material whose base colour texture is the page (PNG in
-// the binary buffer, with its mimeType and buffer view, not a data URI;
+// TEXCOORD_0 and a material whose base colour texture is the page (JPEG
+// in the binary buffer, with its mimeType and buffer view, not a data URI;
 // linear filtering, mipmapped, clamped), and the faces no view saw in one
 // more primitive with their vertex colours.
 void writeTexturedGlb(const std::string& path, const TexturedMesh& textured, const nlohmann::json& extras);

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
+
 namespace hullmap {
 namespace {
 
@@ -90,6 +92,21 @@ TEST(ImageCodecs, ReadsJpegsAsOpenCvDoes) {
     EXPECT_TRUE(same(ours, cv::imdecode(jpeg, cv::IMREAD_UNCHANGED)));
     EXPECT_LT(cv::norm(ours, image, cv::NORM_L1) / image.total() / image.channels(), 3.0);  // it is the picture
   }
+}
+
+TEST(ImageCodecs, WritesJpegsOpenCvReadsAsThePicture) {
+  cv::Mat image;
+  cv::GaussianBlur(noise(CV_8UC3, 4), image, {0, 0}, 2.0);
+  const std::string jpeg = encodeJpeg(image, 90);
+  const cv::Mat read = cv::imdecode(std::vector<uchar>(jpeg.begin(), jpeg.end()), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(read.type(), CV_8UC3);
+  EXPECT_LT(cv::norm(read, image, cv::NORM_L1) / image.total() / image.channels(), 3.0);
+  std::string problem;
+  EXPECT_TRUE(same(decodeJpeg(reinterpret_cast<const uchar*>(jpeg.data()), jpeg.size(), problem), read));
+  // Smaller at a lower quality; grey and 16-bit images are refused.
+  EXPECT_LT(encodeJpeg(image, 50).size(), jpeg.size());
+  EXPECT_THROW(encodeJpeg(cv::Mat1b(8, 8, uchar(0)), 90), InputError);
+  EXPECT_THROW(encodeJpeg(image, 0), InputError);
 }
 
 TEST(ImageCodecs, TiffMapsRoundTripAndReadTheSameInOpenCv) {
