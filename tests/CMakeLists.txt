@@ -100,4 +100,4 @@ target_include_directories(test_glb_export SYSTEM PRIVATE /usr/include/stb)
 target_compile_definitions(test_glb_export PRIVATE
   HULLMAP_GLTF_VALIDATOR="${PROJECT_SOURCE_DIR}/scripts/gltf-validator/validate.mjs")
 hullmap_test(test_texture_atlas texturing/atlas/texture_atlas_test.cpp hullmap_texturing hullmap_rig OpenMP::OpenMP_CXX)
-hullmap_test(test_face_visibility texturing/visibility/face_visibility_test.cpp hullmap_texturing hullmap_rig)
+hullmap_test(test_face_visibility texturing/visibility/face_visibility_test.cpp hullmap_texturing hullmap_rig OpenMP::OpenMP_CXX)

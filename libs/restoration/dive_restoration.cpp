@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "camera/pixel_rays.h"
 #include "core/atomic_file.h"
@@ -37,9 +38,9 @@ struct RestoringCamera {
   VirtualPinhole pinhole;
 };
 
-RestoringCamera restoringCamera(const RefractiveCamera& camera) {
+RestoringCamera restoringCamera(std::shared_ptr<const RefractiveCamera> camera) {
   RestoringCamera restoring;
-  restoring.camera = std::make_shared<const RefractiveCamera>(camera);
+  restoring.camera = std::move(camera);
   restoring.rays = std::make_shared<const PixelRays>(*restoring.camera, Channel::kGreen);
   restoring.pinhole = virtualPinholeOf(*restoring.camera);
   return restoring;
@@ -137,8 +138,9 @@ DiveRestorationSummary restoreDive(const DiveRestorationOptions& options) {
   for (const size_t k : frames) {
     const size_t run = rigs.run_of[k];
     if (!cameras.count(run)) {
-      const StereoRig& rig = *rigs.rig_of[k];
-      cameras.emplace(run, std::array<RestoringCamera, 2>{restoringCamera(rig.left), restoringCamera(rig.right)});
+      const std::shared_ptr<const StereoRig>& rig = rigs.rig_of[k];
+      cameras.emplace(run, std::array<RestoringCamera, 2>{restoringCamera({rig, &rig->left}),
+                                                          restoringCamera({rig, &rig->right})});
     }
     const RigidTransform world_from_right = poses[k] * loaded.rig.right_from_left.inverse();
     for (int side = 0; side < 2; ++side) {

@@ -6,14 +6,10 @@
 
 #include "camera/paraxial_viewpoint.h"
 #include "core/error.h"
-#include "restoration/bilinear_sample.h"
+#include "restoration/channel_sampling.h"
 
 namespace hullmap {
 namespace {
-
-constexpr Channel kChannels[3] = {Channel::kBlue, Channel::kGreen, Channel::kRed};  // in BGR order
-
-uchar toByte(float value) { return static_cast<uchar>(std::clamp(std::lround(value), 0l, 255l)); }
 
 }  // namespace
 
@@ -31,8 +27,7 @@ cv::Mat3b withoutChromaticAberration(const cv::Mat3b& raw, const CameraModel& ca
       cv::Vec3b restored = raw(v, u);
       bool whole = true;
       for (int bgr : {0, 2}) {  // green is the reference the surface was found with
-        const std::optional<Eigen::Vector2d> pixel = camera.project(point, kChannels[bgr]);
-        const std::optional<float> value = pixel ? bilinearSample(raw, pixel->x(), pixel->y(), bgr) : std::nullopt;
+        const std::optional<float> value = channelSeenAt(raw, camera, point, bgr);
         if (!value) {
           whole = false;
           break;
@@ -101,8 +96,7 @@ cv::Mat4b distortionFreeImage(const cv::Mat3b& raw, const CameraModel& camera, c
       cv::Vec4b pixel(0, 0, 0, 255);
       bool whole = true;
       for (int bgr = 0; bgr < 3 && whole; ++bgr) {
-        const std::optional<Eigen::Vector2d> at = camera.project(point, kChannels[bgr]);
-        const std::optional<float> value = at ? bilinearSample(raw, at->x(), at->y(), bgr) : std::nullopt;
+        const std::optional<float> value = channelSeenAt(raw, camera, point, bgr);
         whole = value.has_value();
         if (whole) pixel[bgr] = toByte(*value);
       }

@@ -42,14 +42,10 @@ DiveFrames::DiveFrames(const std::string& dive, const std::string& depth_folder,
   camera_of_.resize(frame_count);
   rays_of_.resize(frame_count);
   for (size_t k = 0; k < frame_count; ++k) {
-    // The first frame of each run of alike water makes its camera and rays.
-    if (k > 0 && rigs.run_of[k] == rigs.run_of[k - 1]) {
-      camera_of_[k] = camera_of_[k - 1];
-      rays_of_[k] = rays_of_[k - 1];
-      continue;
-    }
-    camera_of_[k] = std::make_shared<const RefractiveCamera>(rigs.rig_of[k]->left);
-    rays_of_[k] = std::make_shared<const PixelRays>(*camera_of_[k], Channel::kGreen);
+    camera_of_[k] = std::shared_ptr<const RefractiveCamera>(rigs.rig_of[k], &rigs.rig_of[k]->left);
+    // The first frame of each run of alike water makes the run's rays.
+    const bool run_goes_on = k > 0 && rigs.run_of[k] == rigs.run_of[k - 1];
+    rays_of_[k] = run_goes_on ? rays_of_[k - 1] : std::make_shared<const PixelRays>(*camera_of_[k], Channel::kGreen);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/robust_statistics.h"
 #include "fusion/voxel_occupancy.h"
+#include "restoration/channel_sampling.h"
 
 namespace hullmap {
 namespace {
@@ -33,17 +34,6 @@ Eigen::Vector3f toWorld(const RigidTransform& world_from_camera, const Eigen::Ve
   return (world_from_camera.rotation.cast<float>() * point) + world_from_camera.translation.cast<float>();
 }
 
-// A channel of an 8-bit BGR image at a sub-pixel position (pixel centres
-// at integers), bilinear; nullopt where the 2 x 2 neighbourhood leaves the image.
-std::optional<float> sampleChannel(const cv::Mat3b& image, const Eigen::Vector2d& pixel, int bgr_index) {
-  const double x = pixel.x(), y = pixel.y();
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= image.cols || y0 + 1 >= image.rows) return std::nullopt;
-  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const auto at = [&](int yy, int xx) { return static_cast<float>(image(yy, xx)[bgr_index]); };
-  return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x0 + 1)) + fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
-}
-
 // Each channel's colour where that channel's own projection of `world`
 // lands, in the best-weighted observations' frames: the median over them.
 std::array<float, 3> sampleColour(const std::vector<const FusionFrame*>& frames,
@@ -51,8 +41,7 @@ std::array<float, 3> sampleColour(const std::vector<const FusionFrame*>& frames,
                                   int colour_views) {
   std::sort(observations.begin(), observations.end(),
             [](const Observation& a, const Observation& b) { return a.weight > b.weight; });
-  constexpr Channel kChannels[3] = {Channel::kRed, Channel::kGreen, Channel::kBlue};
-  constexpr int kBgrIndex[3] = {2, 1, 0};
+  constexpr int kBgrIndex[3] = {2, 1, 0};  // of red, green and blue
   std::array<float, 3> rgb{};
   std::vector<float> samples;
   for (int c = 0; c < 3; ++c) {
@@ -60,8 +49,8 @@ std::array<float, 3> sampleColour(const std::vector<const FusionFrame*>& frames,
     for (size_t i = 0; i < observations.size() && static_cast<int>(i) < colour_views; ++i) {
       const FusionFrame& frame = *frames[observations[i].frame];
       const Eigen::Vector3d in_camera = frame.camera_from_world * world.cast<double>();
-      if (const std::optional<Eigen::Vector2d> pixel = frame.camera->project(in_camera, kChannels[c])) {
-        if (const std::optional<float> value = sampleChannel(frame.colour, *pixel, kBgrIndex[c])) samples.push_back(*value);
+      if (const std::optional<float> value = channelSeenAt(frame.colour, *frame.camera, in_camera, kBgrIndex[c])) {
+        samples.push_back(*value);
       }
     }
     // The seed's own pixel when no projection of this channel lands inside

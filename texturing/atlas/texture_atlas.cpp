@@ -9,7 +9,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
-#include "restoration/bilinear_sample.h"
+#include "restoration/channel_sampling.h"
 #include "selection/view_selection.h"
 
 namespace hullmap {
@@ -42,8 +42,6 @@ struct Chart {
   int x0 = 0, y0 = 0, width = 0, height = 0;  // its rectangle in the view's image, padding included
   int page = 0, page_x = 0, page_y = 0;       // where that rectangle lies
 };
-
-constexpr Channel kBgr[3] = {Channel::kBlue, Channel::kGreen, Channel::kRed};
 
 // The faces of each view, grouped into charts through the edges they share.
 std::vector<Chart> chartsOf(const TriangleMesh& mesh, const std::vector<int>& label) {
@@ -198,9 +196,7 @@ long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& 
       const Eigen::Vector3d in_camera = view.camera_from_world * world;
       cv::Vec3b& texel = page(chart.page_y + y, chart.page_x + x);
       for (int c = 0; c < 3; ++c) {
-        const std::optional<Eigen::Vector2d> pixel = view.camera->project(in_camera, kBgr[c]);
-        const std::optional<float> value = pixel ? bilinearSample(image, pixel->x(), pixel->y(), c) : std::nullopt;
-        if (value) texel[c] = static_cast<uchar>(std::clamp(std::lround(*value), 0l, 255l));
+        if (const std::optional<float> value = channelSeenAt(image, *view.camera, in_camera, c)) texel[c] = toByte(*value);
       }
       ++sampled;
     }

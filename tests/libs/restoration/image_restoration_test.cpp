@@ -17,15 +17,14 @@
 namespace hullmap {
 namespace {
 
+using testing_support::appendPlate;
 using testing_support::paintedPlateImage;
 using testing_support::platePaint;
 
 constexpr double kPlateZ = 0.6;       // m, the plate's distance (camera frame = world frame)
 TriangleMesh plate() {
   TriangleMesh mesh;
-  const float z = static_cast<float>(kPlateZ);
-  mesh.positions = {{-2, -2, z}, {2, -2, z}, {2, 2, z}, {-2, 2, z}};
-  mesh.faces = {{0, 1, 2}, {0, 2, 3}};
+  appendPlate(mesh, 1, 2.0, kPlateZ);
   return mesh;
 }
 

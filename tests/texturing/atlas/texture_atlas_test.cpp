@@ -17,26 +17,16 @@
 namespace hullmap {
 namespace {
 
+using testing_support::appendPlate;
 using testing_support::paintedPlateImage;
 using testing_support::platePaint;
 
 constexpr double kPlateZ = 0.6;
-// A plate of n x n squares, two faces each, across the view.
+
+// A plate of n x n squares across the view, at kPlateZ.
 TriangleMesh plate(int n, double half_width) {
   TriangleMesh mesh;
-  for (int j = 0; j <= n; ++j) {
-    for (int i = 0; i <= n; ++i) {
-      mesh.positions.emplace_back(static_cast<float>(-half_width + 2 * half_width * i / n),
-                                  static_cast<float>(-half_width + 2 * half_width * j / n), static_cast<float>(kPlateZ));
-    }
-  }
-  const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      mesh.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      mesh.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  }
+  appendPlate(mesh, n, half_width, kPlateZ);
   return mesh;
 }
 

@@ -5,30 +5,12 @@
 
 #include "rig/default_rig.h"
 #include "selection/view_selection.h"
+#include "support/painted_plate.h"
 
 namespace hullmap {
 namespace {
 
-// A plate of n x n squares at z (camera frame = world frame), two faces
-// each, appended to `mesh`; returns the first new face.
-std::uint32_t addPlate(TriangleMesh& mesh, int n, double half_width, double z) {
-  const auto first_vertex = static_cast<std::uint32_t>(mesh.positions.size());
-  const auto first_face = static_cast<std::uint32_t>(mesh.faces.size());
-  for (int j = 0; j <= n; ++j) {
-    for (int i = 0; i <= n; ++i) {
-      mesh.positions.emplace_back(static_cast<float>(-half_width + 2 * half_width * i / n),
-                                  static_cast<float>(-half_width + 2 * half_width * j / n), static_cast<float>(z));
-    }
-  }
-  const auto at = [&](int i, int j) { return first_vertex + static_cast<std::uint32_t>(j * (n + 1) + i); };
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      mesh.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      mesh.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  }
-  return first_face;
-}
+using testing_support::appendPlate;
 
 TEST(FaceVisibility, HidesWhatLiesBehindAnotherSurfaceAndPrefersTheNearerView) {
   const StereoRig rig = defaultRig();
@@ -39,8 +21,8 @@ TEST(FaceVisibility, HidesWhatLiesBehindAnotherSurfaceAndPrefersTheNearerView) {
   const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}},
                                           {1, true, camera, nearer, nearer.inverse()}};
   TriangleMesh mesh;
-  addPlate(mesh, 20, 0.2, 0.6);                                  // 20 mm squares, 0.6 m away
-  const std::uint32_t occluder = addPlate(mesh, 1, 0.03, 0.45);  // a 6 cm square in front of its middle
+  appendPlate(mesh, 20, 0.2, 0.6);                                  // 20 mm squares, 0.6 m away
+  const std::uint32_t occluder = appendPlate(mesh, 1, 0.03, 0.45);  // a 6 cm square in front of its middle
   const MeshRayCaster caster(mesh);
   const std::vector<std::vector<FaceView>> visible = visibleViews(mesh, caster, views);
 
