@@ -39,6 +39,7 @@ struct Chart {
   std::vector<std::uint32_t> faces;
   std::vector<std::uint32_t> vertices;     // the mesh's, each once
   std::vector<Eigen::Vector2d> projected;  // per vertex: pixel in the view's image
+  std::vector<std::array<std::uint32_t, 3>> corners;  // per face: its corners in `vertices`
   int x0 = 0, y0 = 0, width = 0, height = 0;  // its rectangle in the view's image, padding included
   int page = 0, page_x = 0, page_y = 0;       // where that rectangle lies
 };
@@ -70,12 +71,17 @@ std::vector<Chart> chartsOf(const TriangleMesh& mesh, const std::vector<int>& la
   return result;
 }
 
-// The chart's corners projected into its view, and its rectangle there.
+// The chart's vertices (each face's corners numbered among them) projected
+// into its view, and its rectangle there.
 void placeInView(Chart& chart, const TriangleMesh& mesh, const TextureView& view, int padding) {
-  std::unordered_map<std::uint32_t, size_t> index;
+  std::unordered_map<std::uint32_t, std::uint32_t> index;
   for (const std::uint32_t f : chart.faces) {
-    for (const std::uint32_t vertex : mesh.faces[f]) {
-      if (!index.emplace(vertex, chart.vertices.size()).second) continue;
+    std::array<std::uint32_t, 3>& corners = chart.corners.emplace_back();
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t vertex = mesh.faces[f][i];
+      const auto [entry, inserted] = index.emplace(vertex, static_cast<std::uint32_t>(chart.vertices.size()));
+      corners[i] = entry->second;
+      if (!inserted) continue;
       chart.vertices.push_back(vertex);
       const Eigen::Vector3d in_camera = view.camera_from_world * mesh.positions[vertex].cast<double>();
       // The face was seen whole: its corners project (unbounded, for the
@@ -145,15 +151,14 @@ int pageSide(int used, int max_px) {
 // channel where that channel projects it. Returns the texels sampled.
 long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& view, const cv::Mat3b& image,
                int padding, cv::Mat3b& page) {
-  std::unordered_map<std::uint32_t, size_t> index;
-  for (size_t i = 0; i < chart.vertices.size(); ++i) index.emplace(chart.vertices[i], i);
   // Per texel: how far inside its best face it lies (px; negative:
   // outside), and that face's barycentric coordinates there.
   std::vector<double> depth(static_cast<size_t>(chart.width) * chart.height, -std::numeric_limits<double>::infinity());
   std::vector<std::pair<std::uint32_t, Eigen::Vector3d>> best(depth.size());
-  for (const std::uint32_t f : chart.faces) {
-    const Eigen::Vector2d p[3] = {chart.projected[index.at(mesh.faces[f][0])], chart.projected[index.at(mesh.faces[f][1])],
-                                  chart.projected[index.at(mesh.faces[f][2])]};
+  for (size_t k = 0; k < chart.faces.size(); ++k) {
+    const std::uint32_t f = chart.faces[k];
+    const auto& [a, b, c] = chart.corners[k];
+    const Eigen::Vector2d p[3] = {chart.projected[a], chart.projected[b], chart.projected[c]};
     const double twice_area = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
     if (!(std::abs(twice_area) > 1e-12)) continue;
     const Eigen::Vector2d low = p[0].cwiseMin(p[1]).cwiseMin(p[2]), high = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
@@ -228,18 +233,14 @@ TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<Textu
   for (const Chart& chart : charts) {
     TexturePage& page = result.pages[chart.page];
     const auto first = static_cast<std::uint32_t>(page.positions.size());
-    std::unordered_map<std::uint32_t, std::uint32_t> local;
     for (size_t i = 0; i < chart.vertices.size(); ++i) {
-      local.emplace(chart.vertices[i], first + static_cast<std::uint32_t>(i));
       page.positions.push_back(mesh.positions[chart.vertices[i]]);
       // Pixel centres at integers: a corner at pixel p lies at texel p - x0 + page_x + 0.5 in [0, width].
       const Eigen::Vector2d texel = chart.projected[i] - Eigen::Vector2d(chart.x0, chart.y0) +
                                     Eigen::Vector2d(chart.page_x, chart.page_y) + Eigen::Vector2d::Constant(0.5);
       page.uvs.emplace_back(static_cast<float>(texel.x() / page.image.cols), static_cast<float>(texel.y() / page.image.rows));
     }
-    for (const std::uint32_t f : chart.faces) {
-      page.faces.push_back({local.at(mesh.faces[f][0]), local.at(mesh.faces[f][1]), local.at(mesh.faces[f][2])});
-    }
+    for (const auto& [a, b, c] : chart.corners) page.faces.push_back({first + a, first + b, first + c});
   }
   // The texels, a view's image read once for all its charts.
   std::vector<std::vector<size_t>> charts_of_view(views.size());
