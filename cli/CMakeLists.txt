@@ -28,6 +28,7 @@ add_library(hullmap_commands
   gltf_command.cpp
   texture_command.cpp
   eval_mesh_command.cpp
+  eval_texture_command.cpp
   number_checks.cpp
   eval_commands.cpp
   depth_errors.cpp

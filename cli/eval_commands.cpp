@@ -104,6 +104,7 @@ void addEvalCommands(CLI::App& app) {
   depth->add_option("--rig", o->rig, "the rig that took the images (file or 'default'), for the covisible pixels");
   depth->callback([o] { runEval(*o); });
   addEvalMeshCommand(*eval);
+  addEvalTextureCommand(*eval);
 }
 
 }  // namespace hullmap::cli

@@ -28,14 +28,21 @@ void addTextureCommand(CLI::App& app) {
   texture->add_option("--poses", o->poses, "TUM trajectory: world_from_camera of the left camera at each frame's time")
       ->required();
   texture->add_option("--out", o->output, "the model to write (.glb; must not exist)")->required();
+  texture->add_option("--exclude-frames", o->exclude_frames,
+                      "frames not to texture from, kept apart for eval texture (numbers and ranges: 5,25,40-42)");
   texture->add_option("--max-texture-px", o->atlas.max_page_px, "the largest width and height of a texture page")
       ->capture_default_str()
       ->check(finiteIn(1024, 8192, "px"));
+  texture->add_option("--seam-levelling", o->level_seams,
+                      "global seam levelling: one colour offset per chart vertex and channel, so that charts meet "
+                      "their neighbours' colours at their seams (true or false)")
+      ->capture_default_str();
   texture->callback([o] {
     const DiveTexturingSummary summary = textureDive(*o);
     nlohmann::json pages = nlohmann::json::array();
     for (const auto& [width, height] : summary.pages) pages.push_back({width, height});
     const nlohmann::json report = {{"model", o->output},
+                                   {"excluded_frames", summary.excluded_frames},
                                    {"views", summary.views},
                                    {"faces", summary.faces},
                                    {"faces_textured", summary.faces_textured},
@@ -46,6 +53,12 @@ void addTextureCommand(CLI::App& app) {
                                    {"texels", summary.texels},
                                    {"seconds_visibility", summary.seconds_visibility},
                                    {"seconds_atlas", summary.seconds_atlas},
+                                   {"seam_levelling",
+                                    {{"unknowns", summary.levelling.unknowns},
+                                     {"seam_vertices", summary.levelling.seam_vertices},
+                                     {"iterations", summary.levelling.iterations},
+                                     {"mean_offset", summary.levelling.mean_offset}}},
+                                   {"seconds_levelling", summary.seconds_levelling},
                                    {"seconds_writing", summary.seconds_writing},
                                    {"seconds", summary.seconds}};
     std::printf("%s\n", report.dump(2).c_str());

@@ -7,11 +7,20 @@ add_library(hullmap_texturing
   views/texture_views.cpp
   visibility/face_visibility.cpp
   selection/view_selection.cpp
+  atlas/chart_raster.cpp
   atlas/texture_atlas.cpp
+  levelling/seam_levelling.cpp
   gltf/glb_export.cpp
+  gltf/glb_import.cpp
+  atlas/welded_model.cpp
+  atlas/page_sampling.cpp
+  evaluation/model_rendering.cpp
+  evaluation/image_similarity.cpp
+  evaluation/colour_steps.cpp
+  evaluation/texture_evaluation.cpp
   dive_texturing.cpp)
 target_include_directories(hullmap_texturing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hullmap_texturing SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(hullmap_texturing
-  PUBLIC hullmap_dataset hullmap_geometry opencv_core nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE TinyGLTF::TinyGLTF stb OpenMP::OpenMP_CXX)
+  PUBLIC hullmap_dataset hullmap_geometry hullmap_restoration opencv_core nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE TinyGLTF::TinyGLTF stb opencv_imgproc OpenMP::OpenMP_CXX)

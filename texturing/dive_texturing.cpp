@@ -4,8 +4,10 @@
 #include <chrono>
 
 #include "core/elapsed.h"
+#include "core/error.h"
 #include "core/output_check.h"
 #include "core/progress.h"
+#include "dataset/frame_list.h"
 #include "dataset/frame_poses.h"
 #include "dataset/loaded_dive.h"
 #include "geometry/mesh_ray_caster.h"
@@ -21,12 +23,16 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   const LoadedDive loaded = loadDive(options.dive);
   const std::vector<RigidTransform> poses = framePoses(loaded, options.poses);
   const TriangleMesh mesh = readTriangleMesh(options.mesh);
-  const std::vector<TextureView> views = textureViews(loaded, poses);
   DiveTexturingSummary summary;
+  if (!options.exclude_frames.empty()) {
+    summary.excluded_frames = parseFrameList(options.exclude_frames, loaded.dive.frames.size());
+  }
+  const std::vector<TextureView> views = textureViews(loaded, poses, summary.excluded_frames);
+  if (views.empty()) throw InputError("--exclude-frames " + options.exclude_frames + " leaves no frame to texture from");
   summary.views = views.size();
   summary.faces = mesh.faces.size();
 
-  Progress progress("texture: visibility, atlas, model", 3);
+  Progress progress("texture: visibility, atlas, seam levelling, model", 4);
   const auto visibility_start = std::chrono::steady_clock::now();
   const MeshRayCaster caster(mesh);
   const std::vector<std::vector<FaceView>> visible = visibleViews(mesh, caster, views);
@@ -39,7 +45,7 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   progress.advance();
 
   const auto atlas_start = std::chrono::steady_clock::now();
-  const TexturedMesh textured = buildTextureAtlas(
+  TexturedMesh textured = buildTextureAtlas(
       mesh, views, label, [&](size_t v) { return loaded.readColourImage(views[v].frame, views[v].left); },
       options.atlas);
   summary.charts = textured.charts;
@@ -48,13 +54,24 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   summary.seconds_atlas = secondsSince(atlas_start);
   progress.advance();
 
+  const auto levelling_start = std::chrono::steady_clock::now();
+  if (options.level_seams) {
+    SeamLevellingOptions levelling = options.levelling;
+    levelling.padding_px = options.atlas.padding_px;
+    summary.levelling = levelSeams(textured, levelling);
+  }
+  summary.seconds_levelling = secondsSince(levelling_start);
+  progress.advance();
+
   const auto writing_start = std::chrono::steady_clock::now();
   const nlohmann::json extras = {
       {"software", "hullmap 0.1.0"},
       {"mesh", options.mesh},
       {"poses", options.poses},
       {"frame", "world frame, metres; the node's translation is the local origin's offset"},
-      {"texture", "each face from the view in which it is largest, each channel through its own exact projection"},
+      {"texture", std::string("each face from the view in which it is largest, each channel through its own exact projection") +
+                      (options.level_seams ? "; seams levelled globally" : "; seams not levelled")},
+      {"excluded_frames", summary.excluded_frames},
       {"dive", diveDescription(loaded)}};
   writeTexturedGlb(options.output, textured, extras);
   summary.seconds_writing = secondsSince(writing_start);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "atlas/texture_atlas.h"
+#include "levelling/seam_levelling.h"
 
 namespace hullmap {
 
@@ -13,15 +14,20 @@ struct DiveTexturingOptions {
   std::string poses;   // TUM: world_from_camera of the left camera
   std::string mesh;    // PLY, world frame
   std::string output;  // .glb, must not exist
+  std::string exclude_frames;  // frames not to texture from (dataset/frame_list.h), kept apart for `eval texture`; empty: none
   TextureAtlasOptions atlas;
+  bool level_seams = true;  // levelling/seam_levelling.h
+  SeamLevellingOptions levelling;
 };
 
 struct DiveTexturingSummary {
+  std::vector<size_t> excluded_frames;
   size_t views = 0, faces = 0, faces_textured = 0, face_views = 0;  // face_views: (face, view) pairs seen
   size_t charts = 0;
   std::vector<std::pair<int, int>> pages;  // width, height
   long texels = 0;
-  double seconds_visibility = 0, seconds_atlas = 0, seconds_writing = 0, seconds = 0;
+  SeamLevellingSummary levelling;
+  double seconds_visibility = 0, seconds_atlas = 0, seconds_levelling = 0, seconds_writing = 0, seconds = 0;
 };
 
 // Textures the mesh from the dive's images (both cameras of every frame)

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "atlas/chart_raster.h"
 #include "core/error.h"
 #include "restoration/channel_sampling.h"
 #include "selection/view_selection.h"
@@ -151,53 +152,17 @@ int pageSide(int used, int max_px) {
 // channel where that channel projects it. Returns the texels sampled.
 long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& view, const cv::Mat3b& image,
                int padding, cv::Mat3b& page) {
-  // Per texel: how far inside its best face it lies (px; negative:
-  // outside), and that face's barycentric coordinates there.
-  std::vector<double> depth(static_cast<size_t>(chart.width) * chart.height, -std::numeric_limits<double>::infinity());
-  std::vector<std::pair<std::uint32_t, Eigen::Vector3d>> best(depth.size());
-  for (size_t k = 0; k < chart.faces.size(); ++k) {
-    const std::uint32_t f = chart.faces[k];
-    const auto& [a, b, c] = chart.corners[k];
-    const Eigen::Vector2d p[3] = {chart.projected[a], chart.projected[b], chart.projected[c]};
-    const double twice_area = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
-    if (!(std::abs(twice_area) > 1e-12)) continue;
-    const Eigen::Vector2d low = p[0].cwiseMin(p[1]).cwiseMin(p[2]), high = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
-    const int u0 = std::max(static_cast<int>(std::floor(low.x())) - padding, chart.x0);
-    const int v0 = std::max(static_cast<int>(std::floor(low.y())) - padding, chart.y0);
-    const int u1 = std::min(static_cast<int>(std::ceil(high.x())) + padding, chart.x0 + chart.width - 1);
-    const int v1 = std::min(static_cast<int>(std::ceil(high.y())) + padding, chart.y0 + chart.height - 1);
-    // Each corner's edge length, to turn barycentric coordinates into
-    // distances from the opposite edges.
-    double edge[3];
-    for (int i = 0; i < 3; ++i) edge[i] = (p[(i + 2) % 3] - p[(i + 1) % 3]).norm();
-    for (int v = v0; v <= v1; ++v) {
-      for (int u = u0; u <= u1; ++u) {
-        const Eigen::Vector2d q(u, v);
-        Eigen::Vector3d bary;
-        for (int i = 0; i < 3; ++i) {
-          const Eigen::Vector2d& b = p[(i + 1) % 3];
-          const Eigen::Vector2d& c = p[(i + 2) % 3];
-          bary[i] = ((b - q).x() * (c - q).y() - (b - q).y() * (c - q).x()) / twice_area;
-        }
-        double inside = std::numeric_limits<double>::infinity();
-        for (int i = 0; i < 3; ++i) inside = std::min(inside, bary[i] * std::abs(twice_area) / edge[i]);
-        if (inside < -padding) continue;
-        const size_t t = static_cast<size_t>(v - chart.y0) * chart.width + (u - chart.x0);
-        if (inside > depth[t]) {
-          depth[t] = inside;
-          best[t] = {f, bary};
-        }
-      }
-    }
-  }
+  std::vector<std::array<Eigen::Vector2d, 3>> triangles;
+  for (const auto& [a, b, c] : chart.corners) triangles.push_back({chart.projected[a], chart.projected[b], chart.projected[c]});
+  const std::vector<TexelFace> texels = texelFaces(triangles, chart.x0, chart.y0, chart.width, chart.height, padding);
   long sampled = 0;
   for (int y = 0; y < chart.height; ++y) {
     for (int x = 0; x < chart.width; ++x) {
-      const size_t t = static_cast<size_t>(y) * chart.width + x;
-      if (!std::isfinite(depth[t])) continue;
-      const auto& [f, bary] = best[t];
+      const TexelFace& texel_face = texels[static_cast<size_t>(y) * chart.width + x];
+      if (!texel_face.found) continue;
+      const auto& corners = mesh.faces[chart.faces[texel_face.triangle]];
       Eigen::Vector3d world = Eigen::Vector3d::Zero();
-      for (int i = 0; i < 3; ++i) world += bary[i] * mesh.positions[mesh.faces[f][i]].cast<double>();
+      for (int i = 0; i < 3; ++i) world += texel_face.bary[i] * mesh.positions[corners[i]].cast<double>();
       const Eigen::Vector3d in_camera = view.camera_from_world * world;
       cv::Vec3b& texel = page(chart.page_y + y, chart.page_x + x);
       for (int c = 0; c < 3; ++c) {

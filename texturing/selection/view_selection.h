@@ -16,4 +16,11 @@ constexpr int kNoView = -1;
 // and each such edge is a seam.
 std::vector<int> largestViewPerFace(const std::vector<std::vector<FaceView>>& visible);
 
+// Each face's view: the one whose camera is nearest the face's centroid,
+// ties to the earlier view; kNoView where none sees it. The simplest rule
+// a texturing tool uses, kept as the baseline `eval texture` measures
+// against.
+std::vector<int> nearestViewPerFace(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+                                    const std::vector<std::vector<FaceView>>& visible);
+
 }  // namespace hullmap

@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "views/texture_views.h"
 
+#include <algorithm>
+
 namespace hullmap {
 
-std::vector<TextureView> textureViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses) {
+std::vector<TextureView> textureViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses,
+                                      const std::vector<size_t>& excluded) {
   const LoadedDive::FrameRigs rigs = dive.frameRigs();
   std::vector<TextureView> views;
   for (size_t k = 0; k < poses.size(); ++k) {
+    if (std::binary_search(excluded.begin(), excluded.end(), k)) continue;
     // The cameras of the rig that frame k shares with its run of alike water.
     const std::shared_ptr<const StereoRig>& rig = rigs.rig_of[k];
     const RigidTransform world_from_right = poses[k] * rig->right_from_left.inverse();

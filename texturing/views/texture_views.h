@@ -18,8 +18,10 @@ struct TextureView {
   RigidTransform world_from_camera, camera_from_world;
 };
 
-// Both cameras of every frame (left, right, frame after frame); `poses`
-// are the left camera's world_from_camera (dataset/frame_poses.h).
-std::vector<TextureView> textureViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses);
+// Both cameras of every frame (left, right, frame after frame) but the
+// `excluded` ones (ascending; frames kept apart to judge the texture by);
+// `poses` are the left camera's world_from_camera (dataset/frame_poses.h).
+std::vector<TextureView> textureViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses,
+                                      const std::vector<size_t>& excluded = {});
 
 }  // namespace hullmap

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "atlas/texture_atlas.h"
+
+namespace hullmap {
+
+// A hull model read back from its .glb, as glb_export.h writes it.
+struct TexturedModel {
+  TexturedMesh textured;   // positions in the world frame again (the node's translation added back)
+  nlohmann::json extras;   // asset.extras: what the model is of and how it was made
+};
+
+// Reads a model that writeTexturedGlb wrote: each textured primitive as a
+// page (its JPEG or PNG decoded), the primitive with vertex colours as the
+// faces no view saw. The counts of charts and texels are not kept in the
+// file and read as 0. InputError naming the file: not a readable glTF
+// binary, or not laid out as hullmap writes its models (one node with a
+// translation, triangles with POSITION, TEXCOORD_0 where textured).
+TexturedModel readTexturedGlb(const std::string& path);
+
+}  // namespace hullmap
