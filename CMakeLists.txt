@@ -35,6 +35,8 @@ set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.13 REQUIRED COMPONENTS common features filters)
 # glTF export, and the tests that read it back.
 find_package(TinyGLTF REQUIRED)
+# Texturing's view selection: Boost.Graph's max-flow (headers only).
+find_package(Boost 1.74 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # The model never reads errno after a maths call; without this flag every

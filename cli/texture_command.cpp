@@ -15,12 +15,15 @@ void addTextureCommand(CLI::App& app) {
       "texture",
       "textures a dive's mesh from its images and writes the hull model as one self-contained glTF binary "
       "(.glb): which faces each camera of each frame sees whole (four points of each face, each ray cast "
-      "against the mesh through the exact refractive model), each face from the view in which it is largest "
-      "(finest ground sample distance, squarest angle), faces of one view that share edges as one chart, "
-      "charts packed onto pages of at most --max-texture-px, and every texel sampled per colour channel "
-      "where that channel's own exact projection lands (no chromatic aberration in the texture). Faces no "
-      "view sees keep the mesh's vertex colours. Prints a JSON summary. Not yet: view selection as a Markov "
-      "random field, seam levelling, attenuation compensation.\n\n"
+      "against the mesh through the exact refractive model); each face's view chosen as a Markov random field "
+      "(a face prefers the view in which it is largest, i.e. the finest ground sample distance at the squarest "
+      "angle; a seam between faces of two views costs --smoothness; alpha expansion with Boykov-Kolmogorov "
+      "max-flow); faces of one view that share edges as one chart, charts packed onto pages of at most "
+      "--max-texture-px, every texel sampled per colour channel where that channel's own exact projection "
+      "lands (no chromatic aberration in the texture); then global seam levelling (one colour offset per chart "
+      "vertex and channel, by conjugate gradients). Faces no view sees keep the mesh's vertex colours. Prints a "
+      "JSON summary. --exclude-frames keeps frames apart for eval texture. Not yet: rejecting views whose colour "
+      "disagrees (a fish), local (Poisson) seam levelling, attenuation compensation.\n\n"
       "Example:\n  hullmap texture demo-dive --mesh demo-dive/mesh/mesh.ply --poses demo-dive/ground_truth/poses.tum "
       "--out demo-dive/texture/model.glb");
   texture->add_option("dive", o->dive, "the dive folder")->required()->check(CLI::ExistingDirectory);
@@ -33,6 +36,11 @@ void addTextureCommand(CLI::App& app) {
   texture->add_option("--max-texture-px", o->atlas.max_page_px, "the largest width and height of a texture page")
       ->capture_default_str()
       ->check(finiteIn(1024, 8192, "px"));
+  texture->add_option("--smoothness", o->selection.smoothness,
+                      "the view selection's Potts weight: what a seam between two faces costs, against 1 for "
+                      "a face's coarsest view over its finest (0: every face from its largest view)")
+      ->capture_default_str()
+      ->check(finiteIn(0, 100));
   texture->add_option("--seam-levelling", o->level_seams,
                       "global seam levelling: one colour offset per chart vertex and channel, so that charts meet "
                       "their neighbours' colours at their seams (true or false)")
@@ -49,6 +57,11 @@ void addTextureCommand(CLI::App& app) {
                                    {"faces_unseen", summary.faces - summary.faces_textured},
                                    {"face_views_seen", summary.face_views},
                                    {"charts", summary.charts},
+                                   {"view_selection",
+                                    {{"energy_largest_views", summary.selection.initial_energy},
+                                     {"energy", summary.selection.energy},
+                                     {"cycles", summary.selection.cycles},
+                                     {"expansions", summary.selection.expansions}}},
                                    {"pages", pages},
                                    {"texels", summary.texels},
                                    {"seconds_visibility", summary.seconds_visibility},

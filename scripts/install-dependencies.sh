@@ -19,6 +19,7 @@ packages=(
   libopenmesh-dev      # mesh cleanup and quadric decimation
   python3-open3d       # the meshing peer that bench mesh runs beside hullmap
   libtinygltf-dev libstb-dev  # glTF export (tinygltf's header includes stb_image)
+  libboost-graph-dev   # texturing's view selection: Boykov-Kolmogorov max-flow
 )
 
 missing=()

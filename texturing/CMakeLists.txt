@@ -6,6 +6,7 @@
 add_library(hullmap_texturing
   views/texture_views.cpp
   visibility/face_visibility.cpp
+  selection/potts_labelling.cpp
   selection/view_selection.cpp
   atlas/chart_raster.cpp
   atlas/texture_atlas.cpp
@@ -23,4 +24,4 @@ target_include_directories(hullmap_texturing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hullmap_texturing SYSTEM PRIVATE /usr/include/stb)
 target_link_libraries(hullmap_texturing
   PUBLIC hullmap_dataset hullmap_geometry hullmap_restoration opencv_core nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE TinyGLTF::TinyGLTF stb opencv_imgproc OpenMP::OpenMP_CXX)
+  PRIVATE TinyGLTF::TinyGLTF stb opencv_imgproc Boost::headers OpenMP::OpenMP_CXX)

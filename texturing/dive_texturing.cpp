@@ -36,7 +36,9 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   const auto visibility_start = std::chrono::steady_clock::now();
   const MeshRayCaster caster(mesh);
   const std::vector<std::vector<FaceView>> visible = visibleViews(mesh, caster, views);
-  const std::vector<int> label = largestViewPerFace(visible);
+  summary.selection = pottsViewPerFace(mesh, visible, options.selection);
+  const std::vector<int> label = std::move(summary.selection.label);
+  summary.selection.label.clear();
   for (size_t f = 0; f < visible.size(); ++f) {
     summary.face_views += visible[f].size();
     summary.faces_textured += label[f] != kNoView;
@@ -69,7 +71,7 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
       {"mesh", options.mesh},
       {"poses", options.poses},
       {"frame", "world frame, metres; the node's translation is the local origin's offset"},
-      {"texture", std::string("each face from the view in which it is largest, each channel through its own exact projection") +
+      {"texture", std::string("each face's view chosen as a Markov random field (largest views, Potts seams), each channel through its own exact projection") +
                       (options.level_seams ? "; seams levelled globally" : "; seams not levelled")},
       {"excluded_frames", summary.excluded_frames},
       {"dive", diveDescription(loaded)}};

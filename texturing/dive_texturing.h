@@ -6,6 +6,7 @@
 
 #include "atlas/texture_atlas.h"
 #include "levelling/seam_levelling.h"
+#include "selection/view_selection.h"
 
 namespace hullmap {
 
@@ -15,6 +16,7 @@ struct DiveTexturingOptions {
   std::string mesh;    // PLY, world frame
   std::string output;  // .glb, must not exist
   std::string exclude_frames;  // frames not to texture from (dataset/frame_list.h), kept apart for `eval texture`; empty: none
+  PottsSelectionOptions selection;
   TextureAtlasOptions atlas;
   bool level_seams = true;  // levelling/seam_levelling.h
   SeamLevellingOptions levelling;
@@ -23,6 +25,7 @@ struct DiveTexturingOptions {
 struct DiveTexturingSummary {
   std::vector<size_t> excluded_frames;
   size_t views = 0, faces = 0, faces_textured = 0, face_views = 0;  // face_views: (face, view) pairs seen
+  PottsSolution selection;  // its labels aside
   size_t charts = 0;
   std::vector<std::pair<int, int>> pages;  // width, height
   long texels = 0;

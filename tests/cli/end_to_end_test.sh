@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -345,6 +345,22 @@ check "a page smaller than an image is refused" grep -q -- "--max-texture-px" "$
 run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --out "$work/no-such-folder/textured.glb"
 check "an unwritable model is named" grep -q "no-such-folder" "$work/err"
 check "nothing is written for a refused texture" test ! -e "$work/textured-x.glb"
+# A model textured without frame 1, judged by that frame beside the baseline.
+run 0 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --exclude-frames 1 --out "$work/held3.glb"
+check "the model records the frame kept apart" grep -aq '"excluded_frames":\[1\]' "$work/held3.glb"
+check "the view selection lowered its energy" awk '/"energy"/ { gsub(/,/, "", $2); e = $2 } /"energy_largest_views"/ { gsub(/,/, "", $2); l = $2 } END { exit !(e < l) }' "$work/out"
+run 0 eval texture --model "$work/held3.glb" --dive "$work/sim3f" --poses "$poses3" --frames 1 --images "$work/eval-images3"
+check "eval texture reports seams and the baseline's figures" grep -q '"seam_step"' "$work/out"
+check "the rendering resembles the frame it was not textured from" \
+  awk '/"psnr_db"/ { gsub(/,/, "", $2); n++; if ($2 < 12) exit 1 } END { exit n != 2 }' "$work/out"
+check "eval texture writes each view's comparison" test -s "$work/eval-images3/000001_right.png"
+run 2 eval texture --model "$work/held3.glb" --dive "$work/sim3f" --poses "$poses3" --frames 0
+check "a frame the model was textured from cannot judge it" grep -q "frame 0 was textured from" "$work/err"
+run 2 eval texture --model "$work/cloud3.ply" --dive "$work/sim3f" --poses "$poses3" --frames 1
+check "a file that is not a model is named" grep -q "cloud3.ply: not a readable glTF binary" "$work/err"
+run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --exclude-frames all --out "$work/textured-x.glb"
+check "excluding every frame is refused" grep -q "leaves no frame to texture from" "$work/err"
+check "nothing is written for it" test ! -e "$work/textured-x.glb"
 # Restoration with the tiny dive's mesh, and its refusals.
 run 0 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored3" --frames 1-2
 check "restore writes both cameras' corrected and pinhole images" \

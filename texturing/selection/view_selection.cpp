@@ -1,22 +1,39 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "selection/view_selection.h"
 
+#include <algorithm>
 #include <limits>
+#include <unordered_map>
 
 namespace hullmap {
 
-std::vector<int> largestViewPerFace(const std::vector<std::vector<FaceView>>& visible) {
-  std::vector<int> label(visible.size(), kNoView);
+static_assert(kNoView == PottsProblem::kNoLabel, "a face no view sees is a node without a label");
+
+PottsSolution pottsViewPerFace(const TriangleMesh& mesh, const std::vector<std::vector<FaceView>>& visible,
+                               const PottsSelectionOptions& options) {
+  PottsProblem problem;
+  problem.smoothness = options.smoothness;
+  problem.candidates.resize(visible.size());
   for (size_t f = 0; f < visible.size(); ++f) {
     float largest = 0;
+    for (const FaceView& candidate : visible[f]) largest = std::max(largest, candidate.projected_area_px2);
+    if (!(largest > 0)) continue;
     for (const FaceView& candidate : visible[f]) {
-      if (candidate.projected_area_px2 > largest) {
-        largest = candidate.projected_area_px2;
-        label[f] = static_cast<int>(candidate.view);
-      }
+      problem.candidates[f].push_back({static_cast<int>(candidate.view), 1.0 - candidate.projected_area_px2 / largest});
     }
   }
-  return label;
+  // Faces that share an edge, both seen.
+  std::unordered_map<std::uint64_t, std::uint32_t> first_face_of_edge;
+  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    if (problem.candidates[f].empty()) continue;
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
+      const std::uint64_t edge = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+      const auto [found, inserted] = first_face_of_edge.emplace(edge, f);
+      if (!inserted) problem.edges.emplace_back(found->second, f);
+    }
+  }
+  return solvePottsByAlphaExpansion(problem, options.max_cycles);
 }
 
 std::vector<int> nearestViewPerFace(const TriangleMesh& mesh, const std::vector<TextureView>& views,

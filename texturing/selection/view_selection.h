@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "selection/potts_labelling.h"
 #include "visibility/face_visibility.h"
 
 namespace hullmap {
@@ -10,11 +11,21 @@ namespace hullmap {
 // No view: a face no view sees whole.
 constexpr int kNoView = -1;
 
-// Each face's view: the one in which it is largest (the finest ground
-// sample distance at the squarest angle), ties to the earlier view; kNoView
-// where none sees it. Neighbouring faces may so come from different views,
-// and each such edge is a seam.
-std::vector<int> largestViewPerFace(const std::vector<std::vector<FaceView>>& visible);
+// Each face's view as a Markov random field over the mesh's faces (after
+// Waechter et al. 2014, section 4): a face pays for a view 1 - its area
+// there / its largest area in any view (0 for its best view; a view that
+// sees it at twice the ground sample distance pays 3/4), and each edge
+// between faces of different views pays `smoothness` (Potts), so that a
+// face takes a somewhat coarser view where that spares seams. Solved by
+// alpha expansion (potts_labelling.h) from each face's largest view (the
+// finest ground sample distance at the squarest angle; ties to the earlier
+// view), which smoothness 0 keeps. kNoView where no view sees a face.
+struct PottsSelectionOptions {
+  double smoothness = 0.1;
+  int max_cycles = 5;
+};
+PottsSolution pottsViewPerFace(const TriangleMesh& mesh, const std::vector<std::vector<FaceView>>& visible,
+                               const PottsSelectionOptions& options = {});
 
 // Each face's view: the one whose camera is nearest the face's centroid,
 // ties to the earlier view; kNoView where none sees it. The simplest rule

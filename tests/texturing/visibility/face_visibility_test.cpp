@@ -37,7 +37,7 @@ TEST(FaceVisibility, HidesWhatLiesBehindAnotherSurfaceAndPrefersTheNearerView) {
   ASSERT_EQ(visible[occluder].size(), 2u);
   // Nearer, the occluder's face is larger in the image: the chosen view.
   EXPECT_GT(visible[occluder][1].projected_area_px2, visible[occluder][0].projected_area_px2);
-  const std::vector<int> label = largestViewPerFace(visible);
+  const std::vector<int> label = pottsViewPerFace(mesh, visible, {/*smoothness=*/0.0}).label;
   EXPECT_EQ(label[occluder], 1);
   EXPECT_EQ(label[face_at(10, 10)], kNoView);
   // Faces half behind the occluder are not called seen.
