@@ -11,7 +11,9 @@ namespace hullmap {
 
 // A page's colour (BGR) at texture coordinates `uv` (glTF's: (0, 0) the
 // page's top-left corner, (1, 1) its bottom-right), bilinear, as a
-// viewer's linear filter shows it close up; nullopt off the page.
+// viewer's linear filter shows it close up; nullopt where its 2 x 2
+// texels leave the page (within half a texel of its border, which the
+// atlas's padding keeps clear of every face).
 std::optional<Eigen::Vector3f> pageColourAt(const cv::Mat3b& page, const Eigen::Vector2f& uv);
 
 // The texture coordinates of the point of a page's face with barycentric
