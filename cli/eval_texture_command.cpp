@@ -51,6 +51,7 @@ void addEvalTextureCommand(CLI::App& eval) {
     report["frames"] = evaluation.frames;
     report["views"] = evaluation.views;
     report["pixels_compared"] = evaluation.pixels_compared;
+    report["relit"] = evaluation.relit;
     report["baseline"] = scoresJson(evaluation.baseline);
     report["baseline"]["method"] = "each face from its nearest view, no seam levelling";
     report["seconds"] = evaluation.seconds;

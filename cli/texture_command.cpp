@@ -1,29 +1,57 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "dive_texturing.h"
 #include "number_checks.h"
 
 namespace hullmap::cli {
+namespace {
+
+// The fitted lighting, and beside it, for a simulated dive, the water's
+// true attenuation (its ground_truth/light.json).
+nlohmann::json lightingJson(const LightingFit& fit, const std::string& dive) {
+  nlohmann::json json = fit.model.toJson();
+  const std::filesystem::path truth = std::filesystem::path(dive) / "ground_truth" / "light.json";
+  if (std::filesystem::exists(truth)) {
+    try {
+      json["true_attenuation_per_m"] = nlohmann::json::parse(readFile(truth.string())).at("direct_attenuation_per_m");
+    } catch (const nlohmann::json::exception& error) {
+      throw InputError(truth.string() + ": not the simulator's light file (" + error.what() + ")");
+    }
+  }
+  json["observations"] = fit.observations;
+  json["outliers"] = fit.outliers;
+  json["faces_seen_twice"] = fit.faces;
+  json["residual_rms_log"] = {{"blue", fit.residual_rms[0]}, {"green", fit.residual_rms[1]}, {"red", fit.residual_rms[2]}};
+  return json;
+}
+
+}  // namespace
 
 void addTextureCommand(CLI::App& app) {
   auto o = std::make_shared<DiveTexturingOptions>();
+  auto attenuation = std::make_shared<std::string>("keep");
   CLI::App* texture = app.add_subcommand(
       "texture",
       "textures a dive's mesh from its images and writes the hull model as one self-contained glTF binary "
       "(.glb): which faces each camera of each frame sees whole (four points of each face, each ray cast "
       "against the mesh through the exact refractive model); each face's view chosen as a Markov random field "
       "(a face prefers the view in which it is largest, i.e. the finest ground sample distance at the squarest "
-      "angle; a seam between faces of two views costs --smoothness; alpha expansion with Boykov-Kolmogorov "
-      "max-flow); faces of one view that share edges as one chart, charts packed onto pages of at most "
+      "angle, among the views whose colour of it agrees with the others' once the fitted lighting is "
+      "allowed for; a seam between faces of two views costs --smoothness; alpha expansion with Boykov-Kolmogorov "
+      "max-flow); with --attenuation compensate, the lighting fitted to the faces' brightness in their views and "
+      "divided out of every texel; faces of one view that share edges as one chart, charts packed onto pages of at most "
       "--max-texture-px, every texel sampled per colour channel where that channel's own exact projection "
       "lands (no chromatic aberration in the texture); then global seam levelling (one colour offset per chart "
       "vertex and channel, by conjugate gradients). Faces no view sees keep the mesh's vertex colours. Prints a "
-      "JSON summary. --exclude-frames keeps frames apart for eval texture. Not yet: rejecting views whose colour "
-      "disagrees (a fish), local (Poisson) seam levelling, attenuation compensation.\n\n"
+      "JSON summary. --exclude-frames keeps frames apart for eval texture. Not yet: local (Poisson) seam "
+      "levelling.\n\n"
       "Example:\n  hullmap texture demo-dive --mesh demo-dive/mesh/mesh.ply --poses demo-dive/ground_truth/poses.tum "
       "--out demo-dive/texture/model.glb");
   texture->add_option("dive", o->dive, "the dive folder")->required()->check(CLI::ExistingDirectory);
@@ -41,11 +69,20 @@ void addTextureCommand(CLI::App& app) {
                       "a face's coarsest view over its finest (0: every face from its largest view)")
       ->capture_default_str()
       ->check(finiteIn(0, 100));
+  texture->add_option("--attenuation", *attenuation,
+                      "compensate: fit how the lights, the lens and the water make a point brighter or darker "
+                      "with its distance and its place in the image (per channel: attenuation beta, 1/r^2, "
+                      "Lambertian incidence, a flat field per camera) to the many views of each face, and "
+                      "texture with it divided out, as if every point were seen on the axis at the median "
+                      "distance; keep: the colours as the images show them")
+      ->check(CLI::IsMember({"keep", "compensate"}))
+      ->capture_default_str();
   texture->add_option("--seam-levelling", o->level_seams,
                       "global seam levelling: one colour offset per chart vertex and channel, so that charts meet "
                       "their neighbours' colours at their seams (true or false)")
       ->capture_default_str();
-  texture->callback([o] {
+  texture->callback([o, attenuation] {
+    o->compensate_lighting = *attenuation == "compensate";
     const DiveTexturingSummary summary = textureDive(*o);
     nlohmann::json pages = nlohmann::json::array();
     for (const auto& [width, height] : summary.pages) pages.push_back({width, height});
@@ -66,6 +103,10 @@ void addTextureCommand(CLI::App& app) {
                                    {"texels", summary.texels},
                                    {"seconds_visibility", summary.seconds_visibility},
                                    {"seconds_atlas", summary.seconds_atlas},
+                                   {"lighting", lightingJson(summary.lighting, o->dive)},
+                                   {"views_disagreeing", summary.lighting.disagreeing.size()},
+                                   {"seconds_lighting", summary.seconds_lighting},
+                                   {"seconds_selection", summary.seconds_selection},
                                    {"seam_levelling",
                                     {{"unknowns", summary.levelling.unknowns},
                                      {"seam_vertices", summary.levelling.seam_vertices},

@@ -58,9 +58,19 @@ fi
 # The textured hull model as glTF.
 mkdir -p "$dive/texture"
 if [ ! -e "$dive/texture/model.glb" ]; then
-  ./build/hullmap texture "$dive" --mesh "$dive/mesh/mesh.ply" --poses "$poses" --out "$dive/texture/model.glb" \
-    > "$dive/texture/summary.json.partial"
+  ./build/hullmap texture "$dive" --mesh "$dive/mesh/mesh.ply" --poses "$poses" --attenuation compensate \
+    --out "$dive/texture/model.glb" > "$dive/texture/summary.json.partial"
   mv "$dive/texture/summary.json.partial" "$dive/texture/summary.json"
+fi
+# The texture judged by frames kept apart from it, beside the nearest-view baseline.
+held_out=5,25,45,65,85,105,125
+if [ ! -e "$dive/report/texture_quality.json" ]; then
+  rm -f "$dive/texture/held-out.glb" "$dive/texture/held-out.json"  # left by a run stopped between the two
+  ./build/hullmap texture "$dive" --mesh "$dive/mesh/mesh.ply" --poses "$poses" --attenuation compensate \
+    --exclude-frames "$held_out" --out "$dive/texture/held-out.glb" > "$dive/texture/held-out.json"
+  ./build/hullmap eval texture --model "$dive/texture/held-out.glb" --dive "$dive" --poses "$poses" \
+    --frames "$held_out" > "$dive/report/texture_quality.json.partial"
+  mv "$dive/report/texture_quality.json.partial" "$dive/report/texture_quality.json"
 fi
 # Two frames restored with the mesh: chromatic aberration removed, and the
 # distortion-free view of a virtual pinhole (written whole or not at all).
@@ -73,4 +83,5 @@ echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth
   "$dive/fusion/cloud.ply (the fused cloud), $dive/mesh/mesh.ply (the hull mesh: open it in MeshLab or CloudCompare)," \
   "$dive/report/mesh_errors.json and mesh_error_map.png (the mesh against the true hull)," \
   "$dive/texture/model.glb (the textured hull model: open it in any glTF viewer)," \
+  "$dive/report/texture_quality.json (the texture against frames kept apart, beside a baseline)," \
   "$dive/restored (frames 0 and 65 without chromatic aberration, and as a pinhole would see them)"

@@ -8,6 +8,8 @@ add_library(hullmap_texturing
   visibility/face_visibility.cpp
   selection/potts_labelling.cpp
   selection/view_selection.cpp
+  radiometry/lighting_model.cpp
+  radiometry/lighting_fit.cpp
   atlas/chart_raster.cpp
   atlas/texture_atlas.cpp
   levelling/seam_levelling.cpp

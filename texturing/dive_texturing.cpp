@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dive_texturing.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/elapsed.h"
@@ -32,24 +33,40 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   summary.views = views.size();
   summary.faces = mesh.faces.size();
 
-  Progress progress("texture: visibility, atlas, seam levelling, model", 4);
+  Progress progress("texture: visibility, lighting, view selection, atlas, seam levelling, model", 6);
   const auto visibility_start = std::chrono::steady_clock::now();
   const MeshRayCaster caster(mesh);
-  const std::vector<std::vector<FaceView>> visible = visibleViews(mesh, caster, views);
-  summary.selection = pottsViewPerFace(mesh, visible, options.selection);
-  const std::vector<int> label = std::move(summary.selection.label);
-  summary.selection.label.clear();
-  for (size_t f = 0; f < visible.size(); ++f) {
-    summary.face_views += visible[f].size();
-    summary.faces_textured += label[f] != kNoView;
-  }
+  std::vector<std::vector<FaceView>> visible = visibleViews(mesh, caster, views);
+  for (const std::vector<FaceView>& seen : visible) summary.face_views += seen.size();
   summary.seconds_visibility = secondsSince(visibility_start);
   progress.advance();
 
+  // The lighting, fitted to every view's faces: divided out of the
+  // texture where asked, and always the judge of which views of a face
+  // disagree with the others.
+  const auto image_of = [&](size_t v) { return loaded.readColourImage(views[v].frame, views[v].left); };
+  const auto lighting_start = std::chrono::steady_clock::now();
+  summary.lighting = fitLighting(mesh, views, visible, image_of);
+  TextureAtlasOptions atlas = options.atlas;
+  if (options.compensate_lighting) atlas.compensate = summary.lighting.model;
+  for (const auto& [face, view] : summary.lighting.disagreeing) {
+    std::vector<FaceView>& seen = visible[face];
+    seen.erase(std::remove_if(seen.begin(), seen.end(), [view = view](const FaceView& v) { return v.view == view; }),
+               seen.end());
+  }
+  summary.seconds_lighting = secondsSince(lighting_start);
+  progress.advance();
+
+  const auto selection_start = std::chrono::steady_clock::now();
+  summary.selection = pottsViewPerFace(mesh, visible, options.selection);
+  const std::vector<int> label = std::move(summary.selection.label);
+  summary.selection.label.clear();
+  for (size_t f = 0; f < visible.size(); ++f) summary.faces_textured += label[f] != kNoView;
+  summary.seconds_selection = secondsSince(selection_start);
+  progress.advance();
+
   const auto atlas_start = std::chrono::steady_clock::now();
-  TexturedMesh textured = buildTextureAtlas(
-      mesh, views, label, [&](size_t v) { return loaded.readColourImage(views[v].frame, views[v].left); },
-      options.atlas);
+  TexturedMesh textured = buildTextureAtlas(mesh, views, label, image_of, atlas);
   summary.charts = textured.charts;
   summary.texels = textured.texels;
   for (const TexturePage& page : textured.pages) summary.pages.emplace_back(page.image.cols, page.image.rows);
@@ -72,8 +89,10 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
       {"poses", options.poses},
       {"frame", "world frame, metres; the node's translation is the local origin's offset"},
       {"texture", std::string("each face's view chosen as a Markov random field (largest views, Potts seams), each channel through its own exact projection") +
+                      (options.compensate_lighting ? "; lighting and attenuation divided out" : "") +
                       (options.level_seams ? "; seams levelled globally" : "; seams not levelled")},
       {"excluded_frames", summary.excluded_frames},
+      {"lighting", options.compensate_lighting ? summary.lighting.model.toJson() : nlohmann::json("as the images show it")},
       {"dive", diveDescription(loaded)}};
   writeTexturedGlb(options.output, textured, extras);
   summary.seconds_writing = secondsSince(writing_start);

@@ -6,6 +6,7 @@
 
 #include "atlas/texture_atlas.h"
 #include "levelling/seam_levelling.h"
+#include "radiometry/lighting_fit.h"
 #include "selection/view_selection.h"
 
 namespace hullmap {
@@ -18,6 +19,7 @@ struct DiveTexturingOptions {
   std::string exclude_frames;  // frames not to texture from (dataset/frame_list.h), kept apart for `eval texture`; empty: none
   PottsSelectionOptions selection;
   TextureAtlasOptions atlas;
+  bool compensate_lighting = false;  // fit the lighting model and texture with it removed (radiometry/)
   bool level_seams = true;  // levelling/seam_levelling.h
   SeamLevellingOptions levelling;
 };
@@ -29,15 +31,21 @@ struct DiveTexturingSummary {
   size_t charts = 0;
   std::vector<std::pair<int, int>> pages;  // width, height
   long texels = 0;
+  LightingFit lighting;
   SeamLevellingSummary levelling;
-  double seconds_visibility = 0, seconds_atlas = 0, seconds_levelling = 0, seconds_writing = 0, seconds = 0;
+  double seconds_visibility = 0, seconds_lighting = 0, seconds_selection = 0, seconds_atlas = 0, seconds_levelling = 0, seconds_writing = 0, seconds = 0;
 };
 
 // Textures the mesh from the dive's images (both cameras of every frame)
 // and writes it as a glTF binary (gltf/glb_export.h): each face seen whole
 // by some view (visibility/face_visibility.h) takes the view in which it is
-// largest (selection/view_selection.h); the atlas samples each channel
-// through its own exact projection (atlas/texture_atlas.h). InputError
+// largest, with a Potts term against seams (selection/view_selection.h),
+// among the views whose colour of it agrees with the others' (the
+// lighting model fitted to the faces' brightness in their views,
+// radiometry/lighting_fit.h, tells); with compensate_lighting that
+// lighting is divided out;
+// the atlas samples each channel through its own exact projection
+// (atlas/texture_atlas.h); seams are levelled (levelling/). InputError
 // naming the file before any work: a dive `dive check` refuses, a frame
 // without a pose, a mesh without faces, an output that exists or cannot
 // be written. Shows progress.

@@ -155,6 +155,21 @@ SimulationReport simulateDive(const SimulationOptions& options) {
                            {"recess_m", chest->recess_m}};
     }
     writeFileAtomically((staging / "ground_truth" / "hull.json").string(), hull.dump(2) + "\n");
+    // How the images were lit and veiled, for the texturing stage's fitted
+    // lighting to be judged by.
+    nlohmann::json light{{"format", "hullmap-simulated-light/1"},
+                         {"water_type", options.water_type},
+                         {"model", "I = cos^4(air angle) [albedo P cos^k(off axis) cos(incidence) exp(-beta_D (z + r)) / r^2 "
+                                   "+ B_inf (1 - exp(-beta_B z))], stored with a 2.2 gamma"},
+                         {"light_power", plan.render.light_power},
+                         {"beam_exponent", plan.render.beam_exponent},
+                         {"noise_sigma", plan.render.noise_sigma}};
+    for (const Channel channel : kAllChannels) {
+      light["direct_attenuation_per_m"][channelName(channel)] = plan.water.direct_attenuation_per_m[channel];
+      light["backscatter_per_m"][channelName(channel)] = plan.water.backscatter_per_m[channel];
+      light["veiling_light"][channelName(channel)] = plan.water.veiling_light[channel];
+    }
+    writeFileAtomically((staging / "ground_truth" / "light.json").string(), light.dump(2) + "\n");
     if (!(seen.x1 > seen.x0)) throw RuntimeFailure("the cameras never saw the hull");
     const MeshSummary mesh = writeHullMeshPly(plan.hull, appearance, scene.atlas(), seen, plan.mesh_stride_cells,
                                               (staging / "ground_truth" / "hull_mesh.ply").string());

@@ -354,6 +354,15 @@ check "eval texture reports seams and the baseline's figures" grep -q '"seam_ste
 check "the rendering resembles the frame it was not textured from" \
   awk '/"psnr_db"/ { gsub(/,/, "", $2); n++; if ($2 < 12) exit 1 } END { exit n != 2 }' "$work/out"
 check "eval texture writes each view's comparison" test -s "$work/eval-images3/000001_right.png"
+run 0 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --exclude-frames 1 --attenuation compensate \
+  --out "$work/held3c.glb"
+check "the compensated texture reports its lighting beside the true attenuation" grep -q '"true_attenuation_per_m"' "$work/out"
+check "and records it in the model" grep -aq '"reference_distance_m"' "$work/held3c.glb"
+check "the compensated model passes the glTF validator with nothing to report" validates "$work/held3c.glb"
+run 0 eval texture --model "$work/held3c.glb" --dive "$work/sim3f" --poses "$poses3" --frames 1
+check "a compensated model is relit for the frame it is judged by" grep -q '"relit": true' "$work/out"
+run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --attenuation brighten --out "$work/textured-x.glb"
+check "an unknown --attenuation is refused" grep -q -- "--attenuation" "$work/err"
 run 2 eval texture --model "$work/held3.glb" --dive "$work/sim3f" --poses "$poses3" --frames 0
 check "a frame the model was textured from cannot judge it" grep -q "frame 0 was textured from" "$work/err"
 run 2 eval texture --model "$work/cloud3.ply" --dive "$work/sim3f" --poses "$poses3" --frames 1

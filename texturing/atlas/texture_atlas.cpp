@@ -151,7 +151,7 @@ int pageSide(int used, int max_px) {
 // it lies in (or, in the padding, of the face it lies nearest), sampled per
 // channel where that channel projects it. Returns the texels sampled.
 long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& view, const cv::Mat3b& image,
-               int padding, cv::Mat3b& page) {
+               int padding, const std::optional<LightingModel>& compensate, cv::Mat3b& page) {
   std::vector<std::array<Eigen::Vector2d, 3>> triangles;
   for (const auto& [a, b, c] : chart.corners) triangles.push_back({chart.projected[a], chart.projected[b], chart.projected[c]});
   const std::vector<TexelFace> texels = texelFaces(triangles, chart.x0, chart.y0, chart.width, chart.height, padding);
@@ -165,8 +165,23 @@ long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& 
       for (int i = 0; i < 3; ++i) world += texel_face.bary[i] * mesh.positions[corners[i]].cast<double>();
       const Eigen::Vector3d in_camera = view.camera_from_world * world;
       cv::Vec3b& texel = page(chart.page_y + y, chart.page_x + x);
-      for (int c = 0; c < 3; ++c) {
-        if (const std::optional<float> value = channelSeenAt(image, *view.camera, in_camera, c)) texel[c] = toByte(*value);
+      if (compensate) {
+        const Eigen::Vector3f edge1 = mesh.positions[corners[1]] - mesh.positions[corners[0]];
+        const Eigen::Vector3f edge2 = mesh.positions[corners[2]] - mesh.positions[corners[0]];
+        const Eigen::Vector3d normal = view.camera_from_world.rotation * edge1.cross(edge2).cast<double>();
+        const double distance = in_camera.norm();
+        const double cos_incidence = std::abs(normal.dot(in_camera)) / (normal.norm() * distance);
+        for (int c = 0; c < 3; ++c) {
+          const std::optional<Eigen::Vector2d> pixel = view.camera->project(in_camera, channelOfBgr(c));
+          const std::optional<float> value = pixel ? bilinearSample(image, pixel->x(), pixel->y(), c) : std::nullopt;
+          if (!value) continue;
+          const double gain = compensate->gain(c, view.left, *pixel, view.camera->imageSize(), distance, cos_incidence);
+          texel[c] = static_cast<uchar>(storedValue(linearIntensity(*value) / gain));
+        }
+      } else {
+        for (int c = 0; c < 3; ++c) {
+          if (const std::optional<float> value = channelSeenAt(image, *view.camera, in_camera, c)) texel[c] = toByte(*value);
+        }
       }
       ++sampled;
     }
@@ -217,7 +232,8 @@ TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<Textu
     const cv::Mat3b image = image_of(static_cast<size_t>(v));
     for (const size_t c : charts_of_view[v]) {
       // Charts' rectangles do not overlap: threads write apart.
-      texels += fillChart(charts[c], mesh, views[v], image, options.padding_px, result.pages[charts[c].page].image);
+      texels += fillChart(charts[c], mesh, views[v], image, options.padding_px, options.compensate,
+                          result.pages[charts[c].page].image);
     }
   }
   result.texels = texels;

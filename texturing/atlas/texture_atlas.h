@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <functional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "dataset/triangle_mesh.h"
+#include "radiometry/lighting_model.h"
 #include "views/texture_views.h"
 
 namespace hullmap {
@@ -31,6 +33,11 @@ struct TexturedMesh {
 struct TextureAtlasOptions {
   int max_page_px = 4096;  // a page's width and height at most
   int padding_px = 2;      // texels sampled round each chart, against bleeding when a viewer blends mipmaps
+  // Where given, each texel's linear intensity is divided by its gain in
+  // its view (radiometry/lighting_model.h): the colour the point would
+  // show on the axis at the reference distance, squarely lit, whatever
+  // the distance and the pixel it was seen from.
+  std::optional<LightingModel> compensate;
 };
 
 // The texture atlas of a mesh whose faces each have a view (`label`, an

@@ -27,6 +27,7 @@ RenderedModel renderModel(const TexturedMesh& model, const WeldedModel& welded, 
   rendered.colour = cv::Mat3b(green_rays.height(), green_rays.width(), cv::Vec3b(0, 0, 0));
   rendered.covered = cv::Mat1b(green_rays.height(), green_rays.width(), uchar{0});
   rendered.surface = cv::Mat3f(green_rays.height(), green_rays.width(), cv::Vec3f(NAN, NAN, NAN));
+  rendered.face = cv::Mat1i(green_rays.height(), green_rays.width(), -1);
   const Eigen::Matrix3f rotation = world_from_camera.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f translation = world_from_camera.translation.cast<float>();
 #pragma omp parallel for schedule(dynamic, 4)
@@ -39,6 +40,7 @@ RenderedModel renderModel(const TexturedMesh& model, const WeldedModel& welded, 
       if (!hit) continue;
       const Eigen::Vector3f in_camera = ray->origin + hit->distance * ray->direction;
       rendered.surface(v, u) = cv::Vec3f(in_camera.x(), in_camera.y(), in_camera.z());
+      rendered.face(v, u) = static_cast<int>(hit->face);
       const int page = welded.page[hit->face];
       if (page == WeldedModel::kUntextured) continue;
       const auto& corners = welded.mesh.faces[hit->face];

@@ -15,6 +15,7 @@ struct RenderedModel {
   cv::Mat3b colour;   // BGR, black where not covered
   cv::Mat1b covered;  // 255 where the pixel sees a textured face
   cv::Mat3f surface;  // the point each pixel sees, camera frame, metres; NaN where none
+  cv::Mat1i face;     // the welded face it lies on; -1 where none
 };
 
 // Each pixel's green ray in water (exact refractive back projection) cast

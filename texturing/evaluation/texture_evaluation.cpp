@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "atlas/texture_atlas.h"
 #include "core/elapsed.h"
@@ -18,12 +19,39 @@
 #include "evaluation/image_similarity.h"
 #include "evaluation/model_rendering.h"
 #include "gltf/glb_import.h"
+#include "radiometry/lighting_model.h"
 #include "restoration/image_restoration.h"
 #include "selection/view_selection.h"
 #include "visibility/face_visibility.h"
 
 namespace hullmap {
 namespace {
+
+// A compensated texture's rendering with its lighting put back
+// (radiometry/lighting_model.h): each covered pixel's linear intensity
+// times its gain in the view, at the distance and incidence of the point
+// it sees, so that it can be compared with what the camera recorded.
+void relight(RenderedModel& rendered, const TriangleMesh& mesh, const LightingModel& lighting, const TextureView& view) {
+  const Eigen::Matrix3d camera_from_world = view.camera_from_world.rotation.toRotationMatrix();
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int v = 0; v < rendered.colour.rows; ++v) {
+    for (int u = 0; u < rendered.colour.cols; ++u) {
+      if (!rendered.covered(v, u)) continue;
+      const cv::Vec3f& p = rendered.surface(v, u);
+      const Eigen::Vector3d point(p[0], p[1], p[2]);
+      const auto& [a, b, c] = mesh.faces[rendered.face(v, u)];
+      const Eigen::Vector3d normal =
+          camera_from_world * (mesh.positions[b] - mesh.positions[a]).cross(mesh.positions[c] - mesh.positions[a]).cast<double>();
+      const double distance = point.norm(), cos_incidence = std::abs(normal.dot(point)) / (normal.norm() * distance);
+      for (int channel = 0; channel < 3; ++channel) {
+        const double gain = lighting.gain(channel, view.left, Eigen::Vector2d(u, v), view.camera->imageSize(), distance,
+                                          cos_incidence);
+        uchar& value = rendered.colour(v, u)[channel];
+        value = static_cast<uchar>(storedValue(linearIntensity(value) * gain));
+      }
+    }
+  }
+}
 
 // The frames the model was textured without, as its extras record them.
 std::vector<size_t> excludedFrames(const TexturedModel& model, const std::string& path) {
@@ -57,6 +85,11 @@ TextureEvaluation evaluateTexture(const TextureEvaluationOptions& options) {
   }
   std::unique_ptr<StagingFolder> images;
   if (!options.images.empty()) images = std::make_unique<StagingFolder>(options.images);
+  std::optional<LightingModel> lighting;
+  if (const auto found = model.extras.find("lighting"); found != model.extras.end() && found->is_object()) {
+    lighting = LightingModel::fromJson(*found, options.model + ": asset.extras.lighting");
+  }
+  evaluation.relit = lighting.has_value();
   const WeldedModel welded = weldModel(model.textured);
   if (welded.mesh.faces.empty()) throw InputError(options.model + ": a model without faces");
 
@@ -88,7 +121,8 @@ TextureEvaluation evaluateTexture(const TextureEvaluationOptions& options) {
   ImageSimilarity model_similarity, baseline_similarity;
   for (const TextureView& view : views) {
     const auto rays = rays_of.try_emplace(view.camera.get(), *view.camera, Channel::kGreen).first;
-    const RenderedModel rendered = renderModel(model.textured, welded, caster, rays->second, view.world_from_camera);
+    RenderedModel rendered = renderModel(model.textured, welded, caster, rays->second, view.world_from_camera);
+    if (lighting) relight(rendered, welded.mesh, *lighting, view);
     const RenderedModel rendered_baseline =
         renderModel(baseline, baseline_welded, baseline_caster, rays->second, view.world_from_camera);
     const cv::Mat3b reference =

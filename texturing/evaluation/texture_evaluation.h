@@ -27,13 +27,16 @@ struct TextureEvaluation {
   std::vector<size_t> frames;
   size_t views = 0;          // rendered: both cameras of each frame
   long pixels_compared = 0;  // pixels both textures cover, over every view
+  bool relit = false;        // the model's texture had its lighting divided out, and was relit for each view
   TextureScores model, baseline;
   double seconds = 0;
 };
 
 // Renders the model into frames it was not textured from (both cameras;
 // model_rendering.h) and compares each with the frame's own image freed
-// of chromatic aberration by the model's surface (image_restoration.h):
+// of chromatic aberration by the model's surface (image_restoration.h); a
+// texture with its lighting divided out (`texture --attenuation
+// compensate`, its model in the extras) is relit for each view first.
 // PSNR and SSIM (image_similarity.h) over the pixels that both the model
 // and the baseline cover. Side by side, from the same mesh (the model's,
 // welded again) and the same views: a baseline that textures each face

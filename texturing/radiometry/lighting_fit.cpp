@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "radiometry/lighting_fit.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "core/robust_statistics.h"
+#include "restoration/channel_sampling.h"
+
+namespace hullmap {
+namespace {
+
+constexpr int kUnknowns = 7;  // beta; a1 a2 a3 of the right camera; a1 a2 a3 of the left
+constexpr double kSigmaFloor = 0.01;  // of log brightness
+
+// One face seen by one view in one channel: the known regressors of its
+// log brightness and the log brightness less the known terms.
+struct Observation {
+  std::uint32_t face, view;
+  Eigen::Matrix<double, kUnknowns, 1> regressors;
+  double value;
+};
+
+// The face's brightness in a channel: the mean of the 5 x 5 pixels round
+// each point's projection in that channel, as a stored value; nullopt
+// where one leaves the image.
+std::optional<double> meanAround(const cv::Mat3b& image, const CameraModel& camera,
+                                 const std::array<Eigen::Vector3d, 4>& points, int bgr) {
+  double sum = 0;
+  for (const Eigen::Vector3d& point : points) {
+    const std::optional<Eigen::Vector2d> pixel = camera.project(point, channelOfBgr(bgr));
+    if (!pixel) return std::nullopt;
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const std::optional<float> value = bilinearSample(image, pixel->x() + dx, pixel->y() + dy, bgr);
+        if (!value) return std::nullopt;
+        sum += *value;
+      }
+    }
+  }
+  return sum / (25 * points.size());
+}
+
+// The fixed-effects least squares over the observations `use` keeps:
+// each face's observations less their mean, then the normal equations.
+Eigen::Matrix<double, kUnknowns, 1> solveWithinFaces(const std::vector<Observation>& observations,
+                                                     const std::vector<bool>& use, size_t faces) {
+  std::vector<Eigen::Matrix<double, kUnknowns, 1>> mean_x(faces, Eigen::Matrix<double, kUnknowns, 1>::Zero());
+  std::vector<double> mean_y(faces, 0);
+  std::vector<int> count(faces, 0);
+  for (size_t i = 0; i < observations.size(); ++i) {
+    if (!use[i]) continue;
+    mean_x[observations[i].face] += observations[i].regressors;
+    mean_y[observations[i].face] += observations[i].value;
+    ++count[observations[i].face];
+  }
+  Eigen::Matrix<double, kUnknowns, kUnknowns> normal = Eigen::Matrix<double, kUnknowns, kUnknowns>::Zero();
+  Eigen::Matrix<double, kUnknowns, 1> right = Eigen::Matrix<double, kUnknowns, 1>::Zero();
+  for (size_t i = 0; i < observations.size(); ++i) {
+    const std::uint32_t f = observations[i].face;
+    if (!use[i] || count[f] < 2) continue;
+    const Eigen::Matrix<double, kUnknowns, 1> x = observations[i].regressors - mean_x[f] / count[f];
+    normal += x * x.transpose();
+    right += x * (observations[i].value - mean_y[f] / count[f]);
+  }
+  // A camera no face was seen by twice leaves its flat field unknown: a
+  // whisper of ridge keeps it at zero.
+  normal += 1e-9 * Eigen::Matrix<double, kUnknowns, kUnknowns>::Identity();
+  return normal.ldlt().solve(right);
+}
+
+// Each observation's residual from the fit, less its face's median
+// residual: the face's own albedo, as the views that agree show it (a
+// mean would let one view of a fish pull the face's other views off too).
+std::vector<double> withinResiduals(const std::vector<Observation>& observations, const std::vector<bool>& use,
+                                    size_t faces, const Eigen::Matrix<double, kUnknowns, 1>& fit) {
+  std::vector<double> residual(observations.size());
+  std::vector<std::vector<double>> of_face(faces);
+  for (size_t i = 0; i < observations.size(); ++i) {
+    residual[i] = observations[i].value - observations[i].regressors.dot(fit);
+    if (use[i]) of_face[observations[i].face].push_back(residual[i]);
+  }
+  std::vector<double> centre(faces, 0);
+  for (size_t f = 0; f < faces; ++f) {
+    if (!of_face[f].empty()) centre[f] = median(std::move(of_face[f]));
+  }
+  for (size_t i = 0; i < observations.size(); ++i) residual[i] -= centre[observations[i].face];
+  return residual;
+}
+
+}  // namespace
+
+LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+                        const std::vector<std::vector<FaceView>>& visible,
+                        const std::function<cv::Mat3b(size_t)>& image_of) {
+  std::vector<std::vector<std::uint32_t>> faces_of_view(views.size());
+  for (std::uint32_t f = 0; f < visible.size(); ++f) {
+    for (const FaceView& seen : visible[f]) faces_of_view[seen.view].push_back(f);
+  }
+  // Per view, per channel: its observations, and the distances seen.
+  std::vector<std::array<std::vector<Observation>, 3>> of_view(views.size());
+  std::vector<std::vector<double>> distances_of_view(views.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long v = 0; v < static_cast<long>(views.size()); ++v) {
+    if (faces_of_view[v].empty()) continue;
+    const TextureView& view = views[v];
+    const cv::Mat3b image = image_of(static_cast<size_t>(v));
+    const ImageSize& size = view.camera->imageSize();
+    for (const std::uint32_t f : faces_of_view[v]) {
+      const auto& [a, b, c] = mesh.faces[f];
+      const Eigen::Vector3d pa = mesh.positions[a].cast<double>(), pb = mesh.positions[b].cast<double>(),
+                            pc = mesh.positions[c].cast<double>();
+      const Eigen::Vector3d centroid = (pa + pb + pc) / 3;
+      const Eigen::Vector3d point = view.camera_from_world * centroid;
+      std::array<Eigen::Vector3d, 4> points = {point, {}, {}, {}};
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d& corner = i == 0 ? pa : i == 1 ? pb : pc;
+        points[1 + i] = view.camera_from_world * (centroid + (2.0 / 3.0) * (corner - centroid));
+      }
+      const Eigen::Vector3d normal = view.camera_from_world.rotation * (pb - pa).cross(pc - pa);
+      const double r = point.norm(), cos_incidence = std::abs(normal.dot(point)) / (normal.norm() * r);
+      const std::optional<Eigen::Vector2d> green = view.camera->project(point, Channel::kGreen);
+      if (!green || !(cos_incidence > 0.05)) continue;
+      const double rho2 = std::pow(radialPosition(*green, size), 2);
+      Eigen::Matrix<double, kUnknowns, 1> x = Eigen::Matrix<double, kUnknowns, 1>::Zero();
+      x[0] = -2 * r;
+      const int first = view.left ? 4 : 1;
+      x[first] = rho2;
+      x[first + 1] = rho2 * rho2;
+      x[first + 2] = rho2 * rho2 * rho2;
+      distances_of_view[v].push_back(r);
+      for (int bgr = 0; bgr < 3; ++bgr) {
+        const std::optional<double> stored = meanAround(image, *view.camera, points, bgr);
+        if (!stored || *stored < 8 || *stored > 245) continue;
+        const double y = std::log(linearIntensity(*stored)) - std::log(cos_incidence) + 2 * std::log(r);
+        of_view[v][bgr].push_back({f, static_cast<std::uint32_t>(v), x, y});
+      }
+    }
+  }
+
+  LightingFit fit;
+  std::vector<double> distances;
+  for (const auto& view_distances : distances_of_view) distances.insert(distances.end(), view_distances.begin(), view_distances.end());
+  if (!distances.empty()) {
+    std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+    fit.model.reference_distance_m = distances[distances.size() / 2];
+  }
+  std::vector<bool> seen_twice(mesh.faces.size(), false);
+  for (size_t f = 0; f < visible.size(); ++f) seen_twice[f] = visible[f].size() >= 2;
+  fit.faces = std::count(seen_twice.begin(), seen_twice.end(), true);
+  for (int bgr = 0; bgr < 3; ++bgr) {
+    std::vector<Observation> observations;
+    for (const auto& view_observations : of_view) {
+      observations.insert(observations.end(), view_observations[bgr].begin(), view_observations[bgr].end());
+    }
+    if (observations.empty()) continue;
+    std::vector<bool> use(observations.size(), true);
+    Eigen::Matrix<double, kUnknowns, 1> solution = solveWithinFaces(observations, use, mesh.faces.size());
+    // Second pass: without the observations far off the first.
+    std::vector<double> residual = withinResiduals(observations, use, mesh.faces.size(), solution);
+    std::vector<double> magnitude(residual.size());
+    for (size_t i = 0; i < residual.size(); ++i) magnitude[i] = std::abs(residual[i]);
+    // A floor under the robust deviation: 8-bit images resolve brightness
+    // to about 1 %, and clean images must not lose their observations.
+    const double sigma = std::max(1.4826 * median(magnitude), kSigmaFloor);
+    std::vector<int> seen(mesh.faces.size(), 0);
+    for (const Observation& observation : observations) ++seen[observation.face];
+    for (size_t i = 0; i < residual.size(); ++i) {
+      use[i] = magnitude[i] <= 3 * sigma;
+      fit.outliers += !use[i];
+      if (!use[i] && seen[observations[i].face] >= 3) fit.disagreeing.emplace_back(observations[i].face, observations[i].view);
+    }
+    solution = solveWithinFaces(observations, use, mesh.faces.size());
+    residual = withinResiduals(observations, use, mesh.faces.size(), solution);
+    double squares = 0;
+    long used = 0;
+    for (size_t i = 0; i < residual.size(); ++i) {
+      if (!use[i]) continue;
+      squares += residual[i] * residual[i];
+      ++used;
+    }
+    fit.observations += used;
+    fit.residual_rms[bgr] = used ? std::sqrt(squares / used) : 0;
+    fit.model.attenuation_per_m[bgr] = solution[0];
+    for (int k = 0; k < 3; ++k) {
+      fit.model.flat_field[0][bgr][k] = solution[1 + k];
+      fit.model.flat_field[1][bgr][k] = solution[4 + k];
+    }
+  }
+  // Each disagreeing view once, though several channels left it out.
+  std::sort(fit.disagreeing.begin(), fit.disagreeing.end());
+  fit.disagreeing.erase(std::unique(fit.disagreeing.begin(), fit.disagreeing.end()), fit.disagreeing.end());
+  return fit;
+}
+
+}  // namespace hullmap
