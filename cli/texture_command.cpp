@@ -49,9 +49,9 @@ void addTextureCommand(CLI::App& app) {
       "divided out of every texel; faces of one view that share edges as one chart, charts packed onto pages of at most "
       "--max-texture-px, every texel sampled per colour channel where that channel's own exact projection "
       "lands (no chromatic aberration in the texture); then global seam levelling (one colour offset per chart "
-      "vertex and channel, by conjugate gradients). Faces no view sees keep the mesh's vertex colours. Prints a "
-      "JSON summary. --exclude-frames keeps frames apart for eval texture. Not yet: local (Poisson) seam "
-      "levelling.\n\n"
+      "vertex and channel, by conjugate gradients) and local seam levelling (Poisson editing on a 20-texel strip "
+      "along each seam). Faces no view sees keep the mesh's vertex colours. Prints a "
+      "JSON summary. --exclude-frames keeps frames apart for eval texture.\n\n"
       "Example:\n  hullmap texture demo-dive --mesh demo-dive/mesh/mesh.ply --poses demo-dive/ground_truth/poses.tum "
       "--out demo-dive/texture/model.glb");
   texture->add_option("dive", o->dive, "the dive folder")->required()->check(CLI::ExistingDirectory);
@@ -80,6 +80,10 @@ void addTextureCommand(CLI::App& app) {
   texture->add_option("--seam-levelling", o->level_seams,
                       "global seam levelling: one colour offset per chart vertex and channel, so that charts meet "
                       "their neighbours' colours at their seams (true or false)")
+      ->capture_default_str();
+  texture->add_option("--local-seam-levelling", o->level_seams_locally,
+                      "local seam levelling: what is left of each seam's step spread over a strip of 20 texels "
+                      "along it by Poisson editing (true or false)")
       ->capture_default_str();
   texture->callback([o, attenuation] {
     o->compensate_lighting = *attenuation == "compensate";
@@ -113,6 +117,11 @@ void addTextureCommand(CLI::App& app) {
                                      {"iterations", summary.levelling.iterations},
                                      {"mean_offset", summary.levelling.mean_offset}}},
                                    {"seconds_levelling", summary.seconds_levelling},
+                                   {"local_seam_levelling",
+                                    {{"seam_texels", summary.local_levelling.seam_texels},
+                                     {"strip_texels", summary.local_levelling.strip_texels},
+                                     {"mean_change", summary.local_levelling.mean_change}}},
+                                   {"seconds_local_levelling", summary.seconds_local_levelling},
                                    {"seconds_writing", summary.seconds_writing},
                                    {"seconds", summary.seconds}};
     std::printf("%s\n", report.dump(2).c_str());

@@ -110,5 +110,6 @@ hullmap_test(test_image_similarity texturing/evaluation/image_similarity_test.cp
 hullmap_test(test_colour_steps texturing/evaluation/colour_steps_test.cpp hullmap_texturing)
 hullmap_test(test_model_rendering texturing/evaluation/model_rendering_test.cpp hullmap_texturing hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_seam_levelling texturing/levelling/seam_levelling_test.cpp hullmap_texturing)
+hullmap_test(test_local_seam_levelling texturing/levelling/local_seam_levelling_test.cpp hullmap_texturing)
 hullmap_test(test_lighting_model texturing/radiometry/lighting_model_test.cpp hullmap_texturing)
 hullmap_test(test_lighting_fit texturing/radiometry/lighting_fit_test.cpp hullmap_texturing hullmap_rig OpenMP::OpenMP_CXX)

@@ -12,7 +12,9 @@ add_library(hullmap_texturing
   radiometry/lighting_fit.cpp
   atlas/chart_raster.cpp
   atlas/texture_atlas.cpp
+  levelling/page_charts.cpp
   levelling/seam_levelling.cpp
+  levelling/local_seam_levelling.cpp
   gltf/glb_export.cpp
   gltf/glb_import.cpp
   atlas/welded_model.cpp

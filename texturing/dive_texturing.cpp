@@ -80,6 +80,13 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
     summary.levelling = levelSeams(textured, levelling);
   }
   summary.seconds_levelling = secondsSince(levelling_start);
+  const auto local_levelling_start = std::chrono::steady_clock::now();
+  if (options.level_seams_locally) {
+    LocalSeamLevellingOptions local = options.local_levelling;
+    local.padding_px = options.atlas.padding_px;
+    summary.local_levelling = levelSeamsLocally(textured, local);
+  }
+  summary.seconds_local_levelling = secondsSince(local_levelling_start);
   progress.advance();
 
   const auto writing_start = std::chrono::steady_clock::now();
@@ -90,7 +97,8 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
       {"frame", "world frame, metres; the node's translation is the local origin's offset"},
       {"texture", std::string("each face's view chosen as a Markov random field (largest views, Potts seams), each channel through its own exact projection") +
                       (options.compensate_lighting ? "; lighting and attenuation divided out" : "") +
-                      (options.level_seams ? "; seams levelled globally" : "; seams not levelled")},
+                      (options.level_seams ? "; seams levelled globally" : "; seams not levelled globally") +
+                      (options.level_seams_locally ? ", then locally" : "")},
       {"excluded_frames", summary.excluded_frames},
       {"lighting", options.compensate_lighting ? summary.lighting.model.toJson() : nlohmann::json("as the images show it")},
       {"dive", diveDescription(loaded)}};

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "atlas/texture_atlas.h"
+#include "levelling/local_seam_levelling.h"
 #include "levelling/seam_levelling.h"
 #include "radiometry/lighting_fit.h"
 #include "selection/view_selection.h"
@@ -22,6 +23,8 @@ struct DiveTexturingOptions {
   bool compensate_lighting = false;  // fit the lighting model and texture with it removed (radiometry/)
   bool level_seams = true;  // levelling/seam_levelling.h
   SeamLevellingOptions levelling;
+  bool level_seams_locally = true;  // then levelling/local_seam_levelling.h
+  LocalSeamLevellingOptions local_levelling;
 };
 
 struct DiveTexturingSummary {
@@ -33,7 +36,8 @@ struct DiveTexturingSummary {
   long texels = 0;
   LightingFit lighting;
   SeamLevellingSummary levelling;
-  double seconds_visibility = 0, seconds_lighting = 0, seconds_selection = 0, seconds_atlas = 0, seconds_levelling = 0, seconds_writing = 0, seconds = 0;
+  LocalSeamLevellingSummary local_levelling;
+  double seconds_visibility = 0, seconds_lighting = 0, seconds_selection = 0, seconds_atlas = 0, seconds_levelling = 0, seconds_local_levelling = 0, seconds_writing = 0, seconds = 0;
 };
 
 // Textures the mesh from the dive's images (both cameras of every frame)
@@ -45,7 +49,8 @@ struct DiveTexturingSummary {
 // radiometry/lighting_fit.h, tells); with compensate_lighting that
 // lighting is divided out;
 // the atlas samples each channel through its own exact projection
-// (atlas/texture_atlas.h); seams are levelled (levelling/). InputError
+// (atlas/texture_atlas.h); seams are levelled globally, then locally
+// (levelling/). InputError
 // naming the file before any work: a dive `dive check` refuses, a frame
 // without a pose, a mesh without faces, an output that exists or cannot
 // be written. Shows progress.

@@ -39,4 +39,21 @@ inline void appendChart(TexturePage& page, int i0, int i1, int j0, int j1, const
       .setTo(colour);
 }
 
+// A plate of 8 x 8 squares split down its middle into two charts, the
+// left painted `left` and the right `right`, and a chart elsewhere (10 m
+// away) painted `alone` that touches neither, on one 128 x 128 page with
+// `texels` (8) texels a square: the left half's texels x 4 to 36, the
+// right's 44 to 76, the lone chart's 88 to 120; each painted 3 texels
+// beyond.
+inline TexturedMesh splitPlateAndALoneChart(const cv::Vec3b& left, const cv::Vec3b& right, const cv::Vec3b& alone,
+                                           int texels = 8) {
+  TexturedMesh model;
+  TexturePage& page = model.pages.emplace_back();
+  page.image = cv::Mat3b(128, 128, cv::Vec3b(0, 0, 0));
+  appendChart(page, 0, 4, 0, 8, {4, 4}, texels, left);
+  appendChart(page, 4, 8, 0, 8, {44, 4}, texels, right);
+  appendChart(page, 0, 4, 0, 4, {88, 4}, texels, alone, 10.0f);
+  return model;
+}
+
 }  // namespace hullmap::testing_support

@@ -5,70 +5,24 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <set>
 
 #include "atlas/chart_raster.h"
 #include "atlas/page_sampling.h"
 #include "atlas/welded_model.h"
+#include "levelling/page_charts.h"
 #include "restoration/channel_sampling.h"
 
 namespace hullmap {
 namespace {
 
-// The charts of a page: its faces grouped through the vertices they share
-// (the atlas numbers a vertex once per chart).
-std::vector<std::vector<std::uint32_t>> chartsOfPage(const TexturePage& page) {
-  std::vector<std::uint32_t> parent(page.positions.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto root = [&](std::uint32_t v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const auto& [a, b, c] : page.faces) {
-    for (const std::uint32_t other : {b, c}) {
-      const std::uint32_t ra = root(a), ro = root(other);
-      if (ra != ro) parent[std::max(ra, ro)] = std::min(ra, ro);
-    }
-  }
-  std::vector<std::vector<std::uint32_t>> charts;
-  std::vector<int> chart_of_root(page.positions.size(), -1);
-  for (std::uint32_t f = 0; f < page.faces.size(); ++f) {
-    int& chart = chart_of_root[root(page.faces[f][0])];
-    if (chart < 0) {
-      chart = static_cast<int>(charts.size());
-      charts.emplace_back();
-    }
-    charts[chart].push_back(f);
-  }
-  return charts;
-}
-
-// A uv point in texels whose centres lie at integers.
-Eigen::Vector2d texelCentred(const TexturePage& page, const Eigen::Vector2f& uv) {
-  return {static_cast<double>(uv.x()) * page.image.cols - 0.5, static_cast<double>(uv.y()) * page.image.rows - 0.5};
-}
-
 // Adds each texel of a chart its face's offsets interpolated at its
 // barycentric coordinates (clamped to the face in the padding).
 void applyOffsets(TexturePage& page, const std::vector<std::uint32_t>& chart, const std::vector<Eigen::Vector3d>& offset,
                   size_t first_unknown, int padding) {
-  std::vector<std::array<Eigen::Vector2d, 3>> triangles;
-  Eigen::Vector2d low = Eigen::Vector2d::Constant(INFINITY), high = -low;
-  for (const std::uint32_t f : chart) {
-    std::array<Eigen::Vector2d, 3>& triangle = triangles.emplace_back();
-    for (int i = 0; i < 3; ++i) {
-      triangle[i] = texelCentred(page, page.uvs[page.faces[f][i]]);
-      low = low.cwiseMin(triangle[i]);
-      high = high.cwiseMax(triangle[i]);
-    }
-  }
-  const int x0 = std::max(0, static_cast<int>(std::floor(low.x())) - padding);
-  const int y0 = std::max(0, static_cast<int>(std::floor(low.y())) - padding);
-  const int x1 = std::min(page.image.cols - 1, static_cast<int>(std::ceil(high.x())) + padding);
-  const int y1 = std::min(page.image.rows - 1, static_cast<int>(std::ceil(high.y())) + padding);
-  const int width = x1 - x0 + 1, height = y1 - y0 + 1;
-  const std::vector<TexelFace> texels = texelFaces(triangles, x0, y0, width, height, padding);
+  const ChartRaster raster = rasterOfChart(page, chart, padding);
+  const int x0 = raster.x0, y0 = raster.y0, width = raster.width, height = raster.height;
+  const std::vector<TexelFace>& texels = raster.texels;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const TexelFace& texel = texels[static_cast<size_t>(y) * width + x];

@@ -20,18 +20,8 @@ using testing_support::appendChart;
 constexpr int kTexels = 8;  // a 5 cm square's texels
 const cv::Vec3b kLeft(100, 100, 100), kRight(140, 140, 140), kAlone(60, 60, 60);
 
-// The split plate and the lone chart on one page: the left half's texels
-// x 4 to 36, the right's 44 to 76, the lone chart's 88 to 120; each
-// painted 3 texels beyond.
-TexturedMesh onePage() {
-  TexturedMesh model;
-  TexturePage& page = model.pages.emplace_back();
-  page.image = cv::Mat3b(128, 128, cv::Vec3b(0, 0, 0));
-  appendChart(page, 0, 4, 0, 8, {4, 4}, kTexels, kLeft);
-  appendChart(page, 4, 8, 0, 8, {44, 4}, kTexels, kRight);
-  appendChart(page, 0, 4, 0, 4, {88, 4}, kTexels, kAlone, 10.0f);
-  return model;
-}
+// The split plate and the lone chart on one page (support/charted_plate.h).
+TexturedMesh onePage() { return testing_support::splitPlateAndALoneChart(kLeft, kRight, kAlone, kTexels); }
 
 // The same with the right half on a page of its own.
 TexturedMesh twoPages() {
