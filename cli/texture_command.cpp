@@ -13,18 +13,22 @@
 namespace hullmap::cli {
 namespace {
 
-// The fitted lighting, and beside it, for a simulated dive, the water's
-// true attenuation (its ground_truth/light.json).
-nlohmann::json lightingJson(const LightingFit& fit, const std::string& dive) {
-  nlohmann::json json = fit.model.toJson();
+// A simulated dive's true attenuation per channel (its
+// ground_truth/light.json); null where the dive has none.
+nlohmann::json trueAttenuation(const std::string& dive) {
   const std::filesystem::path truth = std::filesystem::path(dive) / "ground_truth" / "light.json";
-  if (std::filesystem::exists(truth)) {
-    try {
-      json["true_attenuation_per_m"] = nlohmann::json::parse(readFile(truth.string())).at("direct_attenuation_per_m");
-    } catch (const nlohmann::json::exception& error) {
-      throw InputError(truth.string() + ": not the simulator's light file (" + error.what() + ")");
-    }
+  if (!std::filesystem::exists(truth)) return nullptr;
+  try {
+    return nlohmann::json::parse(readFile(truth.string())).at("direct_attenuation_per_m");
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(truth.string() + ": not the simulator's light file (" + error.what() + ")");
   }
+}
+
+// The fitted lighting, and beside it the true attenuation where known.
+nlohmann::json lightingJson(const LightingFit& fit, const nlohmann::json& true_attenuation) {
+  nlohmann::json json = fit.model.toJson();
+  if (!true_attenuation.is_null()) json["true_attenuation_per_m"] = true_attenuation;
   json["observations"] = fit.observations;
   json["outliers"] = fit.outliers;
   json["faces_seen_twice"] = fit.faces;
@@ -61,9 +65,11 @@ void addTextureCommand(CLI::App& app) {
   texture->add_option("--out", o->output, "the model to write (.glb; must not exist)")->required();
   texture->add_option("--exclude-frames", o->exclude_frames,
                       "frames not to texture from, kept apart for eval texture (numbers and ranges: 5,25,40-42)");
-  texture->add_option("--max-texture-px", o->atlas.max_page_px, "the largest width and height of a texture page")
+  texture->add_option("--max-texture-px", o->atlas.max_page_px,
+                      "the largest width and height of a texture page: 1024, 2048, 4096 or 8192 (a power of two, "
+                      "as viewers mipmap it)")
       ->capture_default_str()
-      ->check(finiteIn(1024, 8192, "px"));
+      ->check(CLI::IsMember({1024, 2048, 4096, 8192}));
   texture->add_option("--smoothness", o->selection.smoothness,
                       "the view selection's Potts weight: what a seam between two faces costs, against 1 for "
                       "a face's coarsest view over its finest (0: every face from its largest view)")
@@ -87,6 +93,8 @@ void addTextureCommand(CLI::App& app) {
       ->capture_default_str();
   texture->callback([o, attenuation] {
     o->compensate_lighting = *attenuation == "compensate";
+    // Read before any work, so that a bad file stops the run before the model is written.
+    const nlohmann::json true_attenuation = trueAttenuation(o->dive);
     const DiveTexturingSummary summary = textureDive(*o);
     nlohmann::json pages = nlohmann::json::array();
     for (const auto& [width, height] : summary.pages) pages.push_back({width, height});
@@ -107,7 +115,7 @@ void addTextureCommand(CLI::App& app) {
                                    {"texels", summary.texels},
                                    {"seconds_visibility", summary.seconds_visibility},
                                    {"seconds_atlas", summary.seconds_atlas},
-                                   {"lighting", lightingJson(summary.lighting, o->dive)},
+                                   {"lighting", lightingJson(summary.lighting, true_attenuation)},
                                    {"views_disagreeing", summary.lighting.disagreeing.size()},
                                    {"seconds_lighting", summary.seconds_lighting},
                                    {"seconds_selection", summary.seconds_selection},
@@ -115,6 +123,7 @@ void addTextureCommand(CLI::App& app) {
                                     {{"unknowns", summary.levelling.unknowns},
                                      {"seam_vertices", summary.levelling.seam_vertices},
                                      {"iterations", summary.levelling.iterations},
+                                     {"converged", summary.levelling.converged},
                                      {"mean_offset", summary.levelling.mean_offset}}},
                                    {"seconds_levelling", summary.seconds_levelling},
                                    {"local_seam_levelling",

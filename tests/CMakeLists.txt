@@ -105,6 +105,7 @@ hullmap_test(test_potts_labelling texturing/selection/potts_labelling_test.cpp h
 hullmap_test(test_glb_import texturing/gltf/glb_import_test.cpp hullmap_texturing)
 hullmap_test(test_welded_model texturing/atlas/welded_model_test.cpp hullmap_texturing)
 hullmap_test(test_chart_raster texturing/atlas/chart_raster_test.cpp hullmap_texturing)
+hullmap_test(test_chart_packing texturing/atlas/chart_packing_test.cpp hullmap_texturing)
 hullmap_test(test_page_sampling texturing/atlas/page_sampling_test.cpp hullmap_texturing)
 hullmap_test(test_image_similarity texturing/evaluation/image_similarity_test.cpp hullmap_texturing)
 hullmap_test(test_colour_steps texturing/evaluation/colour_steps_test.cpp hullmap_texturing)

@@ -11,6 +11,7 @@ add_library(hullmap_texturing
   radiometry/lighting_model.cpp
   radiometry/lighting_fit.cpp
   atlas/chart_raster.cpp
+  atlas/chart_packing.cpp
   atlas/texture_atlas.cpp
   levelling/page_charts.cpp
   levelling/seam_levelling.cpp

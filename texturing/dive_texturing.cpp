@@ -49,8 +49,10 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   summary.lighting = fitLighting(mesh, views, visible, image_of);
   TextureAtlasOptions atlas = options.atlas;
   if (options.compensate_lighting) atlas.compensate = summary.lighting.model;
+  // A face keeps one view at least, however its views disagree.
   for (const auto& [face, view] : summary.lighting.disagreeing) {
     std::vector<FaceView>& seen = visible[face];
+    if (seen.size() < 2) continue;
     seen.erase(std::remove_if(seen.begin(), seen.end(), [view = view](const FaceView& v) { return v.view == view; }),
                seen.end());
   }
@@ -97,8 +99,10 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
       {"frame", "world frame, metres; the node's translation is the local origin's offset"},
       {"texture", std::string("each face's view chosen as a Markov random field (largest views, Potts seams), each channel through its own exact projection") +
                       (options.compensate_lighting ? "; lighting and attenuation divided out" : "") +
-                      (options.level_seams ? "; seams levelled globally" : "; seams not levelled globally") +
-                      (options.level_seams_locally ? ", then locally" : "")},
+                      (options.level_seams && options.level_seams_locally ? "; seams levelled globally, then locally"
+                       : options.level_seams                         ? "; seams levelled globally"
+                       : options.level_seams_locally                 ? "; seams levelled locally"
+                                                                     : "; seams not levelled")},
       {"excluded_frames", summary.excluded_frames},
       {"lighting", options.compensate_lighting ? summary.lighting.model.toJson() : nlohmann::json("as the images show it")},
       {"dive", diveDescription(loaded)}};

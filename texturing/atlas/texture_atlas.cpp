@@ -8,6 +8,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "atlas/chart_packing.h"
 #include "atlas/chart_raster.h"
 #include "core/error.h"
 #include "restoration/channel_sampling.h"
@@ -39,9 +40,9 @@ struct Chart {
   int view = kNoView;
   std::vector<std::uint32_t> faces;
   std::vector<std::uint32_t> vertices;     // the mesh's, each once
-  std::vector<Eigen::Vector2d> projected;  // per vertex: pixel in the view's image
+  std::vector<Eigen::Vector2d> projected;  // per vertex: pixel in the view's image, turned as the chart is laid out
   std::vector<std::array<std::uint32_t, 3>> corners;  // per face: its corners in `vertices`
-  int x0 = 0, y0 = 0, width = 0, height = 0;  // its rectangle in the view's image, padding included
+  int x0 = 0, y0 = 0, width = 0, height = 0;  // its rectangle in those coordinates, padding included
   int page = 0, page_x = 0, page_y = 0;       // where that rectangle lies
 };
 
@@ -72,8 +73,45 @@ std::vector<Chart> chartsOf(const TriangleMesh& mesh, const std::vector<int>& la
   return result;
 }
 
+// A chart's bounding rectangle's area, turned by `angle`.
+double turnedArea(const std::vector<Eigen::Vector2d>& points, double angle) {
+  const Eigen::Rotation2Dd turn(angle);
+  Eigen::Vector2d low = turn * points.front(), high = low;
+  for (const Eigen::Vector2d& p : points) {
+    low = low.cwiseMin(turn * p);
+    high = high.cwiseMax(turn * p);
+  }
+  return (high - low).prod();
+}
+
+// Turns the chart's layout (its projected corners) to the whole degree at
+// which its bounding rectangle is smallest, where that saves at least a
+// quarter of the rectangle: a long chart lying diagonally in the image
+// would otherwise take a page's worth of empty texels. Each texel still
+// shows its point of the face, sampled where each channel projects it
+// (fillChart); only where the texels lie changes. Unturned, a chart's
+// texels are its view's pixels, and its green channel is read without
+// interpolation: the quarter keeps that sharpness for charts that would
+// gain little.
+void turnToSmallestRectangle(Chart& chart) {
+  constexpr double kDegree = 3.14159265358979323846 / 180;
+  const double unturned = turnedArea(chart.projected, 0);
+  double best_angle = 0, best = unturned;
+  for (int degrees = 1; degrees < 90; ++degrees) {
+    const double area = turnedArea(chart.projected, degrees * kDegree);
+    if (area < best) {
+      best = area;
+      best_angle = degrees * kDegree;
+    }
+  }
+  if (!(best < 0.75 * unturned)) return;
+  const Eigen::Rotation2Dd turn(best_angle);
+  for (Eigen::Vector2d& p : chart.projected) p = turn * p;
+}
+
 // The chart's vertices (each face's corners numbered among them) projected
-// into its view, and its rectangle there.
+// into its view, its layout turned where that saves room, and its
+// rectangle there.
 void placeInView(Chart& chart, const TriangleMesh& mesh, const TextureView& view, int padding) {
   std::unordered_map<std::uint32_t, std::uint32_t> index;
   for (const std::uint32_t f : chart.faces) {
@@ -92,6 +130,7 @@ void placeInView(Chart& chart, const TriangleMesh& mesh, const TextureView& view
       chart.projected.push_back(pixel ? pixel->pixel : Eigen::Vector2d::Zero());
     }
   }
+  turnToSmallestRectangle(chart);
   Eigen::Vector2d low = chart.projected.front(), high = low;
   for (const Eigen::Vector2d& p : chart.projected) {
     low = low.cwiseMin(p);
@@ -101,41 +140,6 @@ void placeInView(Chart& chart, const TriangleMesh& mesh, const TextureView& view
   chart.y0 = static_cast<int>(std::floor(low.y())) - padding;
   chart.width = static_cast<int>(std::ceil(high.x())) + padding - chart.x0 + 1;
   chart.height = static_cast<int>(std::ceil(high.y())) + padding - chart.y0 + 1;
-}
-
-// Shelf packing, tallest charts first: each shelf as tall as its first
-// chart, charts side by side along it, a new shelf below when the width is
-// full and a new page when the height is. Returns each page's size.
-std::vector<cv::Size> pack(std::vector<Chart>& charts, int max_px) {
-  std::vector<size_t> order(charts.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return charts[a].height > charts[b].height; });
-  std::vector<cv::Size> pages;
-  int x = 0, y = 0, shelf = 0;
-  for (const size_t c : order) {
-    Chart& chart = charts[c];
-    if (chart.width > max_px || chart.height > max_px) {
-      throw InputError("a chart of " + std::to_string(chart.width) + " x " + std::to_string(chart.height) +
-                       " px does not fit on a page of --max-texture-px " + std::to_string(max_px));
-    }
-    if (pages.empty() || x + chart.width > max_px) {  // a new shelf
-      y += shelf;
-      x = 0;
-      shelf = chart.height;
-      if (pages.empty() || y + chart.height > max_px) {  // a new page
-        pages.emplace_back(0, 0);
-        y = 0;
-      }
-    }
-    chart.page = static_cast<int>(pages.size() - 1);
-    chart.page_x = x;
-    chart.page_y = y;
-    x += chart.width;
-    cv::Size& page = pages.back();
-    page.width = std::max(page.width, x);
-    page.height = std::max(page.height, y + chart.height);
-  }
-  return pages;
 }
 
 // A page's side for `used` texels: a power of two (WebGL 1 viewers
@@ -200,7 +204,15 @@ TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<Textu
   for (long c = 0; c < static_cast<long>(charts.size()); ++c) {
     placeInView(charts[c], mesh, views[charts[c].view], options.padding_px);
   }
-  const std::vector<cv::Size> sizes = pack(charts, options.max_page_px);
+  std::vector<cv::Size> rectangles;
+  for (const Chart& chart : charts) rectangles.emplace_back(chart.width, chart.height);
+  const Packing packing = packRectangles(rectangles, options.max_page_px);
+  for (size_t c = 0; c < charts.size(); ++c) {
+    charts[c].page = packing.placements[c].page;
+    charts[c].page_x = packing.placements[c].x;
+    charts[c].page_y = packing.placements[c].y;
+  }
+  const std::vector<cv::Size>& sizes = packing.pages;
 
   TexturedMesh result;
   result.charts = charts.size();

@@ -43,13 +43,14 @@ struct TextureAtlasOptions {
 // The texture atlas of a mesh whose faces each have a view (`label`, an
 // index into `views`, or kNoView). Faces of one view that share edges make
 // a chart; a chart's texels are its view's pixels, one for one (the texture
-// is as sharp as the images). Each texel is the colour of the point of the
+// is as sharp as the images), turned where that makes its rectangle a
+// quarter smaller or more. Each texel is the colour of the point of the
 // chart's face under it (its corners placed at their green projections,
 // the point found by its barycentric coordinates there), each channel
 // sampled bilinearly where that channel's own exact projection of the
 // point lands: the texture carries no chromatic aberration. Charts are
-// packed in shelves onto pages of at most max_page_px a side, as many
-// pages as they need. `image_of(view)` gives a view's BGR image; it is
+// packed by the skyline rule (chart_packing.h) onto pages of at most
+// max_page_px a side, as many pages as they need. `image_of(view)` gives a view's BGR image; it is
 // called once per view that colours a chart, from several threads at once.
 // InputError where a chart is larger than a page.
 TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<TextureView>& views,

@@ -14,7 +14,7 @@ struct TextureEvaluationOptions {
   std::string poses;   // TUM: world_from_camera of the left camera
   std::string frames;  // the frames to render into (dataset/frame_list.h)
   std::string images;  // a folder to write each view's comparison into (must not exist); empty: none
-  int baseline_max_texture_px = 4096;
+  int baseline_max_texture_px = 8192;  // the baseline's pages: the largest, so that any chart a model has fits
 };
 
 // One texture's figures over the compared pixels.

@@ -3,6 +3,7 @@
 
 #include <tiny_gltf.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "core/error.h"
@@ -10,27 +11,58 @@
 namespace hullmap {
 namespace {
 
+// The accessor a primitive names, checked to be one of `type` (VEC3, say)
+// and `component` (FLOAT, say).
+const tinygltf::Accessor& accessorOf(const tinygltf::Model& model, int index, int type, int component,
+                                     const std::string& path, const std::string& what) {
+  if (index < 0 || index >= static_cast<int>(model.accessors.size())) {
+    throw InputError(path + ": " + what + " names an accessor the model does not have");
+  }
+  const tinygltf::Accessor& accessor = model.accessors[index];
+  if (accessor.type != type || accessor.componentType != component || accessor.normalized) {
+    throw InputError(path + ": " + what + " not stored as hullmap writes it (unnormalised " +
+                     (component == TINYGLTF_COMPONENT_TYPE_FLOAT ? "floats" : "unsigned integers") + ")");
+  }
+  return accessor;
+}
+
 // The elements of an accessor, `Element` one of them (a float vector or an
 // index), read from a tightly packed or strided buffer view.
 template <typename Element>
-std::vector<Element> elementsOf(const tinygltf::Model& model, int accessor_index, const std::string& path) {
-  if (accessor_index < 0 || accessor_index >= static_cast<int>(model.accessors.size())) {
-    throw InputError(path + ": a primitive names an accessor the model does not have");
-  }
-  const tinygltf::Accessor& accessor = model.accessors[accessor_index];
+std::vector<Element> elementsOf(const tinygltf::Model& model, const tinygltf::Accessor& accessor, const std::string& path) {
   if (accessor.bufferView < 0 || accessor.bufferView >= static_cast<int>(model.bufferViews.size())) {
     throw InputError(path + ": an accessor without a buffer view");
   }
   const tinygltf::BufferView& view = model.bufferViews[accessor.bufferView];
-  const std::vector<unsigned char>& data = model.buffers.at(view.buffer).data;
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size())) {
+    throw InputError(path + ": a buffer view without a buffer");
+  }
+  const std::vector<unsigned char>& data = model.buffers[view.buffer].data;
   const size_t size = sizeof(Element), stride = view.byteStride ? view.byteStride : size;
   const size_t first = view.byteOffset + accessor.byteOffset;
-  if (accessor.count > 0 && first + (accessor.count - 1) * stride + size > data.size()) {
-    throw InputError(path + ": an accessor runs past the end of its buffer");
-  }
+  // Checked without a product that could wrap round.
+  const bool fits = accessor.count == 0 ||
+                    (stride >= size && first <= data.size() && data.size() - first >= size &&
+                     accessor.count - 1 <= (data.size() - first - size) / stride);
+  if (!fits) throw InputError(path + ": an accessor runs past the end of its buffer");
   std::vector<Element> elements(accessor.count);
   for (size_t i = 0; i < accessor.count; ++i) std::memcpy(&elements[i], data.data() + first + i * stride, size);
   return elements;
+}
+
+// The float vectors of a primitive's attribute, every coordinate finite.
+template <int N>
+std::vector<std::array<float, N>> finiteVectorsOf(const tinygltf::Model& model, int index, const std::string& path,
+                                                  const std::string& what) {
+  const tinygltf::Accessor& accessor =
+      accessorOf(model, index, N == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC2, TINYGLTF_COMPONENT_TYPE_FLOAT, path, what);
+  std::vector<std::array<float, N>> vectors = elementsOf<std::array<float, N>>(model, accessor, path);
+  for (const auto& vector : vectors) {
+    for (const float value : vector) {
+      if (!std::isfinite(value)) throw InputError(path + ": " + what + " that is not finite");
+    }
+  }
+  return vectors;
 }
 
 // A primitive's triangles, whichever width its indices have.
@@ -39,15 +71,19 @@ std::vector<std::array<std::uint32_t, 3>> facesOf(const tinygltf::Model& model, 
   if (primitive.mode != TINYGLTF_MODE_TRIANGLES || primitive.indices < 0) {
     throw InputError(path + ": a primitive that is not indexed triangles");
   }
+  if (primitive.indices >= static_cast<int>(model.accessors.size())) {
+    throw InputError(path + ": a primitive names an accessor the model does not have");
+  }
   std::vector<std::uint32_t> indices;
-  switch (model.accessors.at(primitive.indices).componentType) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      const std::vector<std::uint16_t> narrow = elementsOf<std::uint16_t>(model, primitive.indices, path);
-      indices.assign(narrow.begin(), narrow.end());
-      break;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: indices = elementsOf<std::uint32_t>(model, primitive.indices, path); break;
-    default: throw InputError(path + ": indices neither 16 nor 32 bits wide");
+  if (model.accessors[primitive.indices].componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+    const std::vector<std::uint16_t> narrow = elementsOf<std::uint16_t>(
+        model, accessorOf(model, primitive.indices, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, path, "indices"),
+        path);
+    indices.assign(narrow.begin(), narrow.end());
+  } else {
+    indices = elementsOf<std::uint32_t>(
+        model, accessorOf(model, primitive.indices, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, path, "indices"),
+        path);
   }
   if (indices.size() % 3 != 0) throw InputError(path + ": a primitive's indices are not whole triangles");
   std::vector<std::array<std::uint32_t, 3>> faces(indices.size() / 3);
@@ -65,7 +101,8 @@ cv::Mat3b textureOf(const tinygltf::Model& model, int material_index, const std:
   if (material_index < 0 || material_index >= static_cast<int>(model.materials.size())) return {};
   const int texture = model.materials[material_index].pbrMetallicRoughness.baseColorTexture.index;
   if (texture < 0) return {};
-  const int source = model.textures.at(texture).source;
+  if (texture >= static_cast<int>(model.textures.size())) throw InputError(path + ": a material names a texture the model does not have");
+  const int source = model.textures[texture].source;
   if (source < 0 || source >= static_cast<int>(model.images.size())) throw InputError(path + ": a texture without an image");
   const tinygltf::Image& image = model.images[source];
   if (image.bits != 8 || (image.component != 3 && image.component != 4) ||
@@ -112,11 +149,8 @@ TexturedModel readTexturedGlb(const std::string& path) {
   for (const tinygltf::Primitive& primitive : model.meshes[0].primitives) {
     const auto position = primitive.attributes.find("POSITION");
     if (position == primitive.attributes.end()) throw InputError(path + ": a primitive without POSITION");
-    if (model.accessors.at(position->second).componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) {
-      throw InputError(path + ": positions that are not floats");
-    }
     std::vector<Eigen::Vector3f> positions;
-    for (const auto& local : elementsOf<std::array<float, 3>>(model, position->second, path)) {
+    for (const auto& local : finiteVectorsOf<3>(model, position->second, path, "a position")) {
       positions.push_back((Eigen::Vector3d(local[0], local[1], local[2]) + origin).cast<float>());
     }
     std::vector<std::array<std::uint32_t, 3>> faces = facesOf(model, primitive, positions.size(), path);
@@ -127,7 +161,9 @@ TexturedModel readTexturedGlb(const std::string& path) {
       TexturePage& textured = result.textured.pages.emplace_back();
       textured.image = std::move(page);
       textured.positions = std::move(positions);
-      for (const auto& st : elementsOf<std::array<float, 2>>(model, uv->second, path)) textured.uvs.emplace_back(st[0], st[1]);
+      for (const auto& st : finiteVectorsOf<2>(model, uv->second, path, "a texture coordinate")) {
+        textured.uvs.emplace_back(st[0], st[1]);
+      }
       if (textured.uvs.size() != textured.positions.size()) throw InputError(path + ": fewer texture coordinates than vertices");
       textured.faces = std::move(faces);
       continue;

@@ -107,6 +107,7 @@ SeamLevellingSummary levelSeams(TexturedMesh& textured, const SeamLevellingOptio
   summary.seam_vertices = std::count(on_seam.begin(), on_seam.end(), true);
   for (size_t p = 0; p < textured.pages.size(); ++p) {
     for (const auto& face : textured.pages[p].faces) {
+      // Per face edge: an edge inside a chart is coupled from both its faces, twice as firmly as one on its border.
       for (int i = 0; i < 3; ++i) couple(first_unknown[p] + face[i], first_unknown[p] + face[(i + 1) % 3], options.smoothness);
     }
   }
@@ -120,6 +121,7 @@ SeamLevellingSummary levelSeams(TexturedMesh& textured, const SeamLevellingOptio
   for (int c = 0; c < 3; ++c) {
     const Eigen::VectorXd solution = solver.solve(rhs.col(c));
     summary.iterations = std::max(summary.iterations, static_cast<int>(solver.iterations()));
+    summary.converged = summary.converged && solver.info() == Eigen::Success;
     for (size_t u = 0; u < unknowns; ++u) offset[u][c] = solution[static_cast<Eigen::Index>(u)];
   }
   double offset_sum = 0;

@@ -20,6 +20,7 @@ struct SeamLevellingSummary {
   size_t unknowns = 0;       // chart vertices: one offset per colour channel each
   size_t seam_vertices = 0;  // chart vertices on a seam
   int iterations = 0;        // conjugate gradients', the most of the three channels'
+  bool converged = true;     // every channel to the relative tolerance 1e-6 (else its offsets are the last iterate's)
   double mean_offset = 0;    // grey levels, the mean absolute offset over chart vertices and channels
 };
 

@@ -159,17 +159,30 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
     Eigen::Matrix<double, kUnknowns, 1> solution = solveWithinFaces(observations, use, mesh.faces.size());
     // Second pass: without the observations far off the first.
     std::vector<double> residual = withinResiduals(observations, use, mesh.faces.size(), solution);
-    std::vector<double> magnitude(residual.size());
-    for (size_t i = 0; i < residual.size(); ++i) magnitude[i] = std::abs(residual[i]);
-    // A floor under the robust deviation: 8-bit images resolve brightness
-    // to about 1 %, and clean images must not lose their observations.
-    const double sigma = std::max(1.4826 * median(magnitude), kSigmaFloor);
     std::vector<int> seen(mesh.faces.size(), 0);
     for (const Observation& observation : observations) ++seen[observation.face];
+    // The robust deviation over the faces seen twice or more (a face seen
+    // once is its own median, and would pull it to zero), with a floor:
+    // 8-bit images resolve brightness to about 1 %, and clean images must
+    // not lose their observations.
+    std::vector<double> magnitude;
     for (size_t i = 0; i < residual.size(); ++i) {
-      use[i] = magnitude[i] <= 3 * sigma;
+      if (seen[observations[i].face] >= 2) magnitude.push_back(std::abs(residual[i]));
+    }
+    if (magnitude.empty()) continue;
+    const double sigma = std::max(1.4826 * median(magnitude), kSigmaFloor);
+    std::vector<int> agreeing(mesh.faces.size(), 0);
+    for (size_t i = 0; i < residual.size(); ++i) {
+      use[i] = std::abs(residual[i]) <= 3 * sigma;
       fit.outliers += !use[i];
-      if (!use[i] && seen[observations[i].face] >= 3) fit.disagreeing.emplace_back(observations[i].face, observations[i].view);
+      agreeing[observations[i].face] += use[i];
+    }
+    // A view disagrees with a face's others only where two or more of them
+    // agree with each other: two views apart say nothing of which is wrong.
+    for (size_t i = 0; i < residual.size(); ++i) {
+      if (!use[i] && agreeing[observations[i].face] >= 2) {
+        fit.disagreeing.emplace_back(observations[i].face, observations[i].view);
+      }
     }
     solution = solveWithinFaces(observations, use, mesh.faces.size());
     residual = withinResiduals(observations, use, mesh.faces.size(), solution);

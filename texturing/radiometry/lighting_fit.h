@@ -16,8 +16,8 @@ struct LightingFit {
   long outliers = 0;                      // ... of those left out of the second pass
   size_t faces = 0;                       // faces seen in two views or more
   std::array<double, 3> residual_rms{};   // of log brightness, per channel, after the second pass
-  // The views in which a face seen by three or more looks unlike itself
-  // in the others: an observation of it left out in some channel.
+  // The views in which a face looks unlike itself in two or more others
+  // that agree: an observation of it left out in some channel.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> disagreeing;  // face, view
 };
 

@@ -42,10 +42,13 @@ double costOf(const PottsProblem& problem, size_t node, int label) {
 // E(x_p, x_q) split into unary terms and one arc of capacity
 // E(0,1) + E(1,0) - E(0,0) - E(1,1), never negative for a Potts term;
 // each node's two energies less the lower of them as its terminal arcs).
-std::vector<int> expanded(const PottsProblem& problem, const std::vector<std::vector<std::uint32_t>>& edges_of,
-                          const std::vector<std::uint32_t>& nodes_of_alpha, const std::vector<int>& label, int alpha) {
+// Returns the nodes that switch to alpha. `vertex_of` (one entry per node,
+// all -1) is scratch space, left as it was found: each expansion touches
+// only the nodes that can take its label, not the whole mesh.
+std::vector<std::uint32_t> expanded(const PottsProblem& problem, const std::vector<std::vector<std::uint32_t>>& edges_of,
+                                    const std::vector<std::uint32_t>& nodes_of_alpha, const std::vector<int>& label,
+                                    int alpha, std::vector<long>& vertex_of) {
   // The nodes that may switch: those that can take alpha and have not.
-  std::vector<long> vertex_of(problem.candidates.size(), -1);
   std::vector<std::uint32_t> movable;
   for (const std::uint32_t node : nodes_of_alpha) {
     if (label[node] != alpha) {
@@ -53,7 +56,7 @@ std::vector<int> expanded(const PottsProblem& problem, const std::vector<std::ve
       movable.push_back(node);
     }
   }
-  if (movable.empty()) return label;
+  if (movable.empty()) return {};
   const double w = problem.smoothness;
   std::vector<double> keep(movable.size()), take(movable.size());  // each node's energy with x = 0 and x = 1
   FlowGraph graph(movable.size() + 2);
@@ -86,13 +89,37 @@ std::vector<int> expanded(const PottsProblem& problem, const std::vector<std::ve
     addArc(graph, i, sink, keep[i] - low);    // cut where it keeps its label
   }
   boost::boykov_kolmogorov_max_flow(graph, source, sink);
-  std::vector<int> result = label;
+  std::vector<std::uint32_t> switching;
   const auto colour = boost::get(boost::vertex_color, graph);
   for (size_t i = 0; i < movable.size(); ++i) {
     // White: the sink's side; grey: either side, left as it is.
-    if (boost::get(colour, i) == boost::white_color) result[movable[i]] = alpha;
+    if (boost::get(colour, i) == boost::white_color) switching.push_back(movable[i]);
+    vertex_of[movable[i]] = -1;
   }
-  return result;
+  return switching;
+}
+
+// How the energy changes where `switching` nodes take alpha: their data
+// costs, and the edges that touch them (each once).
+double energyChange(const PottsProblem& problem, const std::vector<std::vector<std::uint32_t>>& edges_of,
+                    const std::vector<std::uint32_t>& switching, const std::vector<int>& label, int alpha,
+                    std::vector<long>& marked) {
+  for (const std::uint32_t p : switching) marked[p] = 1;
+  const auto after = [&](std::uint32_t node) { return marked[node] > 0 ? alpha : label[node]; };
+  double change = 0;
+  for (const std::uint32_t p : switching) {
+    change += costOf(problem, p, alpha) - costOf(problem, p, label[p]);
+    for (const std::uint32_t e : edges_of[p]) {
+      const auto [a, b] = problem.edges[e];
+      const std::uint32_t q = a == p ? b : a;
+      if (marked[q] > 0 && q < p) continue;  // counted from q
+      if (label[q] == PottsProblem::kNoLabel) continue;
+      const bool apart_before = label[p] != label[q], apart_after = after(p) != after(q);
+      change += problem.smoothness * (static_cast<int>(apart_after) - static_cast<int>(apart_before));
+    }
+  }
+  for (const std::uint32_t p : switching) marked[p] = -1;
+  return change;
 }
 
 }  // namespace
@@ -134,23 +161,27 @@ PottsSolution solvePottsByAlphaExpansion(const PottsProblem& problem, int max_cy
     edges_of[problem.edges[e].second].push_back(e);
   }
   solution.initial_energy = solution.energy = pottsEnergy(problem, solution.label);
+  std::vector<long> scratch(nodes, -1);
   for (solution.cycles = 0; solution.cycles < max_cycles;) {
     ++solution.cycles;
     bool changed = false;
     for (int alpha = 0; alpha < labels; ++alpha) {
       if (nodes_of[alpha].empty()) continue;
-      std::vector<int> candidate = expanded(problem, edges_of, nodes_of[alpha], solution.label, alpha);
-      const double energy = pottsEnergy(problem, candidate);
+      const std::vector<std::uint32_t> switching =
+          expanded(problem, edges_of, nodes_of[alpha], solution.label, alpha, scratch);
+      if (switching.empty()) continue;
+      const double change = energyChange(problem, edges_of, switching, solution.label, alpha, scratch);
       // Only a real decrease: rounding must not make the passes cycle.
-      if (energy < solution.energy - 1e-9 * (1 + std::abs(solution.energy))) {
-        solution.label = std::move(candidate);
-        solution.energy = energy;
+      if (change < -1e-9 * (1 + std::abs(solution.energy))) {
+        for (const std::uint32_t p : switching) solution.label[p] = alpha;
+        solution.energy += change;
         ++solution.expansions;
         changed = true;
       }
     }
     if (!changed) break;
   }
+  solution.energy = pottsEnergy(problem, solution.label);  // summed afresh, free of the changes' rounding
   return solution;
 }
 

@@ -41,7 +41,8 @@ double pottsEnergy(const PottsProblem& problem, const std::vector<int>& label);
 // (Kolmogorov and Zabih 2004's construction; Boost.Graph's
 // Boykov-Kolmogorov max-flow), kept where it lowers the energy; passes
 // over every label until one changes nothing or `max_cycles` have run.
-// For a Potts term the result lies within twice the optimum's energy.
+// For a Potts term a labelling no expansion improves lies within twice the
+// optimum's energy (a pass may stop at max_cycles short of one).
 PottsSolution solvePottsByAlphaExpansion(const PottsProblem& problem, int max_cycles = 5);
 
 }  // namespace hullmap
