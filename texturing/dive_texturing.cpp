@@ -17,6 +17,21 @@
 #include "visibility/face_visibility.h"
 
 namespace hullmap {
+namespace {
+
+// How the model's texture was made, in words, for its extras.
+std::string methodOf(const DiveTexturingOptions& options) {
+  std::string method =
+      "each face's view chosen as a Markov random field (largest views, Potts seams) among the views that agree, "
+      "each channel through its own exact projection";
+  if (options.compensate_lighting) method += "; lighting and attenuation divided out";
+  if (options.level_seams && options.level_seams_locally) return method + "; seams levelled globally, then locally";
+  if (options.level_seams) return method + "; seams levelled globally";
+  if (options.level_seams_locally) return method + "; seams levelled locally";
+  return method + "; seams not levelled";
+}
+
+}  // namespace
 
 DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -97,12 +112,7 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
       {"mesh", options.mesh},
       {"poses", options.poses},
       {"frame", "world frame, metres; the node's translation is the local origin's offset"},
-      {"texture", std::string("each face's view chosen as a Markov random field (largest views, Potts seams), each channel through its own exact projection") +
-                      (options.compensate_lighting ? "; lighting and attenuation divided out" : "") +
-                      (options.level_seams && options.level_seams_locally ? "; seams levelled globally, then locally"
-                       : options.level_seams                         ? "; seams levelled globally"
-                       : options.level_seams_locally                 ? "; seams levelled locally"
-                                                                     : "; seams not levelled")},
+      {"texture", methodOf(options)},
       {"excluded_frames", summary.excluded_frames},
       {"lighting", options.compensate_lighting ? summary.lighting.model.toJson() : nlohmann::json("as the images show it")},
       {"dive", diveDescription(loaded)}};
