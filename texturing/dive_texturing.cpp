@@ -91,18 +91,10 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   progress.advance();
 
   const auto levelling_start = std::chrono::steady_clock::now();
-  if (options.level_seams) {
-    SeamLevellingOptions levelling = options.levelling;
-    levelling.padding_px = options.atlas.padding_px;
-    summary.levelling = levelSeams(textured, levelling);
-  }
+  if (options.level_seams) summary.levelling = levelSeams(textured, options.levelling);
   summary.seconds_levelling = secondsSince(levelling_start);
   const auto local_levelling_start = std::chrono::steady_clock::now();
-  if (options.level_seams_locally) {
-    LocalSeamLevellingOptions local = options.local_levelling;
-    local.padding_px = options.atlas.padding_px;
-    summary.local_levelling = levelSeamsLocally(textured, local);
-  }
+  if (options.level_seams_locally) summary.local_levelling = levelSeamsLocally(textured, options.local_levelling);
   summary.seconds_local_levelling = secondsSince(local_levelling_start);
   progress.advance();
 

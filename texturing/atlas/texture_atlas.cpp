@@ -216,6 +216,7 @@ TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<Textu
 
   TexturedMesh result;
   result.charts = charts.size();
+  result.padding_px = options.padding_px;
   result.pages.resize(sizes.size());
   for (size_t p = 0; p < sizes.size(); ++p) {
     result.pages[p].image = cv::Mat3b(pageSide(sizes[p].height, options.max_page_px),

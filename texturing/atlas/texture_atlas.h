@@ -26,6 +26,7 @@ struct TexturePage {
 struct TexturedMesh {
   std::vector<TexturePage> pages;
   TriangleMesh untextured;  // the faces no view sees, with the mesh's vertex colours
+  int padding_px = 2;       // texels sampled round each chart (TextureAtlasOptions::padding_px)
   size_t charts = 0;
   long texels = 0;          // texels sampled, padding included
 };

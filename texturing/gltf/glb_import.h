@@ -17,7 +17,7 @@ struct TexturedModel {
 // Reads a model that writeTexturedGlb wrote: each textured primitive as a
 // page (its JPEG or PNG decoded), the untextured primitive as the faces no
 // view saw (their colours not read). The counts of charts and texels are
-// not kept in the file and read as 0. InputError naming the file: not a
+// not kept in the file and read as 0, the padding as the atlas' default. InputError naming the file: not a
 // readable glTF binary, or not laid out as hullmap writes its models (one
 // node with a translation; indexed triangles with float POSITION, and
 // float TEXCOORD_0 where textured, every value finite; every index in

@@ -72,8 +72,9 @@ void followInPadding(TexturePage& page, const std::vector<std::uint32_t>& chart,
 
 // A chart's texels inside its faces, their new colours solved for.
 void levelChart(TexturePage& page, const std::vector<std::uint32_t>& chart, const SeamTargets& targets,
-                const ChartMask& mask, const LocalSeamLevellingOptions& options, LocalSeamLevellingSummary& summary) {
-  const ChartRaster padded = rasterOfChart(page, chart, options.padding_px);
+                const ChartMask& mask, int padding_px, const LocalSeamLevellingOptions& options,
+                LocalSeamLevellingSummary& summary) {
+  const ChartRaster padded = rasterOfChart(page, chart, padding_px);
   const cv::Mat3b before = page.image(cv::Rect(padded.x0, padded.y0, padded.width, padded.height)).clone();
   const int width = mask.width, height = mask.height, x0 = mask.x0, y0 = mask.y0;
   const auto at = [&](int x, int y) { return static_cast<size_t>(y) * width + x; };
@@ -248,7 +249,7 @@ LocalSeamLevellingSummary levelSeamsLocally(TexturedMesh& textured, const LocalS
 #pragma omp parallel for schedule(dynamic, 4)
     for (long c = 0; c < static_cast<long>(charts[p].size()); ++c) {
       // Charts' rectangles do not overlap: threads write apart.
-      levelChart(textured.pages[p], charts[p][c], targets[p][c], masks[p][c], options, of_chart[c]);
+      levelChart(textured.pages[p], charts[p][c], targets[p][c], masks[p][c], textured.padding_px, options, of_chart[c]);
     }
     for (const LocalSeamLevellingSummary& chart : of_chart) {
       summary.seam_texels += chart.seam_texels;

@@ -6,8 +6,7 @@
 namespace hullmap {
 
 struct LocalSeamLevellingOptions {
-  int strip_px = 20;   // how far from a seam texels may change
-  int padding_px = 2;  // the atlas' padding round each chart, which follows its chart's edge
+  int strip_px = 20;  // how far from a seam texels may change
 };
 
 struct LocalSeamLevellingSummary {
@@ -25,7 +24,8 @@ struct LocalSeamLevellingSummary {
 // ends allow, the texels beyond the strip fixed as they are and the
 // chart's other edges (the mesh's border, unseen faces) free. One sparse
 // Cholesky solve a chart (Eigen), three channels at once; charts on every
-// core. Pages are changed in place.
+// core; the atlas' padding round a chart follows its edge. Pages are
+// changed in place.
 LocalSeamLevellingSummary levelSeamsLocally(TexturedMesh& textured, const LocalSeamLevellingOptions& options = {});
 
 }  // namespace hullmap

@@ -133,7 +133,7 @@ SeamLevellingSummary levelSeams(TexturedMesh& textured, const SeamLevellingOptio
 #pragma omp parallel for schedule(dynamic, 16)
     for (long c = 0; c < static_cast<long>(charts.size()); ++c) {
       // Charts' rectangles do not overlap: threads write apart.
-      applyOffsets(textured.pages[p], charts[c], offset, first_unknown[p], options.padding_px);
+      applyOffsets(textured.pages[p], charts[c], offset, first_unknown[p], textured.padding_px);
     }
   }
   return summary;

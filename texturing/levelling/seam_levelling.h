@@ -13,7 +13,6 @@ struct SeamLevellingOptions {
   // as they are).
   double smoothness = 0.1;
   double tikhonov = 0.001;
-  int padding_px = 2;  // the atlas' padding round each chart, which the offsets reach too
 };
 
 struct SeamLevellingSummary {
@@ -34,7 +33,8 @@ struct SeamLevellingSummary {
 // up to their middles (more robust than the one texel under it). Each
 // texel then gets its face's offsets interpolated at its barycentric
 // coordinates, so the colours of a chart change smoothly towards its
-// seams, where they meet their neighbours'. Pages are changed in place.
+// seams, where they meet their neighbours' (the atlas' padding round a
+// chart with it). Pages are changed in place.
 SeamLevellingSummary levelSeams(TexturedMesh& textured, const SeamLevellingOptions& options = {});
 
 }  // namespace hullmap
