@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "dataset/triangle_mesh.h"
 
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -18,6 +20,22 @@ std::vector<double> TriangleMesh::faceAreas() const {
     areas[f] = 0.5 * (b - a).cross(c - a).norm();
   }
   return areas;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> facesSharingEdges(
+    const TriangleMesh& mesh, const std::function<bool(std::uint32_t)>& included) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::unordered_map<std::uint64_t, std::uint32_t> first_face_of_edge;
+  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!included(f)) continue;
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
+      const std::uint64_t edge = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+      const auto [found, inserted] = first_face_of_edge.emplace(edge, f);
+      if (!inserted) pairs.emplace_back(found->second, f);
+    }
+  }
+  return pairs;
 }
 
 void writeTriangleMesh(const std::string& path, const TriangleMesh& mesh, const std::vector<std::string>& comments) {

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,12 @@ struct TriangleMesh {
   // The area of each face, m^2.
   std::vector<double> faceAreas() const;
 };
+
+// The pairs of faces that share an edge, among the faces `included` keeps:
+// for each edge, its first face with each later one, in the order of the
+// later faces (an edge of more than two faces pairs the first with each).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> facesSharingEdges(
+    const TriangleMesh& mesh, const std::function<bool(std::uint32_t)>& included);
 
 // Binary little-endian PLY: vertices x y z (float), with nx ny nz (float)
 // and red green blue (uchar) where the mesh has them; faces

@@ -49,15 +49,8 @@ struct Chart {
 // The faces of each view, grouped into charts through the edges they share.
 std::vector<Chart> chartsOf(const TriangleMesh& mesh, const std::vector<int>& label) {
   Charts charts(mesh.faces.size());
-  std::unordered_map<std::uint64_t, std::uint32_t> first_face_of_edge;
-  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
-    if (label[f] == kNoView) continue;
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
-      const std::uint64_t edge = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-      const auto [found, inserted] = first_face_of_edge.emplace(edge, f);
-      if (!inserted && label[found->second] == label[f]) charts.join(found->second, f);
-    }
+  for (const auto& [a, b] : facesSharingEdges(mesh, [&](std::uint32_t f) { return label[f] != kNoView; })) {
+    if (label[a] == label[b]) charts.join(a, b);
   }
   std::map<std::uint32_t, size_t> chart_of_root;
   std::vector<Chart> result;

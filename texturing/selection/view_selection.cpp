@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <unordered_map>
 
 namespace hullmap {
 
@@ -23,16 +22,7 @@ PottsSolution pottsViewPerFace(const TriangleMesh& mesh, const std::vector<std::
     }
   }
   // Faces that share an edge, both seen.
-  std::unordered_map<std::uint64_t, std::uint32_t> first_face_of_edge;
-  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
-    if (problem.candidates[f].empty()) continue;
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
-      const std::uint64_t edge = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-      const auto [found, inserted] = first_face_of_edge.emplace(edge, f);
-      if (!inserted) problem.edges.emplace_back(found->second, f);
-    }
-  }
+  problem.edges = facesSharingEdges(mesh, [&](std::uint32_t f) { return !problem.candidates[f].empty(); });
   return solvePottsByAlphaExpansion(problem, options.max_cycles);
 }
 
