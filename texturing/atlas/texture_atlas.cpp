@@ -166,8 +166,7 @@ long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& 
         const Eigen::Vector3f edge1 = mesh.positions[corners[1]] - mesh.positions[corners[0]];
         const Eigen::Vector3f edge2 = mesh.positions[corners[2]] - mesh.positions[corners[0]];
         const Eigen::Vector3d normal = view.camera_from_world.rotation * edge1.cross(edge2).cast<double>();
-        const double distance = in_camera.norm();
-        const double cos_incidence = std::abs(normal.dot(in_camera)) / (normal.norm() * distance);
+        const double distance = in_camera.norm(), cos_incidence = cosOfIncidence(normal, in_camera);
         for (int c = 0; c < 3; ++c) {
           const std::optional<Eigen::Vector2d> pixel = view.camera->project(in_camera, channelOfBgr(c));
           const std::optional<float> value = pixel ? bilinearSample(image, pixel->x(), pixel->y(), c) : std::nullopt;

@@ -61,6 +61,14 @@ WeldedModel weldModel(const TexturedMesh& model) {
   return welded;
 }
 
+std::optional<Eigen::Vector2d> halfATexelInside(const Eigen::Vector2d& on_edge, const Eigen::Vector2d& along,
+                                                const Eigen::Vector2d& opposite) {
+  Eigen::Vector2d inward(-along.y(), along.x());
+  if (inward.dot(opposite - on_edge) < 0) inward = -inward;
+  if (!(inward.norm() > 0)) return std::nullopt;
+  return on_edge + 0.5 * inward.normalized();
+}
+
 const Eigen::Vector2f& cornerUv(const TexturedMesh& model, const WeldedModel& welded, std::uint32_t face, int corner) {
   const TexturePage& page = model.pages[welded.page[face]];
   return page.uvs[page.faces[welded.face_in_page[face]][corner]];

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "atlas/texture_atlas.h"
@@ -34,6 +35,12 @@ struct SeamEdge {
   Side one, other;
 };
 std::vector<SeamEdge> seamEdges(const TexturedMesh& model, const WeldedModel& welded);
+
+// The point half a texel inside a face from `on_edge`, a point of its edge
+// along `along`, towards its third corner `opposite` (all in texels of
+// its page); nullopt for an edge of no length.
+std::optional<Eigen::Vector2d> halfATexelInside(const Eigen::Vector2d& on_edge, const Eigen::Vector2d& along,
+                                                const Eigen::Vector2d& opposite);
 
 // The texture coordinates of a welded face's corner.
 const Eigen::Vector2f& cornerUv(const TexturedMesh& model, const WeldedModel& welded, std::uint32_t face, int corner);

@@ -23,13 +23,10 @@ struct SeamSide {
   // The colour half a texel inside the face from the edge's point at `t`
   // (0 at start, 1 at end).
   std::optional<Eigen::Vector3f> colourInside(double t) const {
-    const Eigen::Vector2d on_edge = start + t * (end - start);
-    Eigen::Vector2d inward(-(end - start).y(), (end - start).x());
-    if (inward.dot(opposite - on_edge) < 0) inward = -inward;
-    if (!(inward.norm() > 0)) return std::nullopt;
-    const Eigen::Vector2d texel = on_edge + 0.5 * inward.normalized();
-    return pageColourAt(page->image, Eigen::Vector2f(static_cast<float>(texel.x() / page->image.cols),
-                                                      static_cast<float>(texel.y() / page->image.rows)));
+    const std::optional<Eigen::Vector2d> texel = halfATexelInside(start + t * (end - start), end - start, opposite);
+    if (!texel) return std::nullopt;
+    return pageColourAt(page->image, Eigen::Vector2f(static_cast<float>(texel->x() / page->image.cols),
+                                                      static_cast<float>(texel->y() / page->image.rows)));
   }
 };
 

@@ -42,7 +42,7 @@ void relight(RenderedModel& rendered, const TriangleMesh& mesh, const LightingMo
       const auto& [a, b, c] = mesh.faces[rendered.face(v, u)];
       const Eigen::Vector3d normal =
           camera_from_world * (mesh.positions[b] - mesh.positions[a]).cross(mesh.positions[c] - mesh.positions[a]).cast<double>();
-      const double distance = point.norm(), cos_incidence = std::abs(normal.dot(point)) / (normal.norm() * distance);
+      const double distance = point.norm(), cos_incidence = cosOfIncidence(normal, point);
       for (int channel = 0; channel < 3; ++channel) {
         const double gain = lighting.gain(channel, view.left, Eigen::Vector2d(u, v), view.camera->imageSize(), distance,
                                           cos_incidence);

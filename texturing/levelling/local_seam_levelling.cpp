@@ -227,14 +227,13 @@ LocalSeamLevellingSummary levelSeamsLocally(TexturedMesh& textured, const LocalS
         const ChartMask& mask = masks[page][chart];
         // The texel half a texel inside this side's face from the edge.
         const TexturePage& texture = textured.pages[page];
-        const Eigen::Vector2d on_edge = texelCentred(texture, start[s] + t * (end[s] - start[s]));
-        const Eigen::Vector2d along = texelCentred(texture, end[s]) - texelCentred(texture, start[s]);
-        Eigen::Vector2d inward(-along.y(), along.x());
-        if (inward.dot(texelCentred(texture, opposite[s]) - on_edge) < 0) inward = -inward;
-        if (!(inward.norm() > 0)) continue;
-        const Eigen::Vector2d texel = on_edge + 0.5 * inward.normalized();
-        const int x = static_cast<int>(std::lround(texel.x())) - mask.x0;
-        const int y = static_cast<int>(std::lround(texel.y())) - mask.y0;
+        const std::optional<Eigen::Vector2d> texel =
+            halfATexelInside(texelCentred(texture, start[s] + t * (end[s] - start[s])),
+                             texelCentred(texture, end[s]) - texelCentred(texture, start[s]),
+                             texelCentred(texture, opposite[s]));
+        if (!texel) continue;
+        const int x = static_cast<int>(std::lround(texel->x())) - mask.x0;
+        const int y = static_cast<int>(std::lround(texel->y())) - mask.y0;
         if (x < 0 || y < 0 || x >= mask.width || y >= mask.height) continue;
         const size_t i = static_cast<size_t>(y) * mask.width + x;
         if (!mask.inside[i]) continue;

@@ -119,7 +119,7 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
         points[1 + i] = view.camera_from_world * (centroid + (2.0 / 3.0) * (corner - centroid));
       }
       const Eigen::Vector3d normal = view.camera_from_world.rotation * (pb - pa).cross(pc - pa);
-      const double r = point.norm(), cos_incidence = std::abs(normal.dot(point)) / (normal.norm() * r);
+      const double r = point.norm(), cos_incidence = cosOfIncidence(normal, point);
       const std::optional<Eigen::Vector2d> green = view.camera->project(point, Channel::kGreen);
       if (!green || !(cos_incidence > 0.05)) continue;
       const double rho2 = std::pow(radialPosition(*green, size), 2);

@@ -14,6 +14,10 @@ const char* const kChannelNames[3] = {"blue", "green", "red"};
 
 }  // namespace
 
+double cosOfIncidence(const Eigen::Vector3d& normal, const Eigen::Vector3d& point) {
+  return std::abs(normal.dot(point)) / (normal.norm() * point.norm());
+}
+
 double radialPosition(const Eigen::Vector2d& pixel, const ImageSize& image) {
   const Eigen::Vector2d centre(0.5 * (image.width - 1), 0.5 * (image.height - 1));
   return (pixel - centre).norm() / centre.norm();

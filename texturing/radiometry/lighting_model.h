@@ -39,6 +39,11 @@ struct LightingModel {
   static LightingModel fromJson(const nlohmann::json& json, const std::string& what);
 };
 
+// The cosine of the angle at which light from the camera's centre meets a
+// surface of `normal` (of any length, either side) at `point`, both in
+// the camera frame.
+double cosOfIncidence(const Eigen::Vector3d& normal, const Eigen::Vector3d& point);
+
 // A pixel's distance from the image's centre over half its diagonal.
 double radialPosition(const Eigen::Vector2d& pixel, const ImageSize& image);
 
