@@ -33,61 +33,6 @@ TriangleMesh plate(int n, double half_width) {
   return mesh;
 }
 
-TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
-  const StereoRig rig = defaultRig();
-  auto camera = std::make_shared<const RefractiveCamera>(rig.left);
-  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
-  // Wide enough that the outer faces reach the image's corners, where the
-  // port's chromatic aberration is largest; the plate's edge faces leave
-  // the image and are seen by no view.
-  const TriangleMesh mesh = plate(8, 0.5);
-  std::vector<int> label(mesh.faces.size(), 0);
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    bool inside = true;
-    for (const std::uint32_t vertex : mesh.faces[f]) inside = inside && camera->project(mesh.positions[vertex].cast<double>(), Channel::kGreen);
-    if (!inside) label[f] = kNoView;
-  }
-  const cv::Mat3b image = paintedPlateImage(*camera, kPlateZ);
-  const TexturedMesh textured = buildTextureAtlas(mesh, views, label, [&](size_t) { return image; });
-  ASSERT_EQ(textured.pages.size(), 1u);
-  EXPECT_EQ(textured.charts, 1u);  // every face seen comes from the one view, and they share edges
-  EXPECT_GT(textured.untextured.faces.size(), 0u);
-  const TexturePage& page = textured.pages[0];
-  EXPECT_EQ(page.image.cols & (page.image.cols - 1), 0) << "a power of two";
-  EXPECT_EQ(page.faces.size() + textured.untextured.faces.size(), mesh.faces.size());
-
-  // Every texel inside a face: the paint where its point of the face lies.
-  std::array<double, 3> error{};
-  long texels = 0;
-  for (const auto& face : page.faces) {
-    Eigen::Vector2d uv[3];
-    for (int i = 0; i < 3; ++i) {
-      uv[i] = Eigen::Vector2d(page.uvs[face[i]].x() * page.image.cols, page.uvs[face[i]].y() * page.image.rows);
-    }
-    const double twice_area = (uv[1] - uv[0]).x() * (uv[2] - uv[0]).y() - (uv[1] - uv[0]).y() * (uv[2] - uv[0]).x();
-    for (int y = 0; y < page.image.rows; y += 3) {
-      for (int x = 0; x < page.image.cols; x += 3) {
-        const Eigen::Vector2d q(x + 0.5, y + 0.5);  // the texel's centre
-        Eigen::Vector3d bary;
-        for (int i = 0; i < 3; ++i) {
-          const Eigen::Vector2d &b = uv[(i + 1) % 3], &c = uv[(i + 2) % 3];
-          bary[i] = ((b - q).x() * (c - q).y() - (b - q).y() * (c - q).x()) / twice_area;
-        }
-        if (bary.minCoeff() < 0) continue;
-        Eigen::Vector3d point = Eigen::Vector3d::Zero();
-        for (int i = 0; i < 3; ++i) point += bary[i] * page.positions[face[i]].cast<double>();
-        for (int c = 0; c < 3; ++c) error[c] += std::abs(page.image(y, x)[c] - platePaint(point.x(), point.y(), c));
-        ++texels;
-      }
-    }
-  }
-  ASSERT_GT(texels, 10000);
-  for (double& e : error) e /= texels;
-  std::printf("mean texel error, grey levels: blue %.2f, green %.2f, red %.2f over %ld texels\n", error[0], error[1],
-              error[2], texels);
-  for (int c = 0; c < 3; ++c) EXPECT_LT(error[c], 2.5) << "channel " << c;
-}
-
 // The faces of `mesh` whose corners all project into the camera's image
 // get view 0, the others none.
 std::vector<int> labelsOfTheFacesSeenWhole(const TriangleMesh& mesh, const CameraModel& camera) {
@@ -125,6 +70,38 @@ void forEachThirdTexel(const TexturePage& page, const Visit& visit) {
       }
     }
   }
+}
+
+TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
+  const StereoRig rig = defaultRig();
+  auto camera = std::make_shared<const RefractiveCamera>(rig.left);
+  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
+  // Wide enough that the outer faces reach the image's corners, where the
+  // port's chromatic aberration is largest; the plate's edge faces leave
+  // the image and are seen by no view.
+  const TriangleMesh mesh = plate(8, 0.5);
+  const std::vector<int> label = labelsOfTheFacesSeenWhole(mesh, *camera);
+  const cv::Mat3b image = paintedPlateImage(*camera, kPlateZ);
+  const TexturedMesh textured = buildTextureAtlas(mesh, views, label, [&](size_t) { return image; });
+  ASSERT_EQ(textured.pages.size(), 1u);
+  EXPECT_EQ(textured.charts, 1u);  // every face seen comes from the one view, and they share edges
+  EXPECT_GT(textured.untextured.faces.size(), 0u);
+  const TexturePage& page = textured.pages[0];
+  EXPECT_EQ(page.image.cols & (page.image.cols - 1), 0) << "a power of two";
+  EXPECT_EQ(page.faces.size() + textured.untextured.faces.size(), mesh.faces.size());
+
+  // Every texel inside a face: the paint where its point of the face lies.
+  std::array<double, 3> error{};
+  long texels = 0;
+  forEachThirdTexel(page, [&](const cv::Vec3b& texel, const Eigen::Vector3d& point) {
+    for (int c = 0; c < 3; ++c) error[c] += std::abs(texel[c] - platePaint(point.x(), point.y(), c));
+    ++texels;
+  });
+  ASSERT_GT(texels, 10000);
+  for (double& e : error) e /= texels;
+  std::printf("mean texel error, grey levels: blue %.2f, green %.2f, red %.2f over %ld texels\n", error[0], error[1],
+              error[2], texels);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(error[c], 2.5) << "channel " << c;
 }
 
 TEST(TextureAtlas, CompensatedTexelsShowTheAlbedoWhateverTheLightingOfTheirPixel) {
