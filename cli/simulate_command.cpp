@@ -29,6 +29,7 @@ void addSimulateCommand(CLI::App& app) {
       "or ChArUco images in air and under water with the true board poses).\n\n"
       "Example:\n  hullmap simulate --preset demo --out demo-dive\n"
       "  hullmap simulate --preset demo --fouling none --out clean-hull-dive\n"
+      "  hullmap simulate --preset demo --standoff-wander-m 0.2 --out near-and-far-dive\n"
       "  hullmap simulate --preset demo --frames 10 --rig tilted-port-rig.json --out tilted-port-dive\n"
       "  hullmap simulate --preset tiny --encoding bayer_rggb --bit-depth 16 --exposure-ms 4 --out raw-dive\n"
       "  hullmap simulate --preset calibration --board charuco --out calibration-set");
@@ -40,6 +41,11 @@ void addSimulateCommand(CLI::App& app) {
   command->add_option("--seed", o->simulation.seed, "the fouling and wobble seed")->capture_default_str();
   command->add_option("--standoff-m", o->standoff_m, "camera to hull distance, m (preset: 0.6)")
       ->check(finiteIn(0.1, 3.0, "m"));
+  command->add_option("--standoff-wander-m", o->simulation.standoff_wander_m,
+                      "the hull presets' stand-off drifts smoothly by up to this, m (0: held; at most half the "
+                      "stand-off), so that the hull is seen from several distances")
+      ->check(finiteIn(0.0, 1.5, "m"))
+      ->capture_default_str();
   command->add_option("--encoding", o->encoding, "rgb, mono, bayer_rggb, bayer_bggr, bayer_grbg or bayer_gbrg")
       ->capture_default_str();
   command->add_option("--bit-depth", o->simulation.bit_depth, "8 or 16 bits per sample")

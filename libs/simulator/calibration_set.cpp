@@ -106,6 +106,7 @@ struct Medium {
 SimulationReport simulateCalibrationSet(const SimulationOptions& options) {
   if (options.frames && *options.frames < 1) throw InputError("--frames must be at least 1");
   if (options.standoff_m) throw InputError("--standoff-m does not apply to the calibration preset");
+  if (options.standoff_wander_m != 0) throw InputError("--standoff-wander-m does not apply to the calibration preset");
   if (options.exposure_s > 0) throw InputError("--exposure-ms does not apply to the calibration preset");
   const int pairs = options.frames ? std::min(*options.frames, kDefaultPairs) : kDefaultPairs;
   const BoardGeometry board = presetBoard(options.calibration_board.value_or("checkerboard"));

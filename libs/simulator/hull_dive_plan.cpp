@@ -59,6 +59,10 @@ HullDivePlan planHullDive(const SimulationOptions& options, const StereoRig& rig
     if (!(*options.standoff_m >= 0.1 && *options.standoff_m <= 3)) throw InputError("--standoff-m must lie in 0.1 to 3 m");
     survey.standoff_m = *options.standoff_m;
   }
+  if (!(options.standoff_wander_m >= 0 && options.standoff_wander_m <= 0.5 * survey.standoff_m)) {
+    throw InputError("--standoff-wander-m must lie in 0 to half the stand-off");
+  }
+  survey.standoff_wander_m = options.standoff_wander_m;
   if (!(options.exposure_s >= 0 && options.exposure_s <= 0.1)) throw InputError("the exposure must lie in 0 to 100 ms");
 
   // Transects overlap by a fixed fraction of the vertical footprint.

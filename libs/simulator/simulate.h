@@ -17,6 +17,7 @@ struct SimulationOptions {
   std::optional<int> frames;     // at most this many frames
   std::uint64_t seed = 1;
   std::optional<double> standoff_m;
+  double standoff_wander_m = 0;  // the hull presets' stand-off drifts by up to this (survey.h)
   ImageEncoding encoding = ImageEncoding::kRgb;
   int bit_depth = 8;
   double exposure_s = 0;         // > 0: motion blur over this exposure

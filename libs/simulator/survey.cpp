@@ -41,6 +41,9 @@ std::string SurveyPlan::problem() const {
   if (!(x_end_m > x_start_m)) out << "x_end_m must lie beyond x_start_m";
   else if (!(s_end_m >= s_start_m && s_start_m >= 0)) out << "s_end_m must not lie before s_start_m (>= 0)";
   else if (!(standoff_m > 0)) out << "standoff_m must be positive";
+  else if (!(standoff_wander_m >= 0 && standoff_wander_m <= 0.5 * standoff_m)) {
+    out << "standoff_wander_m must lie in 0 to half of standoff_m";
+  }
   else if (!(speed_m_s > 0)) out << "speed_m_s must be positive";
   else if (!(frame_rate_hz > 0)) out << "frame_rate_hz must be positive";
   else if (!(transect_spacing_m > 0)) out << "transect_spacing_m must be positive";
@@ -61,6 +64,9 @@ std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan&
   std::mt19937_64 random(plan.seed);
   const double amplitude = plan.wobble_deg * M_PI / 180;
   const Wobble pitch(random, amplitude), roll(random, amplitude), yaw(random, amplitude);
+  // Drawn after the angles, so that a survey without a drift keeps the
+  // wobble it had before the drift existed.
+  const Wobble drift(random, plan.standoff_wander_m);
 
   const double step = plan.speed_m_s / plan.frame_rate_hz;  // metres between frames
   const int transects = 1 + static_cast<int>(std::floor((plan.s_end_m - plan.s_start_m) / plan.transect_spacing_m + 1e-9));
@@ -93,7 +99,7 @@ std::vector<StampedPose> lawnMowerSurvey(const HullForm& hull, const SurveyPlan&
               .toRotationMatrix();
       RigidTransform world_from_camera;
       world_from_camera.rotation = Eigen::Quaterniond(level * wobble).normalized();
-      world_from_camera.translation = hull.pointAt(x, s) + plan.standoff_m * normal;
+      world_from_camera.translation = hull.pointAt(x, s) + (plan.standoff_m + drift.at(moment)) * normal;
       poses.push_back({time, world_from_camera});
     }
     turns_s += plan.transect_spacing_m / plan.speed_m_s;  // the turn to the next transect

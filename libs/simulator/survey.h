@@ -9,13 +9,16 @@
 namespace hullmap {
 
 // A lawn-mower survey of a patch of hull: transects along the ship (x) at a
-// fixed stand-off from the surface, stepped down the section (s) so that
+// stand-off from the surface, stepped down the section (s) so that
 // neighbouring transects overlap, driven at constant speed and alternating
-// direction, with the vehicle wobbling smoothly in pitch, roll and yaw.
+// direction, with the vehicle wobbling smoothly in pitch, roll and yaw and,
+// where `standoff_wander_m` is not 0, drifting smoothly towards and away
+// from the hull, as a vehicle without a distance controller does.
 struct SurveyPlan {
   double x_start_m = 10, x_end_m = 12;  // along the hull
   double s_start_m = 1, s_end_m = 2;    // down the section from the waterline
   double standoff_m = 0.6;              // camera centre to hull surface
+  double standoff_wander_m = 0;         // amplitude of the stand-off's drift about standoff_m
   double speed_m_s = 0.3;
   double frame_rate_hz = 5;
   double transect_spacing_m = 0.4;      // see transectSpacing

@@ -65,6 +65,29 @@ TEST(Survey, WobblesWithinItsAmplitudeAndRepeatsForOneSeed) {
   EXPECT_GT(differs, 0.1 * M_PI / 180);
 }
 
+TEST(Survey, DriftsTowardsAndAwayFromTheHullWithinItsAmplitude) {
+  const std::vector<StampedPose> held = lawnMowerSurvey(kHull, plan(7, 3.0));
+  SurveyPlan drifting = plan(7, 3.0);
+  drifting.standoff_wander_m = 0.2;
+  const std::vector<StampedPose> poses = lawnMowerSurvey(kHull, drifting);
+  ASSERT_EQ(poses.size(), held.size());
+  double nearest = INFINITY, farthest = 0;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const double distance = distanceToHull(poses[i].world_from_camera.translation);
+    nearest = std::min(nearest, distance);
+    farthest = std::max(farthest, distance);
+    // The drift moves the camera along the normal only: the wobble stays.
+    EXPECT_EQ(poses[i].world_from_camera.rotation.coeffs(), held[i].world_from_camera.rotation.coeffs());
+  }
+  EXPECT_GE(nearest, 0.6 - 0.2 - 1e-9);
+  EXPECT_LE(farthest, 0.6 + 0.2 + 1e-9);
+  // Three sines over 85 frames (17 s) come near their amplitude somewhere.
+  EXPECT_GT(farthest - nearest, 0.15);
+  SurveyPlan too_far = drifting;
+  too_far.standoff_wander_m = 0.4;
+  EXPECT_THROW(lawnMowerSurvey(kHull, too_far), InputError);
+}
+
 TEST(Survey, RefusesImpossiblePlans) {
   SurveyPlan beyond = plan(1, 0);
   beyond.x_end_m = 40;
