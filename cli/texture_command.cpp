@@ -32,7 +32,13 @@ nlohmann::json lightingJson(const LightingFit& fit, const nlohmann::json& true_a
   json["observations"] = fit.observations;
   json["outliers"] = fit.outliers;
   json["faces_seen_twice"] = fit.faces;
-  json["residual_rms_log"] = {{"blue", fit.residual_rms[0]}, {"green", fit.residual_rms[1]}, {"red", fit.residual_rms[2]}};
+  const auto per_channel = [](const auto& bgr) {
+    return nlohmann::json{{"blue", bgr[0]}, {"green", bgr[1]}, {"red", bgr[2]}};
+  };
+  json["residual_rms_log"] = per_channel(fit.residual_rms);
+  json["attenuation_standard_error_per_m"] = per_channel(fit.attenuation_standard_error_per_m);
+  json["independent_distance_spread_m"] = per_channel(fit.independent_distance_spread_m);
+  json["attenuation_identified"] = per_channel(fit.attenuation_identified);
   return json;
 }
 
@@ -96,6 +102,15 @@ void addTextureCommand(CLI::App& app) {
     // Read before any work, so that a bad file stops the run before the model is written.
     const nlohmann::json true_attenuation = trueAttenuation(o->dive);
     const DiveTexturingSummary summary = textureDive(*o);
+    const LightingFit& lighting = summary.lighting;
+    if (o->compensate_lighting && lighting.observations > 0 && !lighting.attenuation_identified[1]) {
+      std::fprintf(stderr,
+                   "texture: warning: the attenuation is not identified: the views see each face from nearly one "
+                   "distance (a spread of %.1f mm beyond what its place in the image explains; %.0f mm are needed), "
+                   "so beta cannot be told from the flat field. Together they describe the brightness at the "
+                   "distances flown, where the compensated texture holds, but beta is not the water's.\n",
+                   1000 * lighting.independent_distance_spread_m[1], 1000 * kIdentifyingDistanceSpread);
+    }
     nlohmann::json pages = nlohmann::json::array();
     for (const auto& [width, height] : summary.pages) pages.push_back({width, height});
     const nlohmann::json report = {{"model", o->output},

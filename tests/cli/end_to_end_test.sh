@@ -358,6 +358,8 @@ run 0 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --exclude
   --out "$work/held3c.glb"
 check "the compensated texture reports its lighting beside the true attenuation" grep -q '"true_attenuation_per_m"' "$work/out"
 check "and records it in the model" grep -aq '"reference_distance_m"' "$work/held3c.glb"
+check "and says whether the views' distances could tell the attenuation from the flat field" \
+  grep -q '"independent_distance_spread_m"' "$work/out"
 check "the compensated model passes the glTF validator with nothing to report" validates "$work/held3c.glb"
 run 0 eval texture --model "$work/held3c.glb" --dive "$work/sim3f" --poses "$poses3" --frames 1
 check "a compensated model is relit for the frame it is judged by" grep -q '"relit": true' "$work/out"
@@ -454,6 +456,8 @@ for value in nan 1e308 1e-6; do
   check "--distance-m $value is named" grep -q -- "--distance-m" "$work/err"
 done
 run 2 simulate --preset tiny --standoff-m nan --out "$work/sim-nan"
+run 2 simulate --preset tiny --standoff-m 0.4 --standoff-wander-m 0.3 --out "$work/sim-wander"
+check "a drift beyond half the stand-off is refused" grep -q -- "--standoff-wander-m" "$work/err"
 run 2 dive init --left "$work/cam0" --right "$work/cam1" --fps nan --out "$work/dive-nan"
 run 2 stereo pair --rig "$work/sim/rig.json" --left "$work/sim/left/000000.png" --right "$work/sim/right/000000.png" \
   --out "$work/u.tiff" --uniqueness nan

@@ -42,11 +42,27 @@ std::optional<double> meanAround(const cv::Mat3b& image, const CameraModel& came
   return sum / (25 * points.size());
 }
 
+using Coefficients = Eigen::Matrix<double, kUnknowns, 1>;
+
+struct WithinFacesSolution {
+  Coefficients coefficients = Coefficients::Zero();
+  double attenuation_standard_error_per_m = 0;
+  double independent_distance_spread_m = 0;
+};
+
 // The fixed-effects least squares over the observations `use` keeps:
 // each face's observations less their mean, then the normal equations.
-Eigen::Matrix<double, kUnknowns, 1> solveWithinFaces(const std::vector<Observation>& observations,
-                                                     const std::vector<bool>& use, size_t faces) {
-  std::vector<Eigen::Matrix<double, kUnknowns, 1>> mean_x(faces, Eigen::Matrix<double, kUnknowns, 1>::Zero());
+// Beside the solution, how well the data pin beta down: its standard
+// error, robust to errors shared by a face's views (the sandwich
+// estimator clustered by face; Cameron and Miller 2015), and the spread
+// of the views' distances that their pixels' positions do not explain
+// (the rms residual of r regressed on the flat fields' terms within
+// faces): where the camera holds one stand-off, a face's distance in a
+// view follows from where it lies in the image, and beta cannot be told
+// from the flat field.
+WithinFacesSolution solveWithinFaces(const std::vector<Observation>& observations, const std::vector<bool>& use,
+                                     size_t faces) {
+  std::vector<Coefficients> mean_x(faces, Coefficients::Zero());
   std::vector<double> mean_y(faces, 0);
   std::vector<int> count(faces, 0);
   for (size_t i = 0; i < observations.size(); ++i) {
@@ -55,26 +71,53 @@ Eigen::Matrix<double, kUnknowns, 1> solveWithinFaces(const std::vector<Observati
     mean_y[observations[i].face] += observations[i].value;
     ++count[observations[i].face];
   }
+  for (size_t f = 0; f < faces; ++f) {
+    if (count[f] == 0) continue;
+    mean_x[f] /= count[f];
+    mean_y[f] /= count[f];
+  }
+  const auto within = [&](size_t i) { return use[i] && count[observations[i].face] >= 2; };
   Eigen::Matrix<double, kUnknowns, kUnknowns> normal = Eigen::Matrix<double, kUnknowns, kUnknowns>::Zero();
-  Eigen::Matrix<double, kUnknowns, 1> right = Eigen::Matrix<double, kUnknowns, 1>::Zero();
+  Coefficients right = Coefficients::Zero();
+  long used = 0;
   for (size_t i = 0; i < observations.size(); ++i) {
+    if (!within(i)) continue;
     const std::uint32_t f = observations[i].face;
-    if (!use[i] || count[f] < 2) continue;
-    const Eigen::Matrix<double, kUnknowns, 1> x = observations[i].regressors - mean_x[f] / count[f];
+    const Coefficients x = observations[i].regressors - mean_x[f];
     normal += x * x.transpose();
-    right += x * (observations[i].value - mean_y[f] / count[f]);
+    right += x * (observations[i].value - mean_y[f]);
+    ++used;
   }
   // A camera no face was seen by twice leaves its flat field unknown: a
   // whisper of ridge keeps it at zero.
   normal += 1e-9 * Eigen::Matrix<double, kUnknowns, kUnknowns>::Identity();
-  return normal.ldlt().solve(right);
+  const Eigen::LDLT<Eigen::Matrix<double, kUnknowns, kUnknowns>> factored = normal.ldlt();
+  WithinFacesSolution solution;
+  solution.coefficients = factored.solve(right);
+  if (used == 0) return solution;
+  const Eigen::Matrix<double, kUnknowns, kUnknowns> inverse =
+      factored.solve(Eigen::Matrix<double, kUnknowns, kUnknowns>::Identity());
+  // 1 / inverse(0, 0) is the residual sum of squares of the -2 r column
+  // regressed on the others.
+  solution.independent_distance_spread_m = 0.5 * std::sqrt(1 / inverse(0, 0) / used);
+  std::vector<Coefficients> score(faces, Coefficients::Zero());
+  for (size_t i = 0; i < observations.size(); ++i) {
+    if (!within(i)) continue;
+    const std::uint32_t f = observations[i].face;
+    const Coefficients x = observations[i].regressors - mean_x[f];
+    score[f] += x * (observations[i].value - mean_y[f] - x.dot(solution.coefficients));
+  }
+  Eigen::Matrix<double, kUnknowns, kUnknowns> meat = Eigen::Matrix<double, kUnknowns, kUnknowns>::Zero();
+  for (const Coefficients& g : score) meat += g * g.transpose();
+  solution.attenuation_standard_error_per_m = std::sqrt((inverse * meat * inverse)(0, 0));
+  return solution;
 }
 
 // Each observation's residual from the fit, less its face's median
 // residual: the face's own albedo, as the views that agree show it (a
 // mean would let one view of a fish pull the face's other views off too).
 std::vector<double> withinResiduals(const std::vector<Observation>& observations, const std::vector<bool>& use,
-                                    size_t faces, const Eigen::Matrix<double, kUnknowns, 1>& fit) {
+                                    size_t faces, const Coefficients& fit) {
   std::vector<double> residual(observations.size());
   std::vector<std::vector<double>> of_face(faces);
   for (size_t i = 0; i < observations.size(); ++i) {
@@ -156,9 +199,9 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
     }
     if (observations.empty()) continue;
     std::vector<bool> use(observations.size(), true);
-    Eigen::Matrix<double, kUnknowns, 1> solution = solveWithinFaces(observations, use, mesh.faces.size());
+    WithinFacesSolution solution = solveWithinFaces(observations, use, mesh.faces.size());
     // Second pass: without the observations far off the first.
-    std::vector<double> residual = withinResiduals(observations, use, mesh.faces.size(), solution);
+    std::vector<double> residual = withinResiduals(observations, use, mesh.faces.size(), solution.coefficients);
     std::vector<int> seen(mesh.faces.size(), 0);
     for (const Observation& observation : observations) ++seen[observation.face];
     // The robust deviation over the faces seen twice or more (a face seen
@@ -185,7 +228,7 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
       }
     }
     solution = solveWithinFaces(observations, use, mesh.faces.size());
-    residual = withinResiduals(observations, use, mesh.faces.size(), solution);
+    residual = withinResiduals(observations, use, mesh.faces.size(), solution.coefficients);
     double squares = 0;
     long used = 0;
     for (size_t i = 0; i < residual.size(); ++i) {
@@ -195,10 +238,13 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
     }
     fit.observations += used;
     fit.residual_rms[bgr] = used ? std::sqrt(squares / used) : 0;
-    fit.model.attenuation_per_m[bgr] = solution[0];
+    fit.model.attenuation_per_m[bgr] = solution.coefficients[0];
+    fit.attenuation_standard_error_per_m[bgr] = solution.attenuation_standard_error_per_m;
+    fit.independent_distance_spread_m[bgr] = solution.independent_distance_spread_m;
+    fit.attenuation_identified[bgr] = solution.independent_distance_spread_m >= kIdentifyingDistanceSpread;
     for (int k = 0; k < 3; ++k) {
-      fit.model.flat_field[0][bgr][k] = solution[1 + k];
-      fit.model.flat_field[1][bgr][k] = solution[4 + k];
+      fit.model.flat_field[0][bgr][k] = solution.coefficients[1 + k];
+      fit.model.flat_field[1][bgr][k] = solution.coefficients[4 + k];
     }
   }
   // Each disagreeing view once, though several channels left it out.

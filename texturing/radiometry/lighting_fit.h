@@ -10,12 +10,27 @@
 
 namespace hullmap {
 
+// The spread of distances, beyond what the image position explains, at
+// which an error of 1 % in the modelled brightness, changing over that
+// spread, moves beta by at most 0.1 per m: 0.01 / (2 x 0.05 m).
+constexpr double kIdentifyingDistanceSpread = 0.05;
+
 struct LightingFit {
   LightingModel model;
   long observations = 0;                  // (face, view, channel) brightnesses that entered the fit
   long outliers = 0;                      // ... of those left out of the second pass
   size_t faces = 0;                       // faces seen in two views or more
   std::array<double, 3> residual_rms{};   // of log brightness, per channel, after the second pass
+  // How far to trust each channel's beta (solveWithinFaces in the .cpp):
+  // its standard error, clustered by face, and the spread of the views'
+  // distances that their pixels' positions leave unexplained. Where that
+  // spread is under kIdentifyingDistanceSpread, beta is not identified:
+  // the fitted beta and flat field together still describe the
+  // brightness at the distances the dive was flown at, but beta alone is
+  // not the water's.
+  std::array<double, 3> attenuation_standard_error_per_m{};
+  std::array<double, 3> independent_distance_spread_m{};
+  std::array<bool, 3> attenuation_identified{};
   // The views in which a face looks unlike itself in two or more others
   // that agree: an observation of it left out in some channel.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> disagreeing;  // face, view

@@ -43,22 +43,15 @@ struct Scene {
   std::vector<cv::Mat3b> images;
 };
 
-// The rig straight on to the plate at three standoffs, each from the
-// middle and from two sideways offsets: a face is seen from 0.45 to 1.1 m
-// and, at each distance, both near the image's middle and towards its
-// edge, so that distance and image position vary apart.
-const Scene& plateScene() {
-  static const Scene scene = [] {
+// The rig straight on to the plate from each of `rig_positions` (its
+// left camera's offset from the plate's middle, and its distance).
+Scene plateSeenFrom(const std::vector<Eigen::Vector3d>& rig_positions) {
     const auto start = std::chrono::steady_clock::now();
     Scene s;
     appendPlate(s.mesh, 24, kHalfWidth, kPlateZ);
     auto rig = std::make_shared<const StereoRig>(defaultRig());
     const auto left = std::shared_ptr<const RefractiveCamera>(rig, &rig->left);
     const auto right = std::shared_ptr<const RefractiveCamera>(rig, &rig->right);
-    const std::vector<Eigen::Vector3d> rig_positions = {
-        {-0.06, 0, 0.45},  {0.18, 0.12, 0.45},  {-0.3, -0.15, 0.45},  // 0.45 m from the plate
-        {-0.06, 0, 0.7},   {0.25, -0.15, 0.7},  {-0.35, 0.2, 0.7},    // 0.7 m
-        {-0.06, 0, 1.0},   {0.3, 0.25, 1.0},    {-0.4, -0.25, 1.0}};  // 1.0 m
     for (size_t k = 0; k < rig_positions.size(); ++k) {
       RigidTransform world_from_left;
       world_from_left.translation = Eigen::Vector3d(rig_positions[k].x(), rig_positions[k].y(), kPlateZ - rig_positions[k].z());
@@ -75,7 +68,17 @@ const Scene& plateScene() {
     std::printf("scene of %zu views in %.1f s\n", s.views.size(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     return s;
-  }();
+}
+
+// Three standoffs, each from the middle and from two sideways offsets: a
+// face is seen from 0.45 to 1.1 m and, at each distance, both near the
+// image's middle and towards its edge, so that distance and image
+// position vary apart.
+const Scene& plateScene() {
+  static const Scene scene = plateSeenFrom({
+      {-0.06, 0, 0.45},  {0.18, 0.12, 0.45},  {-0.3, -0.15, 0.45},  // 0.45 m from the plate
+      {-0.06, 0, 0.7},   {0.25, -0.15, 0.7},  {-0.35, 0.2, 0.7},    // 0.7 m
+      {-0.06, 0, 1.0},   {0.3, 0.25, 1.0},    {-0.4, -0.25, 1.0}});  // 1.0 m
   return scene;
 }
 
@@ -116,6 +119,9 @@ void print(const char* what, const LightingFit& fit, const FitErrors& errors) {
   }
   std::printf("  largest errors: attenuation %.4f per m, coefficient %.4f, log flat field %.4f\n", errors.attenuation,
               errors.coefficient, errors.log_flat_field);
+  std::printf("  beta's standard error %.4f %.4f %.4f per m, independent distance spread %.4f m\n",
+              fit.attenuation_standard_error_per_m[0], fit.attenuation_standard_error_per_m[1],
+              fit.attenuation_standard_error_per_m[2], fit.independent_distance_spread_m[1]);
 }
 
 TEST(LightingFit, RecoversTheAttenuationAndFlatFieldsAnImageSetWasLitWith) {
@@ -127,20 +133,25 @@ TEST(LightingFit, RecoversTheAttenuationAndFlatFieldsAnImageSetWasLitWith) {
   print("clean", fit, errors);
 
   EXPECT_EQ(fit.faces, scene.mesh.faces.size());  // every face is seen by several views
-  // Some 13 views a face, 3 channels each (measured: 42348 kept, 2694 left
+  // Some 13 views a face, 3 channels each (measured: 43440 kept, 1602 left
   // out: the residuals, of the 8-bit rounding, are so small that three
   // robust deviations are a few tenths of a per cent of brightness).
   EXPECT_GT(fit.observations, 35000);
   EXPECT_LT(fit.outliers, fit.observations / 10);
-  for (const double rms : fit.residual_rms) EXPECT_LT(rms, 0.005);  // measured 0.0012 to 0.0013
+  for (const double rms : fit.residual_rms) EXPECT_LT(rms, 0.005);  // measured 0.0025 to 0.0027
   // The median of the distances the faces were seen from, 0.45 to 1.1 m
   // (measured 0.794 m).
   EXPECT_GT(fit.model.reference_distance_m, 0.65);
   EXPECT_LT(fit.model.reference_distance_m, 0.9);
-  // Measured: 0.0007 per m; 0.0102 (the right camera's a2 in blue); 0.0117.
+  // Measured: 0.0004 per m; 0.0097; 0.0119.
   EXPECT_LT(errors.attenuation, 0.003);
   EXPECT_LT(errors.coefficient, 0.03);
   EXPECT_LT(errors.log_flat_field, 0.025);
+  // Seen from 0.45 to 1.1 m, beta is told from the flat field.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_TRUE(fit.attenuation_identified[c]);
+    EXPECT_LT(fit.attenuation_standard_error_per_m[c], 0.005);  // measured 0.0001
+  }
 }
 
 // The largest change of the log flat fields at rho = 0.25 .. 1 between two fits.
@@ -198,13 +209,30 @@ TEST(LightingFit, AFishInOneViewLeavesTheFitWhereItWas) {
   EXPECT_LT(other_views, fish_faces / 5);
   EXPECT_GE(fit.outliers - clean.outliers, 2 * fish_faces);
   EXPECT_LE(fit.outliers - clean.outliers, 6 * fish_faces);
-  for (const double rms : fit.residual_rms) EXPECT_LT(rms, 0.015);  // measured 0.0059 to 0.0062
-  // Measured: 0.0003 per m; 0.0383 (the left camera's a3); 0.0202, and
-  // moved 0.0085 from the clean fit.
+  for (const double rms : fit.residual_rms) EXPECT_LT(rms, 0.015);  // measured 0.0042 to 0.0046
+  // Measured: 0.0004 per m; 0.0195; 0.0127, and moved 0.0032 from the
+  // clean fit.
   EXPECT_LT(errors.attenuation, 0.003);
   EXPECT_LT(errors.coefficient, 0.08);
   EXPECT_LT(errors.log_flat_field, 0.035);
   EXPECT_LT(logFlatFieldMove(fit.model, clean.model), 0.02);
+}
+
+// Seen from one standoff only, a face's distance in a view follows from
+// where it lies in the image, and the fit says that beta is not identified.
+TEST(LightingFit, SaysWhenOneStandoffLeavesTheAttenuationUnidentified) {
+  const Scene scene = plateSeenFrom({{-0.06, 0, 0.7}, {0.25, -0.15, 0.7}, {-0.35, 0.2, 0.7}, {0.3, 0.25, 0.7}});
+  const LightingFit one_standoff =
+      fitLighting(scene.mesh, scene.views, scene.visible, [&](size_t v) { return scene.images[v]; });
+  const LightingFit three_standoffs =
+      fitLighting(plateScene().mesh, plateScene().views, plateScene().visible,
+                  [&](size_t v) { return plateScene().images[v]; });
+  print("one standoff", one_standoff, errorsOf(one_standoff.model, trueLighting()));
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_FALSE(one_standoff.attenuation_identified[c]);
+    // Measured 0.0033 m against 0.23 m.
+    EXPECT_LT(one_standoff.independent_distance_spread_m[c], 0.1 * three_standoffs.independent_distance_spread_m[c]);
+  }
 }
 
 }  // namespace
