@@ -46,28 +46,28 @@ struct Scene {
 // The rig straight on to the plate from each of `rig_positions` (its
 // left camera's offset from the plate's middle, and its distance).
 Scene plateSeenFrom(const std::vector<Eigen::Vector3d>& rig_positions) {
-    const auto start = std::chrono::steady_clock::now();
-    Scene s;
-    appendPlate(s.mesh, 24, kHalfWidth, kPlateZ);
-    auto rig = std::make_shared<const StereoRig>(defaultRig());
-    const auto left = std::shared_ptr<const RefractiveCamera>(rig, &rig->left);
-    const auto right = std::shared_ptr<const RefractiveCamera>(rig, &rig->right);
-    for (size_t k = 0; k < rig_positions.size(); ++k) {
-      RigidTransform world_from_left;
-      world_from_left.translation = Eigen::Vector3d(rig_positions[k].x(), rig_positions[k].y(), kPlateZ - rig_positions[k].z());
-      const RigidTransform world_from_right = world_from_left * rig->right_from_left.inverse();
-      s.views.push_back({k, true, left, world_from_left, world_from_left.inverse()});
-      s.views.push_back({k, false, right, world_from_right, world_from_right.inverse()});
-    }
-    const MeshRayCaster caster(s.mesh);
-    s.visible = visibleViews(s.mesh, caster, s.views);
-    const LightingModel lighting = trueLighting();
-    for (const TextureView& view : s.views) {
-      s.images.push_back(litPlateImage(*view.camera, view.left, view.world_from_camera, kPlateZ, kHalfWidth, lighting));
-    }
-    std::printf("scene of %zu views in %.1f s\n", s.views.size(),
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    return s;
+  const auto start = std::chrono::steady_clock::now();
+  Scene s;
+  appendPlate(s.mesh, 24, kHalfWidth, kPlateZ);
+  auto rig = std::make_shared<const StereoRig>(defaultRig());
+  const auto left = std::shared_ptr<const RefractiveCamera>(rig, &rig->left);
+  const auto right = std::shared_ptr<const RefractiveCamera>(rig, &rig->right);
+  for (size_t k = 0; k < rig_positions.size(); ++k) {
+    RigidTransform world_from_left;
+    world_from_left.translation = Eigen::Vector3d(rig_positions[k].x(), rig_positions[k].y(), kPlateZ - rig_positions[k].z());
+    const RigidTransform world_from_right = world_from_left * rig->right_from_left.inverse();
+    s.views.push_back({k, true, left, world_from_left, world_from_left.inverse()});
+    s.views.push_back({k, false, right, world_from_right, world_from_right.inverse()});
+  }
+  const MeshRayCaster caster(s.mesh);
+  s.visible = visibleViews(s.mesh, caster, s.views);
+  const LightingModel lighting = trueLighting();
+  for (const TextureView& view : s.views) {
+    s.images.push_back(litPlateImage(*view.camera, view.left, view.world_from_camera, kPlateZ, kHalfWidth, lighting));
+  }
+  std::printf("scene of %zu views in %.1f s\n", s.views.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return s;
 }
 
 // Three standoffs, each from the middle and from two sideways offsets: a
