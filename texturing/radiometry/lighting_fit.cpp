@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/robust_statistics.h"
@@ -14,12 +15,52 @@ namespace {
 constexpr int kUnknowns = 7;  // beta; a1 a2 a3 of the right camera; a1 a2 a3 of the left
 constexpr double kSigmaFloor = 0.01;  // of log brightness
 
-// One face seen by one view in one channel: the known regressors of its
-// log brightness and the log brightness less the known terms.
-struct Observation {
+using Coefficients = Eigen::Matrix<double, kUnknowns, 1>;
+
+// One face seen by one view: its distance from the camera and place in the
+// image, and per channel its log brightness less the known terms (NaN
+// where that channel's brightness is not used). A dive's mesh at full
+// resolution is seen a few tens of million times: each sighting is kept
+// once for the three channels, its regressors worked out when needed.
+struct Sighting {
   std::uint32_t face, view;
-  Eigen::Matrix<double, kUnknowns, 1> regressors;
-  double value;
+  bool left;
+  double distance, rho2;
+  std::array<double, 3> value;
+
+  // The regressors of the log brightness: -2 r, and rho^2, rho^4, rho^6
+  // in the columns of the sighting's camera.
+  Coefficients regressors() const {
+    Coefficients x = Coefficients::Zero();
+    x[0] = -2 * distance;
+    const int first = left ? 4 : 1;
+    x[first] = rho2;
+    x[first + 1] = rho2 * rho2;
+    x[first + 2] = rho2 * rho2 * rho2;
+    return x;
+  }
+};
+
+// The sightings with a brightness in one channel, as that channel's
+// observations, in the sightings' order.
+class ChannelObservations {
+ public:
+  ChannelObservations(const std::vector<Sighting>& sightings, int bgr) : sightings_(sightings), bgr_(bgr) {
+    for (std::uint32_t i = 0; i < sightings.size(); ++i) {
+      if (!std::isnan(sightings[i].value[bgr])) of_channel_.push_back(i);
+    }
+  }
+  size_t size() const { return of_channel_.size(); }
+  bool empty() const { return of_channel_.empty(); }
+  std::uint32_t face(size_t i) const { return sightings_[of_channel_[i]].face; }
+  std::uint32_t view(size_t i) const { return sightings_[of_channel_[i]].view; }
+  double value(size_t i) const { return sightings_[of_channel_[i]].value[bgr_]; }
+  Coefficients regressors(size_t i) const { return sightings_[of_channel_[i]].regressors(); }
+
+ private:
+  const std::vector<Sighting>& sightings_;
+  int bgr_;
+  std::vector<std::uint32_t> of_channel_;
 };
 
 // The face's brightness in a channel: the mean of the 5 x 5 pixels round
@@ -42,8 +83,6 @@ std::optional<double> meanAround(const cv::Mat3b& image, const CameraModel& came
   return sum / (25 * points.size());
 }
 
-using Coefficients = Eigen::Matrix<double, kUnknowns, 1>;
-
 struct WithinFacesSolution {
   Coefficients coefficients = Coefficients::Zero();
   double attenuation_standard_error_per_m = 0;
@@ -60,32 +99,32 @@ struct WithinFacesSolution {
 // faces): where the camera holds one stand-off, a face's distance in a
 // view follows from where it lies in the image, and beta cannot be told
 // from the flat field.
-WithinFacesSolution solveWithinFaces(const std::vector<Observation>& observations, const std::vector<bool>& use,
+WithinFacesSolution solveWithinFaces(const ChannelObservations& observations, const std::vector<bool>& use,
                                      size_t faces) {
   std::vector<Coefficients> mean_x(faces, Coefficients::Zero());
   std::vector<double> mean_y(faces, 0);
   std::vector<int> count(faces, 0);
   for (size_t i = 0; i < observations.size(); ++i) {
     if (!use[i]) continue;
-    mean_x[observations[i].face] += observations[i].regressors;
-    mean_y[observations[i].face] += observations[i].value;
-    ++count[observations[i].face];
+    mean_x[observations.face(i)] += observations.regressors(i);
+    mean_y[observations.face(i)] += observations.value(i);
+    ++count[observations.face(i)];
   }
   for (size_t f = 0; f < faces; ++f) {
     if (count[f] == 0) continue;
     mean_x[f] /= count[f];
     mean_y[f] /= count[f];
   }
-  const auto within = [&](size_t i) { return use[i] && count[observations[i].face] >= 2; };
+  const auto within = [&](size_t i) { return use[i] && count[observations.face(i)] >= 2; };
   Eigen::Matrix<double, kUnknowns, kUnknowns> normal = Eigen::Matrix<double, kUnknowns, kUnknowns>::Zero();
   Coefficients right = Coefficients::Zero();
   long used = 0;
   for (size_t i = 0; i < observations.size(); ++i) {
     if (!within(i)) continue;
-    const std::uint32_t f = observations[i].face;
-    const Coefficients x = observations[i].regressors - mean_x[f];
+    const std::uint32_t f = observations.face(i);
+    const Coefficients x = observations.regressors(i) - mean_x[f];
     normal += x * x.transpose();
-    right += x * (observations[i].value - mean_y[f]);
+    right += x * (observations.value(i) - mean_y[f]);
     ++used;
   }
   // A camera no face was seen by twice leaves its flat field unknown: a
@@ -103,9 +142,9 @@ WithinFacesSolution solveWithinFaces(const std::vector<Observation>& observation
   std::vector<Coefficients> score(faces, Coefficients::Zero());
   for (size_t i = 0; i < observations.size(); ++i) {
     if (!within(i)) continue;
-    const std::uint32_t f = observations[i].face;
-    const Coefficients x = observations[i].regressors - mean_x[f];
-    score[f] += x * (observations[i].value - mean_y[f] - x.dot(solution.coefficients));
+    const std::uint32_t f = observations.face(i);
+    const Coefficients x = observations.regressors(i) - mean_x[f];
+    score[f] += x * (observations.value(i) - mean_y[f] - x.dot(solution.coefficients));
   }
   Eigen::Matrix<double, kUnknowns, kUnknowns> meat = Eigen::Matrix<double, kUnknowns, kUnknowns>::Zero();
   for (const Coefficients& g : score) meat += g * g.transpose();
@@ -116,19 +155,19 @@ WithinFacesSolution solveWithinFaces(const std::vector<Observation>& observation
 // Each observation's residual from the fit, less its face's median
 // residual: the face's own albedo, as the views that agree show it (a
 // mean would let one view of a fish pull the face's other views off too).
-std::vector<double> withinResiduals(const std::vector<Observation>& observations, const std::vector<bool>& use,
+std::vector<double> withinResiduals(const ChannelObservations& observations, const std::vector<bool>& use,
                                     size_t faces, const Coefficients& fit) {
   std::vector<double> residual(observations.size());
   std::vector<std::vector<double>> of_face(faces);
   for (size_t i = 0; i < observations.size(); ++i) {
-    residual[i] = observations[i].value - observations[i].regressors.dot(fit);
-    if (use[i]) of_face[observations[i].face].push_back(residual[i]);
+    residual[i] = observations.value(i) - observations.regressors(i).dot(fit);
+    if (use[i]) of_face[observations.face(i)].push_back(residual[i]);
   }
   std::vector<double> centre(faces, 0);
   for (size_t f = 0; f < faces; ++f) {
     if (!of_face[f].empty()) centre[f] = median(std::move(of_face[f]));
   }
-  for (size_t i = 0; i < observations.size(); ++i) residual[i] -= centre[observations[i].face];
+  for (size_t i = 0; i < observations.size(); ++i) residual[i] -= centre[observations.face(i)];
   return residual;
 }
 
@@ -141,9 +180,8 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
   for (std::uint32_t f = 0; f < visible.size(); ++f) {
     for (const FaceView& seen : visible[f]) faces_of_view[seen.view].push_back(f);
   }
-  // Per view, per channel: its observations, and the distances seen.
-  std::vector<std::array<std::vector<Observation>, 3>> of_view(views.size());
-  std::vector<std::vector<double>> distances_of_view(views.size());
+  // Per view: its sightings of faces.
+  std::vector<std::vector<Sighting>> of_view(views.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long v = 0; v < static_cast<long>(views.size()); ++v) {
     if (faces_of_view[v].empty()) continue;
@@ -165,26 +203,28 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
       const double r = point.norm(), cos_incidence = cosOfIncidence(normal, point);
       const std::optional<Eigen::Vector2d> green = view.camera->project(point, Channel::kGreen);
       if (!green || !(cos_incidence > 0.05)) continue;
-      const double rho2 = std::pow(radialPosition(*green, size), 2);
-      Eigen::Matrix<double, kUnknowns, 1> x = Eigen::Matrix<double, kUnknowns, 1>::Zero();
-      x[0] = -2 * r;
-      const int first = view.left ? 4 : 1;
-      x[first] = rho2;
-      x[first + 1] = rho2 * rho2;
-      x[first + 2] = rho2 * rho2 * rho2;
-      distances_of_view[v].push_back(r);
+      Sighting sighting{f, static_cast<std::uint32_t>(v), view.left, r, std::pow(radialPosition(*green, size), 2), {}};
       for (int bgr = 0; bgr < 3; ++bgr) {
         const std::optional<double> stored = meanAround(image, *view.camera, points, bgr);
-        if (!stored || *stored < 8 || *stored > 245) continue;
-        const double y = std::log(linearIntensity(*stored)) - std::log(cos_incidence) + 2 * std::log(r);
-        of_view[v][bgr].push_back({f, static_cast<std::uint32_t>(v), x, y});
+        sighting.value[bgr] = !stored || *stored < 8 || *stored > 245
+                                  ? NAN
+                                  : std::log(linearIntensity(*stored)) - std::log(cos_incidence) + 2 * std::log(r);
       }
+      of_view[v].push_back(sighting);
     }
   }
 
+  std::vector<Sighting> sightings;
+  size_t total = 0;
+  for (const std::vector<Sighting>& of_one_view : of_view) total += of_one_view.size();
+  sightings.reserve(total);
+  for (std::vector<Sighting>& of_one_view : of_view) {
+    sightings.insert(sightings.end(), of_one_view.begin(), of_one_view.end());
+    std::vector<Sighting>().swap(of_one_view);
+  }
   LightingFit fit;
-  std::vector<double> distances;
-  for (const auto& view_distances : distances_of_view) distances.insert(distances.end(), view_distances.begin(), view_distances.end());
+  std::vector<double> distances(sightings.size());
+  for (size_t i = 0; i < sightings.size(); ++i) distances[i] = sightings[i].distance;
   if (!distances.empty()) {
     std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
     fit.model.reference_distance_m = distances[distances.size() / 2];
@@ -193,24 +233,21 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
   for (size_t f = 0; f < visible.size(); ++f) seen_twice[f] = visible[f].size() >= 2;
   fit.faces = std::count(seen_twice.begin(), seen_twice.end(), true);
   for (int bgr = 0; bgr < 3; ++bgr) {
-    std::vector<Observation> observations;
-    for (const auto& view_observations : of_view) {
-      observations.insert(observations.end(), view_observations[bgr].begin(), view_observations[bgr].end());
-    }
+    const ChannelObservations observations(sightings, bgr);
     if (observations.empty()) continue;
     std::vector<bool> use(observations.size(), true);
     WithinFacesSolution solution = solveWithinFaces(observations, use, mesh.faces.size());
     // Second pass: without the observations far off the first.
     std::vector<double> residual = withinResiduals(observations, use, mesh.faces.size(), solution.coefficients);
     std::vector<int> seen(mesh.faces.size(), 0);
-    for (const Observation& observation : observations) ++seen[observation.face];
+    for (size_t i = 0; i < observations.size(); ++i) ++seen[observations.face(i)];
     // The robust deviation over the faces seen twice or more (a face seen
     // once is its own median, and would pull it to zero), with a floor:
     // 8-bit images resolve brightness to about 1 %, and clean images must
     // not lose their observations.
     std::vector<double> magnitude;
     for (size_t i = 0; i < residual.size(); ++i) {
-      if (seen[observations[i].face] >= 2) magnitude.push_back(std::abs(residual[i]));
+      if (seen[observations.face(i)] >= 2) magnitude.push_back(std::abs(residual[i]));
     }
     if (magnitude.empty()) continue;
     const double sigma = std::max(1.4826 * median(magnitude), kSigmaFloor);
@@ -218,13 +255,13 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
     for (size_t i = 0; i < residual.size(); ++i) {
       use[i] = std::abs(residual[i]) <= 3 * sigma;
       fit.outliers += !use[i];
-      agreeing[observations[i].face] += use[i];
+      agreeing[observations.face(i)] += use[i];
     }
     // A view disagrees with a face's others only where two or more of them
     // agree with each other: two views apart say nothing of which is wrong.
     for (size_t i = 0; i < residual.size(); ++i) {
-      if (!use[i] && agreeing[observations[i].face] >= 2) {
-        fit.disagreeing.emplace_back(observations[i].face, observations[i].view);
+      if (!use[i] && agreeing[observations.face(i)] >= 2) {
+        fit.disagreeing.emplace_back(observations.face(i), observations.view(i));
       }
     }
     solution = solveWithinFaces(observations, use, mesh.faces.size());
