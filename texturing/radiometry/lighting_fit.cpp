@@ -229,9 +229,8 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
     std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
     fit.model.reference_distance_m = distances[distances.size() / 2];
   }
-  std::vector<bool> seen_twice(mesh.faces.size(), false);
-  for (size_t f = 0; f < visible.size(); ++f) seen_twice[f] = visible[f].size() >= 2;
-  fit.faces = std::count(seen_twice.begin(), seen_twice.end(), true);
+  fit.faces = std::count_if(visible.begin(), visible.end(),
+                            [](const std::vector<FaceView>& seen) { return seen.size() >= 2; });
   for (int bgr = 0; bgr < 3; ++bgr) {
     const ChannelObservations observations(sightings, bgr);
     if (observations.empty()) continue;
