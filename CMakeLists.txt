@@ -81,6 +81,7 @@ add_subdirectory(libs)
 add_subdirectory(mapping)
 add_subdirectory(meshing)
 add_subdirectory(texturing)
+add_subdirectory(slam)
 add_subdirectory(cli)
 
 if(HULLMAP_BUILD_TESTS)

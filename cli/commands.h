@@ -27,6 +27,7 @@ void addTextureCommand(CLI::App& app);
 // `eval mesh` and `eval texture`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);
 void addEvalTextureCommand(CLI::App& eval);
+void addEvalPosesCommand(CLI::App& eval);
 
 // Loads a rig (file or "default") and prints its warnings (a formula used
 // outside its range of validity, say) to standard error.

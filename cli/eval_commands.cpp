@@ -105,6 +105,7 @@ void addEvalCommands(CLI::App& app) {
   depth->callback([o] { runEval(*o); });
   addEvalMeshCommand(*eval);
   addEvalTextureCommand(*eval);
+  addEvalPosesCommand(*eval);
 }
 
 }  // namespace hullmap::cli

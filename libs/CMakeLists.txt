@@ -77,8 +77,8 @@ add_library(hullmap_dataset
   dataset/frame_list.cpp)
 target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgproc PNG::PNG JPEG::JPEG TIFF::TIFF)
 
-# Geometry on meshes: where rays meet them.
-add_library(hullmap_geometry geometry/mesh_ray_caster.cpp)
+# Geometry: where rays meet meshes, the rigid motion between point sets.
+add_library(hullmap_geometry geometry/mesh_ray_caster.cpp geometry/rigid_alignment.cpp)
 target_link_libraries(hullmap_geometry PUBLIC hullmap_dataset Eigen3::Eigen)
 
 # Image restoration: chromatic aberration and the port's distortion undone

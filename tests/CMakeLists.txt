@@ -31,6 +31,7 @@ hullmap_test(test_ordered_work libs/core/ordered_work_test.cpp hullmap_core Thre
 hullmap_test(test_reproducible_heap libs/core/reproducible_heap_test.cpp hullmap_core Threads::Threads)
 hullmap_test(test_neighbour_grid libs/core/neighbour_grid_test.cpp hullmap_core OpenMP::OpenMP_CXX)
 hullmap_test(test_mesh_ray_caster libs/geometry/mesh_ray_caster_test.cpp hullmap_geometry)
+hullmap_test(test_rigid_alignment libs/geometry/rigid_alignment_test.cpp hullmap_geometry)
 hullmap_test(test_image_restoration libs/restoration/image_restoration_test.cpp hullmap_restoration hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_frame_list libs/dataset/frame_list_test.cpp hullmap_dataset)
 hullmap_test(test_seawater libs/optics/seawater_test.cpp hullmap_optics)
@@ -114,3 +115,4 @@ hullmap_test(test_seam_levelling texturing/levelling/seam_levelling_test.cpp hul
 hullmap_test(test_local_seam_levelling texturing/levelling/local_seam_levelling_test.cpp hullmap_texturing)
 hullmap_test(test_lighting_model texturing/radiometry/lighting_model_test.cpp hullmap_texturing)
 hullmap_test(test_lighting_fit texturing/radiometry/lighting_fit_test.cpp hullmap_texturing hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_trajectory_evaluation slam/evaluation/trajectory_evaluation_test.cpp hullmap_slam)

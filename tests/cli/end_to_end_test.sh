@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -308,6 +308,19 @@ check "and the uncropped ones" grep -q '"uncropped"' "$work/out"
 check "the mesh error map" test -s "$work/mesh-error.png"
 run 0 eval mesh --gt "$work/sim3f/ground_truth/hull_mesh.ply" --est "$work/cloud3.ply" --samples 20000
 check "a cloud is evaluated too" grep -q '"precision_1mm"' "$work/out"
+# The pose evaluation: the truth against itself moved 1 m is perfect once
+# aligned; poses of another clock and a plot that exists are refused.
+awk '/^#/ {next} {$2 += 1; print}' "$poses3" >"$work/poses-moved.tum"
+run 0 eval poses --gt "$poses3" --est "$work/poses-moved.tum" --plot "$work/poses.png"
+check "the pose evaluation has the TUM figures" grep -q '"ate_percent_of_path"' "$work/out"
+check "a moved copy of the truth has no error once aligned" \
+  awk '/"ate_rmse_m"/ { gsub(/,/, "", $2); found = 1; if ($2 > 1e-6) exit 1 } END { exit !found }' "$work/out"
+check "the pose plot" test -s "$work/poses.png"
+run 2 eval poses --gt "$poses3" --est "$work/poses-moved.tum" --plot "$work/poses.png"
+check "an existing plot is not overwritten" grep -q "poses.png" "$work/err"
+awk '/^#/ {next} {$1 += 100; print}' "$poses3" >"$work/poses-late.tum"
+run 2 eval poses --gt "$poses3" --est "$work/poses-late.tum"
+check "poses of another clock are named" grep -q "share a clock" "$work/err"
 # The unfused depth points lie on the true hull: nine in ten within 5 mm
 # (a pinhole back projection would put the image's edges centimetres off).
 run 0 points "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/points3.ply" --stride 4
