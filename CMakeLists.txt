@@ -19,7 +19,7 @@ find_package(Ceres REQUIRED)
 # imgcodecs for the tests only: they read the program's files back with
 # OpenCV's decoders, as a user's tools would. The program itself codes its
 # images with the formats' own libraries (libs/dataset/image_codecs.h).
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco features2d)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(TIFF REQUIRED)

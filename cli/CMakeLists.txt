@@ -30,6 +30,7 @@ add_library(hullmap_commands
   eval_mesh_command.cpp
   eval_texture_command.cpp
   eval_poses_command.cpp
+  slam_command.cpp
   number_checks.cpp
   eval_commands.cpp
   depth_errors.cpp

@@ -24,6 +24,7 @@ void addMeshCommand(CLI::App& app);
 void addRestoreCommand(CLI::App& app);
 void addGltfCommand(CLI::App& app);
 void addTextureCommand(CLI::App& app);
+void addSlamCommand(CLI::App& app);
 // `eval mesh` and `eval texture`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);
 void addEvalTextureCommand(CLI::App& eval);

@@ -55,6 +55,7 @@ int runHullmap(int argc, char** argv) {
   addSimulateCommand(app);
   addCalibrateCommands(app);
   addStereoCommands(app);
+  addSlamCommand(app);
   addFuseCommand(app);
   addPointsCommand(app);
   addMeshCommand(app);

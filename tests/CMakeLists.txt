@@ -116,3 +116,8 @@ hullmap_test(test_local_seam_levelling texturing/levelling/local_seam_levelling_
 hullmap_test(test_lighting_model texturing/radiometry/lighting_model_test.cpp hullmap_texturing)
 hullmap_test(test_lighting_fit texturing/radiometry/lighting_fit_test.cpp hullmap_texturing hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_trajectory_evaluation slam/evaluation/trajectory_evaluation_test.cpp hullmap_slam)
+hullmap_test(test_stereo_features slam/features/stereo_features_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_patch_alignment slam/odometry/patch_alignment_test.cpp hullmap_slam)
+hullmap_test(test_motion_estimation slam/odometry/motion_estimation_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_visual_odometry slam/odometry/visual_odometry_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_image_shift slam/odometry/image_shift_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)

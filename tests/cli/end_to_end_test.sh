@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses" "slam"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -321,6 +321,21 @@ check "an existing plot is not overwritten" grep -q "poses.png" "$work/err"
 awk '/^#/ {next} {$1 += 100; print}' "$poses3" >"$work/poses-late.tum"
 run 2 eval poses --gt "$poses3" --est "$work/poses-late.tum"
 check "poses of another clock are named" grep -q "share a clock" "$work/err"
+# The dive's own poses: every frame has one and a status, and the
+# trajectory is measured against the truth.
+run 0 slam "$work/sim3f" --out "$work/slam3"
+check "slam writes its summary" grep -q '"tracking_frames_per_second"' "$work/slam3/summary.json"
+check "slam gives every frame a pose" test "$(grep -vc '^#' "$work/slam3/poses.tum")" -eq "$(grep -c '"timestamp_s"' "$work/sim3f/dive.json")"
+check "slam gives every frame a status" test "$(($(wc -l <"$work/slam3/frames.csv") - 1))" -eq "$(grep -vc '^#' "$work/slam3/poses.tum")"
+check "slam writes its sparse map" grep -aq "element vertex" "$work/slam3/map.ply"
+run 0 eval poses --gt "$poses3" --est "$work/slam3/poses.tum"
+check "the tiny dive's poses lie within 1 % of its path" \
+  awk '/"ate_percent_of_path"/ { gsub(/,/, "", $2); found = 1; if ($2 > 1) exit 1 } END { exit !found }' "$work/out"
+run 2 slam "$work/sim3f" --out "$work/slam3"
+check "an existing slam folder is not overwritten" grep -q "slam3" "$work/err"
+run 2 slam "$work/no-such-dive" --out "$work/slam-x"
+check "a missing dive is named" grep -q "no-such-dive" "$work/err"
+check "nothing is written for a refused slam" test ! -e "$work/slam-x"
 # The unfused depth points lie on the true hull: nine in ten within 5 mm
 # (a pinhole back projection would put the image's edges centimetres off).
 run 0 points "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/points3.ply" --stride 4

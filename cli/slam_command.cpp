@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <future>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/staging_folder.h"
+#include "dataset/loaded_dive.h"
+#include "dataset/ply_file.h"
+#include "dataset/trajectory.h"
+#include "number_checks.h"
+#include "odometry/visual_odometry.h"
+
+namespace hullmap::cli {
+namespace {
+
+struct SlamOptions {
+  std::string dive, output;
+  double min_depth_m = 0.3, max_depth_m = 3.0;
+  StereoFeatureOptions features;
+  VisualOdometryOptions odometry;
+};
+
+// The stereo search (pseudo-rectification, epipolar curves, remap tables)
+// for each run of frames that share their water.
+class SearchOfRuns {
+ public:
+  SearchOfRuns(const LoadedDive& loaded, const SlamOptions& options) : rigs_(loaded.frameRigs()) {
+    range_.nearest_m = options.min_depth_m;
+    range_.farthest_m = options.max_depth_m;
+  }
+  const StereoSearch& of(size_t frame) {
+    const size_t run = rigs_.run_of[frame];
+    auto found = searches_.find(run);
+    if (found == searches_.end()) {
+      auto rectification = std::make_unique<PseudoRectification>(*rigs_.rig_of[frame], range_);
+      auto curves = std::make_unique<EpipolarCurves>(*rectification);
+      auto search = std::make_unique<StereoSearch>(*curves);
+      rectifications_.push_back(std::move(rectification));
+      curves_.push_back(std::move(curves));
+      found = searches_.emplace(run, std::move(search)).first;
+    }
+    return *found->second;
+  }
+  const StereoRig& rig(size_t frame) const { return *rigs_.rig_of[frame]; }
+
+ private:
+  LoadedDive::FrameRigs rigs_;
+  PseudoRectificationOptions range_;
+  std::vector<std::unique_ptr<PseudoRectification>> rectifications_;
+  std::vector<std::unique_ptr<EpipolarCurves>> curves_;
+  std::map<size_t, std::unique_ptr<StereoSearch>> searches_;
+};
+
+// The keyframes' landmarks in the world frame: the sparse map.
+std::string sparseMapPly(const std::vector<VisualOdometry::Keyframe>& keyframes) {
+  size_t points = 0;
+  for (const auto& keyframe : keyframes) points += keyframe.features.size();
+  std::string ply = plyHeaderStart({"hullmap slam: keyframe landmarks, world frame, metres"});
+  ply += "element vertex " + std::to_string(points) +
+         "\nproperty float x\nproperty float y\nproperty float z\nproperty int keyframe\nend_header\n";
+  for (const auto& keyframe : keyframes) {
+    for (const Eigen::Vector3d& point : keyframe.features.points) {
+      const Eigen::Vector3f world = (keyframe.world_from_camera * point).cast<float>();
+      appendPlyBytes(ply, world.data(), 3 * sizeof(float));
+      appendPlyBytes(ply, &keyframe.frame, sizeof(int));
+    }
+  }
+  return ply;
+}
+
+void runSlam(const SlamOptions& options) {
+  if (!(options.min_depth_m > 0 && options.max_depth_m > options.min_depth_m)) {
+    throw InputError("slam: --min-depth-m must be above 0 and below --max-depth-m");
+  }
+  const LoadedDive loaded = loadDive(options.dive);
+  printWarnings(loaded.warnings);
+  StagingFolder staging(options.output);
+  const size_t frames = loaded.dive.frames.size();
+  SearchOfRuns searches(loaded, options);
+  VisualOdometry odometry(options.odometry);
+
+  auto readPair = [&loaded](size_t k) {
+    return std::pair{loaded.readColourImage(k, true), loaded.readColourImage(k, false)};
+  };
+  std::future<std::pair<cv::Mat3b, cv::Mat3b>> next = std::async(std::launch::async, readPair, 0);
+  std::vector<StampedPose> poses, keyframe_poses;
+  std::string table = "frame,timestamp_s,status,segment,keyframe,corners,landmarks,matches,inliers,rms_px\n";
+  std::map<std::string, int> counts;
+  std::vector<int> inliers;
+  double tracking_s = 0;
+  int segments = 0;
+  Progress progress("slam", static_cast<long>(frames));
+  const auto start = std::chrono::steady_clock::now();
+  for (size_t k = 0; k < frames; ++k) {
+    const auto [left, right] = next.get();
+    if (k + 1 < frames) next = std::async(std::launch::async, readPair, k + 1);
+    const auto tracking_start = std::chrono::steady_clock::now();
+    StereoFeatures features = detectStereoFeatures(left, right, searches.of(k), options.features);
+    const int corners = features.corners;
+    const TrackedFrame tracked = odometry.track(std::move(features), searches.rig(k));
+    tracking_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tracking_start).count();
+
+    segments = std::max(segments, tracked.segment + 1);
+    const double timestamp = loaded.dive.frames[k].timestamp_s;
+    poses.push_back({timestamp, tracked.world_from_camera});
+    if (tracked.keyframe) keyframe_poses.push_back({timestamp, tracked.world_from_camera});
+    const std::string status = trackingStatusName(tracked.status);
+    ++counts[status];
+    if (k > 0 && tracked.status != TrackingStatus::kLost) inliers.push_back(tracked.inliers);
+    char line[256];
+    std::snprintf(line, sizeof line, "%zu,%.9g,%s,%d,%d,%d,%d,%d,%d,%.3f\n", k, timestamp, status.c_str(),
+                  tracked.segment, tracked.keyframe ? 1 : 0, corners, tracked.landmarks, tracked.matches,
+                  tracked.inliers, tracked.rms_px);
+    table += line;
+    progress.advance();
+  }
+  progress.finish();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::sort(inliers.begin(), inliers.end());
+  nlohmann::json summary = {
+      {"dive", options.dive},
+      {"frames", frames},
+      {"frames_tracked", counts["tracked"]},
+      {"frames_relocalised", counts["relocalised"]},
+      {"frames_lost", counts["lost"]},
+      {"segments", segments},
+      {"keyframes", odometry.keyframes().size()},
+      {"inliers_median", inliers.empty() ? 0 : inliers[inliers.size() / 2]},
+      {"tracking_frames_per_second", tracking_s > 0 ? frames / tracking_s : 0.0},
+      {"frames_per_second_with_decoding", wall_s > 0 ? frames / wall_s : 0.0},
+      {"backend", "keyframe visual odometry (no bundle adjustment, no loop closure yet)"},
+      {"model", "refractive"}};
+  const std::filesystem::path& folder = staging.path();
+  writeFileAtomically((folder / "poses.tum").string(), trajectoryToTum(poses));
+  writeFileAtomically((folder / "keyframes.tum").string(), trajectoryToTum(keyframe_poses));
+  writeFileAtomically((folder / "frames.csv").string(), table);
+  writeFileAtomically((folder / "map.ply").string(), sparseMapPly(odometry.keyframes()));
+  writeFileAtomically((folder / "summary.json").string(), summary.dump(2) + "\n");
+  staging.commit();
+  std::printf("%s\n", summary.dump(2).c_str());
+}
+
+}  // namespace
+
+void addSlamCommand(CLI::App& app) {
+  auto o = std::make_shared<SlamOptions>();
+  CLI::App* slam = app.add_subcommand(
+      "slam",
+      "the dive's own camera poses from its stereo images: ORB corners on the equalised luminance, found again in "
+      "the right image along their refractive epipolar curves and triangulated through the exact model; each "
+      "frame's motion against the latest keyframe by RANSAC on the landmarks' points, refined on the exact "
+      "refractive reprojection error. Writes into --out (a new folder, whole or not at all): poses.tum (the "
+      "left camera's world_from_camera, every frame; the world is the first frame's camera), keyframes.tum, "
+      "frames.csv (each frame's status: tracked, relocalised or lost, its segment and inliers), map.ply (the "
+      "keyframes' landmarks) and summary.json.\n\n"
+      "Example:\n  hullmap slam demo-dive --out demo-dive/slam\n"
+      "  hullmap eval poses --gt demo-dive/ground_truth/poses.tum --est demo-dive/slam/poses.tum");
+  slam->add_option("dive", o->dive, "dive folder")->required();
+  slam->add_option("--out", o->output, "folder to write (must not exist)")->required();
+  slam->add_option("--min-depth-m", o->min_depth_m, "nearest surface searched for")
+      ->capture_default_str()
+      ->check(finiteIn(0.01, 100, "m"));
+  slam->add_option("--max-depth-m", o->max_depth_m, "farthest surface searched for")
+      ->capture_default_str()
+      ->check(finiteIn(0.01, 100, "m"));
+  slam->callback([o] { runSlam(*o); });
+}
+
+}  // namespace hullmap::cli

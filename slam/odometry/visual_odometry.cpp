@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "odometry/visual_odometry.h"
+
+#include <algorithm>
+
+#include "odometry/image_shift.h"
+
+namespace hullmap {
+
+std::string trackingStatusName(TrackingStatus status) {
+  switch (status) {
+    case TrackingStatus::kTracked:
+      return "tracked";
+    case TrackingStatus::kRelocalised:
+      return "relocalised";
+    case TrackingStatus::kLost:
+      return "lost";
+  }
+  return "lost";
+}
+
+VisualOdometry::VisualOdometry(const VisualOdometryOptions& options, const RigidTransform& world_from_first)
+    : options_(options), world_from_first_(world_from_first) {}
+
+TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig) {
+  const int frame = frame_++;
+  TrackedFrame result;
+  result.landmarks = static_cast<int>(features.size());
+  if (keyframes_.empty()) {
+    result.world_from_camera = world_from_first_;
+    result.keyframe = true;
+    keyframes_.push_back({frame, world_from_first_, std::move(features), 0});
+    last_pose_ = world_from_first_;
+    return result;
+  }
+  const std::uint64_t seed = static_cast<std::uint64_t>(frame) * 0x9E3779B97F4A7C15ull;
+  Keyframe& keyframe = keyframes_.back();
+  MotionEstimate estimate = estimateMotion(keyframe.features, features, rig, options_.motion, seed);
+  const Keyframe* reference = &keyframe;
+  if (!estimate.found && previous_) {
+    estimate = estimateMotion(previous_->features, features, rig, options_.motion, seed + 1);
+    reference = &*previous_;
+  }
+  // A jump too far for the descriptors alone (a lawn-mower survey's step
+  // to the next transect): matched again near where the image's shift
+  // puts each landmark, against the last frame measured.
+  if (!estimate.found) {
+    const Keyframe& last = previous_ ? *previous_ : keyframe;
+    const std::optional<Eigen::Vector2d> shift = imageShift(last.features.left_image, features.left_image);
+    if (shift) {
+      estimate = estimateMotion(last.features, features, rig, options_.motion, seed + 2, shift);
+      reference = &last;
+    }
+  }
+  result.matches = estimate.matches;
+  result.inliers = estimate.inliers;
+  result.rms_px = estimate.rms_px;
+  bool new_keyframe = false;
+  if (estimate.found) {
+    result.world_from_camera = reference->world_from_camera * estimate.earlier_from_later;
+    result.status = lost_in_a_row_ > 0 ? TrackingStatus::kRelocalised : TrackingStatus::kTracked;
+    lost_in_a_row_ = 0;
+    // Matched only through the frame before: the keyframe is out of reach.
+    if (reference == &keyframe && keyframe.first_inliers == 0) keyframe.first_inliers = estimate.inliers;
+    new_keyframe = reference != &keyframe || estimate.inliers < options_.keyframe_min_inliers ||
+                   estimate.inliers < options_.keyframe_overlap * keyframe.first_inliers;
+  } else {
+    // Predicted from the last motion, and flagged.
+    result.world_from_camera = last_pose_ * last_motion_;
+    result.world_from_camera.rotation.normalize();
+    result.status = TrackingStatus::kLost;
+    if (++lost_in_a_row_ >= options_.frames_lost_before_new_segment) {
+      ++segment_;
+      lost_in_a_row_ = 0;
+      new_keyframe = true;
+    }
+  }
+  result.segment = segment_;
+  last_motion_ = last_pose_.inverse() * result.world_from_camera;
+  last_pose_ = result.world_from_camera;
+  if (new_keyframe) {
+    result.keyframe = true;
+    keyframes_.push_back({frame, result.world_from_camera, std::move(features), 0});
+    previous_.reset();
+  } else if (estimate.found) {
+    previous_ = Keyframe{frame, result.world_from_camera, std::move(features), 0};
+  } else {
+    previous_.reset();  // a predicted pose is nothing to measure the next frame from
+  }
+  return result;
+}
+
+}  // namespace hullmap

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "odometry/motion_estimation.h"
+
+namespace hullmap {
+
+// Stereo visual odometry over keyframes: each frame's motion is found
+// against the latest keyframe (so that a rig hovering over one plate does
+// not add up the noise of every frame), and a frame becomes the next
+// keyframe when it shares too few landmarks with the present one.
+//
+// A frame that matches neither the keyframe nor the frame before it is
+// lost: its pose is predicted from the last motion and flagged, never
+// passed off as measured. The next frame that matches the keyframe again
+// is relocalised; where none does, tracking starts a new segment from
+// the predicted pose, and every pose of that segment carries its number,
+// since its offset from the ones before is only as good as the prediction.
+enum class TrackingStatus { kTracked, kRelocalised, kLost };
+std::string trackingStatusName(TrackingStatus status);
+
+struct VisualOdometryOptions {
+  MotionEstimationOptions motion;
+  // A new keyframe once the inliers against the present one fall below
+  // this share of those of the first frame tracked against it, or below
+  // this many.
+  double keyframe_overlap = 0.5;
+  int keyframe_min_inliers = 30;
+  // Lost frames in a row after which tracking gives up on the keyframe
+  // and starts a new segment.
+  int frames_lost_before_new_segment = 3;
+};
+
+struct TrackedFrame {
+  RigidTransform world_from_camera;  // left camera
+  TrackingStatus status = TrackingStatus::kTracked;
+  int segment = 0;
+  bool keyframe = false;
+  int landmarks = 0;          // stereo features of the frame
+  int matches = 0, inliers = 0;
+  double rms_px = 0;
+};
+
+class VisualOdometry {
+ public:
+  explicit VisualOdometry(const VisualOdometryOptions& options,
+                          const RigidTransform& world_from_first = RigidTransform{});
+
+  // The next frame's pose; `rig` with that frame's water. `features` are
+  // kept while it is the keyframe or the frame before the next.
+  TrackedFrame track(StereoFeatures features, const StereoRig& rig);
+
+  struct Keyframe {
+    int frame;
+    RigidTransform world_from_camera;
+    StereoFeatures features;
+    int first_inliers = 0;  // of the first frame tracked against it; 0 before
+  };
+  // The keyframes so far, the latest last (their landmarks: the sparse map).
+  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+
+ private:
+  VisualOdometryOptions options_;
+  RigidTransform world_from_first_;
+  std::vector<Keyframe> keyframes_;
+  std::optional<Keyframe> previous_;   // the last frame, when it is not the keyframe
+  RigidTransform last_pose_, last_motion_;  // world_from_camera of the last frame, and its motion from the one before
+  int frame_ = 0, segment_ = 0, lost_in_a_row_ = 0;
+};
+
+}  // namespace hullmap

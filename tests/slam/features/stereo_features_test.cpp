@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "features/stereo_features.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "rig/default_rig.h"
+#include "support/speckled_plate.h"
+
+namespace hullmap {
+namespace {
+
+using testing_support::SpeckledPlate;
+
+TEST(StereoFeatures, TriangulatesCornersOfAPlateWhereItLies) {
+  const StereoRig rig = defaultRig();
+  const PseudoRectification rectification(rig);
+  const EpipolarCurves curves(rectification);
+  const StereoSearch search(curves);
+  const SpeckledPlate plate(0.6);
+  const RigidTransform world_from_left;  // the world is the left camera's frame
+  const cv::Mat3b left = plate.image(PixelRays(rig.left, Channel::kGreen), world_from_left);
+  const cv::Mat3b right = plate.image(PixelRays(rig.right, Channel::kGreen), world_from_left * rig.right_from_left.inverse());
+  const StereoFeatures features = detectStereoFeatures(left, right, search);
+
+  ASSERT_GT(features.size(), 1000u);
+  EXPECT_GT(features.size(), 0.6 * features.corners) << "most corners are found along their curves";
+  EXPECT_EQ(features.descriptors.rows, static_cast<int>(features.size()));
+  // Each point against where its left pixel's water ray meets the plate.
+  std::vector<double> errors;
+  for (size_t k = 0; k < features.size(); ++k) {
+    const std::optional<Ray> ray = rig.left.backproject(features.left_pixels[k], Channel::kGreen);
+    ASSERT_TRUE(ray);
+    errors.push_back((features.points[k] - plate.hit(*ray, world_from_left)).norm());
+    // The covariance is mostly along the ray: depth is what stereo knows least.
+    EXPECT_GT(features.covariances[k](2, 2), features.covariances[k](0, 0));
+  }
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.0005) << "median error";
+  EXPECT_LT(errors[errors.size() * 95 / 100], 0.002) << "95th percentile";
+}
+
+TEST(StereoFeatures, FindsNothingInABlankViewAndRefusesWrongSizes) {
+  const StereoRig rig = defaultRig();
+  const PseudoRectification rectification(rig);
+  const EpipolarCurves curves(rectification);
+  const StereoSearch search(curves);
+  const ImageSize& size = rig.left.imageSize();
+  const cv::Mat3b blank(size.height, size.width, cv::Vec3b(40, 60, 50));
+  EXPECT_EQ(detectStereoFeatures(blank, blank, search).size(), 0u);
+  EXPECT_THROW(detectStereoFeatures(cv::Mat3b(100, 100), blank, search), InputError);
+}
+
+}  // namespace
+}  // namespace hullmap

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "odometry/visual_odometry.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "rig/default_rig.h"
+#include "support/speckled_plate.h"
+
+namespace hullmap {
+namespace {
+
+using testing_support::SpeckledPlate;
+
+TEST(VisualOdometry, TracksAlongAPlateAndFlagsABlackFrameAsLostNotMeasured) {
+  const StereoRig rig = defaultRig();
+  const PseudoRectification rectification(rig);
+  const EpipolarCurves curves(rectification);
+  const StereoSearch search(curves);
+  const SpeckledPlate plate(0.6);
+  const PixelRays left_rays(rig.left, Channel::kGreen), right_rays(rig.right, Channel::kGreen);
+  auto poseOf = [](int frame) {
+    RigidTransform pose;
+    pose.translation = Eigen::Vector3d(0.03 * frame, 0.002 * frame, 0);
+    pose.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.004 * frame, Eigen::Vector3d::UnitZ()));
+    return pose;
+  };
+  VisualOdometry odometry({});
+  const ImageSize& size = rig.left.imageSize();
+  for (int frame = 0; frame < 6; ++frame) {
+    const RigidTransform truth = poseOf(frame);
+    StereoFeatures features;
+    if (frame == 3) {  // the lights failed
+      const cv::Mat3b black(size.height, size.width, cv::Vec3b(0, 0, 0));
+      features = detectStereoFeatures(black, black, search);
+    } else {
+      features = detectStereoFeatures(plate.image(left_rays, truth),
+                                      plate.image(right_rays, truth * rig.right_from_left.inverse()), search);
+    }
+    const TrackedFrame tracked = odometry.track(std::move(features), rig);
+    if (frame == 3) {
+      EXPECT_EQ(tracked.status, TrackingStatus::kLost);
+      continue;
+    }
+    EXPECT_EQ(tracked.status, frame == 4 ? TrackingStatus::kRelocalised : TrackingStatus::kTracked) << frame;
+    EXPECT_EQ(tracked.segment, 0);
+    EXPECT_LT((tracked.world_from_camera.translation - truth.translation).norm(), 1e-3) << frame;
+    EXPECT_LT(tracked.world_from_camera.rotation.angularDistance(truth.rotation) * 180 / M_PI, 0.05) << frame;
+  }
+  EXPECT_GE(odometry.keyframes().size(), 1u);
+  EXPECT_EQ(odometry.keyframes().front().frame, 0);
+}
+
+}  // namespace
+}  // namespace hullmap
