@@ -97,6 +97,8 @@ void runSlam(const SlamOptions& options) {
   std::map<std::string, int> counts;
   std::vector<int> inliers;
   double tracking_s = 0;
+  std::optional<DepthBand> band;
+  size_t last_landmarks = 0;
   int segments = 0;
   Progress progress("slam", static_cast<long>(frames));
   const auto start = std::chrono::steady_clock::now();
@@ -104,7 +106,15 @@ void runSlam(const SlamOptions& options) {
     const auto [left, right] = next.get();
     if (k + 1 < frames) next = std::async(std::launch::async, readPair, k + 1);
     const auto tracking_start = std::chrono::steady_clock::now();
-    StereoFeatures features = detectStereoFeatures(left, right, searches.of(k), options.features);
+    // Searched first where the last frame's landmarks lie; over the whole
+    // working range where that finds under half as many (the hull fell
+    // away, or the view left it).
+    StereoFeatures features = detectStereoFeatures(left, right, searches.of(k), options.features, band);
+    if (band && features.size() < 0.5 * last_landmarks) {
+      features = detectStereoFeatures(left, right, searches.of(k), options.features);
+    }
+    band = landmarkDepthBand(features);
+    last_landmarks = features.size();
     const int corners = features.corners;
     const TrackedFrame tracked = odometry.track(std::move(features), searches.rig(k));
     tracking_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tracking_start).count();

@@ -28,7 +28,19 @@ if [ ! -e "$dive/stereo/000000.tiff" ]; then
   ./build/hullmap stereo pair --rig "$dive/rig.json" --left "$dive/left/000000.png" --right "$dive/right/000000.png" \
     --out "$dive/stereo/000000.tiff" --ply "$dive/stereo/000000.ply"
 fi
-# Fusion with the simulator's true poses (until SLAM gives a dive its own)
+# The dive's own poses from its images (written whole or not at all), and
+# how far they lie from the simulator's true ones.
+if [ ! -e "$dive/slam" ]; then
+  ./build/hullmap slam "$dive" --out "$dive/slam" > /dev/null
+fi
+if [ ! -e "$dive/report/pose_errors.json" ]; then
+  rm -f "$dive/report/pose_errors.png"  # left by a run stopped between the two
+  ./build/hullmap eval poses --gt "$dive/ground_truth/poses.tum" --est "$dive/slam/poses.tum" \
+    --plot "$dive/report/pose_errors.png" > "$dive/report/pose_errors.json.partial"
+  mv "$dive/report/pose_errors.json.partial" "$dive/report/pose_errors.json"
+fi
+# Fusion with the simulator's true poses (SLAM's world is its first frame's
+# camera, not the hull's, and has no navigation prior yet to tie them)
 # and meshing, each evaluated against the true hull. Each step is done
 # once: its output is written whole or not at all.
 mkdir -p "$dive/fusion"
@@ -84,4 +96,6 @@ echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth
   "$dive/report/mesh_errors.json and mesh_error_map.png (the mesh against the true hull)," \
   "$dive/texture/model.glb (the textured hull model: open it in any glTF viewer)," \
   "$dive/report/texture_quality.json (the texture against frames kept apart, beside a baseline)," \
-  "$dive/restored (frames 0 and 65 without chromatic aberration, and as a pinhole would see them)"
+  "$dive/restored (frames 0 and 65 without chromatic aberration, and as a pinhole would see them)," \
+  "$dive/slam (the dive's own poses.tum, each frame's status in frames.csv, the sparse map.ply)," \
+  "$dive/report/pose_errors.json and pose_errors.png (those poses against the true ones)"

@@ -70,14 +70,22 @@ bool normalise(float* values, int count) {
 // of a disparity (a parabola through the scores round the best).
 std::optional<Eigen::Vector2d> partnerAlongCurve(const Eigen::Vector2d& left, const cv::Mat1f& left_image,
                                                  const cv::Mat1f& right_image, const EpipolarCurves& curves,
-                                                 const StereoFeatureOptions& options) {
+                                                 const StereoFeatureOptions& options,
+                                                 const std::optional<DepthBand>& band) {
   const int r = options.window_radius_px, count = (2 * r + 1) * (2 * r + 1);
   std::vector<float> reference(count), candidate(count);
   if (!sampleWindow(left_image, left.x(), left.y(), r, reference.data()) || !normalise(reference.data(), count)) {
     return std::nullopt;
   }
-  const auto [farthest, nearest] = curves.disparityRange(left.x(), left.y());
+  auto [farthest, nearest] = curves.disparityRange(left.x(), left.y());
   if (!std::isfinite(farthest) || !std::isfinite(nearest)) return std::nullopt;
+  if (band) {
+    const std::optional<Eigen::Vector2d> far = curves.exactRightPixel(left, band->farthest_m);
+    const std::optional<Eigen::Vector2d> near = curves.exactRightPixel(left, band->nearest_m);
+    if (far) farthest = std::max(farthest, left.x() - far->x());
+    if (near) nearest = std::min(nearest, left.x() - near->x());
+    if (!(nearest > farthest)) return std::nullopt;
+  }
   const int first = static_cast<int>(std::floor(farthest)) - 1, last = static_cast<int>(std::ceil(nearest)) + 1;
   std::vector<float> scores(static_cast<size_t>(last - first + 1), -2.0f);
   auto rightAt = [&](double disparity) {
@@ -138,8 +146,17 @@ cv::Mat featureLuminance(const cv::Mat& image, double clahe_clip_limit) {
   return equalised;
 }
 
+std::optional<DepthBand> landmarkDepthBand(const StereoFeatures& features, double margin) {
+  if (features.size() < 50) return std::nullopt;
+  std::vector<double> depths;
+  for (const Eigen::Vector3d& point : features.points) depths.push_back(point.z());
+  std::sort(depths.begin(), depths.end());
+  const double nearest = depths[depths.size() * 2 / 100], farthest = depths[depths.size() * 98 / 100];
+  return DepthBand{nearest / margin, farthest * margin};
+}
+
 StereoFeatures detectStereoFeatures(const cv::Mat& left, const cv::Mat& right, const StereoSearch& search,
-                                    const StereoFeatureOptions& options) {
+                                    const StereoFeatureOptions& options, const std::optional<DepthBand>& band) {
   const PseudoRectification& rectification = search.rectification();
   const ImageSize& size = rectification.imageSize();
   for (const cv::Mat* image : {&left, &right}) {
@@ -177,7 +194,7 @@ StereoFeatures detectStereoFeatures(const cv::Mat& left, const cv::Mat& right, c
     const std::optional<Eigen::Vector2d> left_at = rectification.pseudoFromRaw(Side::kLeft, left_pixel, Channel::kGreen);
     if (!left_at) continue;
     const std::optional<Eigen::Vector2d> right_at =
-        partnerAlongCurve(*left_at, left_pseudo, right_pseudo, search.curves(), options);
+        partnerAlongCurve(*left_at, left_pseudo, right_pseudo, search.curves(), options, band);
     if (!right_at) continue;
     const std::optional<Eigen::Vector2d> right_pixel = rectification.rawFromPseudo(Side::kRight, *right_at, Channel::kGreen);
     if (!right_pixel) continue;

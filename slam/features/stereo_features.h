@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -75,7 +76,22 @@ class StereoSearch {
 // edges in a dark corner of the view count like those in its bright middle.
 cv::Mat featureLuminance(const cv::Mat& image, double clahe_clip_limit);
 
+// Where the surface is expected (left camera z, metres): the right image is
+// searched only at the disparities between, within the working range. A
+// frame's neighbour sees the hull at nearly its distance, and the band
+// spares most of the search (on the demo dive 0.46 to 0.78 m are 41 of the
+// working range's 234 disparities).
+struct DepthBand {
+  double nearest_m = 0, farthest_m = 0;
+};
+
+// The band of a frame's landmarks: their 2nd to 98th percentile of depth,
+// widened by `margin` (nearest / margin to farthest * margin); nothing
+// for fewer than 50 landmarks.
+std::optional<DepthBand> landmarkDepthBand(const StereoFeatures& features, double margin = 1.3);
+
 StereoFeatures detectStereoFeatures(const cv::Mat& left, const cv::Mat& right, const StereoSearch& search,
-                                    const StereoFeatureOptions& options = {});
+                                    const StereoFeatureOptions& options = {},
+                                    const std::optional<DepthBand>& band = std::nullopt);
 
 }  // namespace hullmap
