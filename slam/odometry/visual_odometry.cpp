@@ -80,6 +80,10 @@ TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig
   last_pose_ = result.world_from_camera;
   if (new_keyframe) {
     result.keyframe = true;
+    // A keyframe's images are needed while frames are tracked against it
+    // (6 MB at 1024 x 768); its landmarks stay for the map.
+    keyframe.features.left_image.release();
+    keyframe.features.right_image.release();
     keyframes_.push_back({frame, result.world_from_camera, std::move(features), 0});
     previous_.reset();
   } else if (estimate.found) {

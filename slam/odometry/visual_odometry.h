@@ -60,7 +60,8 @@ class VisualOdometry {
     StereoFeatures features;
     int first_inliers = 0;  // of the first frame tracked against it; 0 before
   };
-  // The keyframes so far, the latest last (their landmarks: the sparse map).
+  // The keyframes so far, the latest last (their landmarks: the sparse map;
+  // only the latest keeps its images).
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
 
  private:
