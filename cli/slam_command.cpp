@@ -30,7 +30,8 @@ struct SlamOptions {
 };
 
 // The stereo search (pseudo-rectification, epipolar curves, remap tables)
-// for each run of frames that share their water.
+// of the run of frames whose water the frame shares. Runs follow one
+// another in time (LoadedDive::frameRigs), so only the present one is kept.
 class SearchOfRuns {
  public:
   SearchOfRuns(const LoadedDive& loaded, const SlamOptions& options) : rigs_(loaded.frameRigs()) {
@@ -39,25 +40,28 @@ class SearchOfRuns {
   }
   const StereoSearch& of(size_t frame) {
     const size_t run = rigs_.run_of[frame];
-    auto found = searches_.find(run);
-    if (found == searches_.end()) {
-      auto rectification = std::make_unique<PseudoRectification>(*rigs_.rig_of[frame], range_);
-      auto curves = std::make_unique<EpipolarCurves>(*rectification);
-      auto search = std::make_unique<StereoSearch>(*curves);
-      rectifications_.push_back(std::move(rectification));
-      curves_.push_back(std::move(curves));
-      found = searches_.emplace(run, std::move(search)).first;
+    if (!present_ || present_run_ != run) {
+      present_.reset();
+      present_ = std::make_unique<RunSearch>(*rigs_.rig_of[frame], range_);
+      present_run_ = run;
     }
-    return *found->second;
+    return present_->search;
   }
   const StereoRig& rig(size_t frame) const { return *rigs_.rig_of[frame]; }
 
  private:
+  // Built in place: the search refers to the curves, the curves to the rectification.
+  struct RunSearch {
+    RunSearch(const StereoRig& rig, const PseudoRectificationOptions& range)
+        : rectification(rig, range), curves(rectification), search(curves) {}
+    PseudoRectification rectification;
+    EpipolarCurves curves;
+    StereoSearch search;
+  };
   LoadedDive::FrameRigs rigs_;
   PseudoRectificationOptions range_;
-  std::vector<std::unique_ptr<PseudoRectification>> rectifications_;
-  std::vector<std::unique_ptr<EpipolarCurves>> curves_;
-  std::map<size_t, std::unique_ptr<StereoSearch>> searches_;
+  std::unique_ptr<RunSearch> present_;
+  size_t present_run_ = 0;
 };
 
 // The keyframes' landmarks in the world frame: the sparse map.

@@ -5,7 +5,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <map>
 #include <opencv2/features2d.hpp>
 #include <random>
@@ -39,18 +38,6 @@ Pairs matchDescriptors(const cv::Mat& earlier, const cv::Mat& later, const Motio
   return pairs;
 }
 
-// The bits in which two 256-bit ORB descriptors differ. (cv::norm does the
-// same through a dispatch and a trace region per call: a tenth of a
-// frame's time with millions of calls.)
-int hammingDistance(const cv::Mat& a, int row_a, const cv::Mat& b, int row_b) {
-  std::uint64_t words_a[4], words_b[4];
-  std::memcpy(words_a, a.ptr(row_a), sizeof words_a);
-  std::memcpy(words_b, b.ptr(row_b), sizeof words_b);
-  int bits = 0;
-  for (int w = 0; w < 4; ++w) bits += __builtin_popcountll(words_a[w] ^ words_b[w]);
-  return bits;
-}
-
 // Matches near where `shift` moves each earlier landmark in the later
 // left image: the best of the later landmarks within the radius, clearly
 // better than the second, and no better partner of that later landmark.
@@ -73,7 +60,8 @@ Pairs matchNear(const StereoFeatures& earlier, const StereoFeatures& later, cons
         if (found == cells.end()) continue;
         for (int j : found->second) {
           if ((later.left_pixels[j] - predicted).norm() > radius) continue;
-          const int distance = hammingDistance(earlier.descriptors, static_cast<int>(i), later.descriptors, j);
+          const int distance = static_cast<int>(cv::norm(earlier.descriptors.row(static_cast<int>(i)),
+                                                         later.descriptors.row(j), cv::NORM_HAMMING));
           if (distance < best_distance) {
             second_distance = best_distance;
             best_distance = distance;

@@ -6,24 +6,18 @@
 #include <algorithm>
 
 #include "core/error.h"
-#include "rig/default_rig.h"
-#include "support/speckled_plate.h"
+#include "support/plate_stereo.h"
 
 namespace hullmap {
 namespace {
 
-using testing_support::SpeckledPlate;
+using testing_support::PlateStereo;
 
 TEST(StereoFeatures, TriangulatesCornersOfAPlateWhereItLies) {
-  const StereoRig rig = defaultRig();
-  const PseudoRectification rectification(rig);
-  const EpipolarCurves curves(rectification);
-  const StereoSearch search(curves);
-  const SpeckledPlate plate(0.6);
+  const PlateStereo scene;
+  const StereoRig& rig = scene.rig;
   const RigidTransform world_from_left;  // the world is the left camera's frame
-  const cv::Mat3b left = plate.image(PixelRays(rig.left, Channel::kGreen), world_from_left);
-  const cv::Mat3b right = plate.image(PixelRays(rig.right, Channel::kGreen), world_from_left * rig.right_from_left.inverse());
-  const StereoFeatures features = detectStereoFeatures(left, right, search);
+  const StereoFeatures features = scene.featuresAt(world_from_left);
 
   ASSERT_GT(features.size(), 1000u);
   EXPECT_GT(features.size(), 0.6 * features.corners) << "most corners are found along their curves";
@@ -33,7 +27,7 @@ TEST(StereoFeatures, TriangulatesCornersOfAPlateWhereItLies) {
   for (size_t k = 0; k < features.size(); ++k) {
     const std::optional<Ray> ray = rig.left.backproject(features.left_pixels[k], Channel::kGreen);
     ASSERT_TRUE(ray);
-    errors.push_back((features.points[k] - plate.hit(*ray, world_from_left)).norm());
+    errors.push_back((features.points[k] - scene.plate.hit(*ray, world_from_left)).norm());
     // The covariance is mostly along the ray: depth is what stereo knows least.
     EXPECT_GT(features.covariances[k](2, 2), features.covariances[k](0, 0));
   }
@@ -43,14 +37,11 @@ TEST(StereoFeatures, TriangulatesCornersOfAPlateWhereItLies) {
 }
 
 TEST(StereoFeatures, FindsNothingInABlankViewAndRefusesWrongSizes) {
-  const StereoRig rig = defaultRig();
-  const PseudoRectification rectification(rig);
-  const EpipolarCurves curves(rectification);
-  const StereoSearch search(curves);
-  const ImageSize& size = rig.left.imageSize();
+  const PlateStereo scene;
+  const ImageSize& size = scene.rig.left.imageSize();
   const cv::Mat3b blank(size.height, size.width, cv::Vec3b(40, 60, 50));
-  EXPECT_EQ(detectStereoFeatures(blank, blank, search).size(), 0u);
-  EXPECT_THROW(detectStereoFeatures(cv::Mat3b(100, 100), blank, search), InputError);
+  EXPECT_EQ(detectStereoFeatures(blank, blank, scene.search).size(), 0u);
+  EXPECT_THROW(detectStereoFeatures(cv::Mat3b(100, 100), blank, scene.search), InputError);
 }
 
 }  // namespace

@@ -5,21 +5,16 @@
 
 #include <Eigen/Geometry>
 
-#include "rig/default_rig.h"
-#include "support/speckled_plate.h"
+#include "support/plate_stereo.h"
 
 namespace hullmap {
 namespace {
 
-using testing_support::SpeckledPlate;
+using testing_support::PlateStereo;
 
 TEST(VisualOdometry, TracksAlongAPlateAndFlagsABlackFrameAsLostNotMeasured) {
-  const StereoRig rig = defaultRig();
-  const PseudoRectification rectification(rig);
-  const EpipolarCurves curves(rectification);
-  const StereoSearch search(curves);
-  const SpeckledPlate plate(0.6);
-  const PixelRays left_rays(rig.left, Channel::kGreen), right_rays(rig.right, Channel::kGreen);
+  const PlateStereo scene;
+  const StereoRig& rig = scene.rig;
   auto poseOf = [](int frame) {
     RigidTransform pose;
     pose.translation = Eigen::Vector3d(0.03 * frame, 0.002 * frame, 0);
@@ -33,10 +28,9 @@ TEST(VisualOdometry, TracksAlongAPlateAndFlagsABlackFrameAsLostNotMeasured) {
     StereoFeatures features;
     if (frame == 3) {  // the lights failed
       const cv::Mat3b black(size.height, size.width, cv::Vec3b(0, 0, 0));
-      features = detectStereoFeatures(black, black, search);
+      features = detectStereoFeatures(black, black, scene.search);
     } else {
-      features = detectStereoFeatures(plate.image(left_rays, truth),
-                                      plate.image(right_rays, truth * rig.right_from_left.inverse()), search);
+      features = scene.featuresAt(truth);
     }
     const TrackedFrame tracked = odometry.track(std::move(features), rig);
     if (frame == 3) {
