@@ -18,48 +18,64 @@
 #include "dataset/trajectory.h"
 #include "number_checks.h"
 #include "odometry/visual_odometry.h"
+#include "stereo/perspective_rig.h"
 
 namespace hullmap::cli {
 namespace {
 
+enum class SlamModel { kRefractive, kPerspective };
+
 struct SlamOptions {
   std::string dive, output;
   double min_depth_m = 0.3, max_depth_m = 3.0;
+  SlamModel model = SlamModel::kRefractive;
+  // Where the perspective approximation is fitted; 0: the working range's
+  // reference distance (its harmonic mean), as the stereo benchmark does.
+  double perspective_fit_m = 0;
   StereoFeatureOptions features;
   VisualOdometryOptions odometry;
 };
 
-// The stereo search (pseudo-rectification, epipolar curves, remap tables)
-// of the run of frames whose water the frame shares. Runs follow one
+// The camera model (the exact rig, or its perspective approximation) and
+// its stereo search (pseudo-rectification, epipolar curves, remap tables)
+// for the run of frames whose water the frame shares. Runs follow one
 // another in time (LoadedDive::frameRigs), so only the present one is kept.
 class SearchOfRuns {
  public:
-  SearchOfRuns(const LoadedDive& loaded, const SlamOptions& options) : rigs_(loaded.frameRigs()) {
+  SearchOfRuns(const LoadedDive& loaded, const SlamOptions& options)
+      : rigs_(loaded.frameRigs()), model_(options.model) {
     range_.nearest_m = options.min_depth_m;
     range_.farthest_m = options.max_depth_m;
+    fit_m_ = options.perspective_fit_m > 0 ? options.perspective_fit_m
+                                           : 2 / (1 / options.min_depth_m + 1 / options.max_depth_m);
   }
-  const StereoSearch& of(size_t frame) {
-    const size_t run = rigs_.run_of[frame];
-    if (!present_ || present_run_ != run) {
-      present_.reset();
-      present_ = std::make_unique<RunSearch>(*rigs_.rig_of[frame], range_);
-      present_run_ = run;
-    }
-    return present_->search;
-  }
-  const StereoRig& rig(size_t frame) const { return *rigs_.rig_of[frame]; }
-
- private:
-  // Built in place: the search refers to the curves, the curves to the rectification.
   struct RunSearch {
-    RunSearch(const StereoRig& rig, const PseudoRectificationOptions& range)
-        : rectification(rig, range), curves(rectification), search(curves) {}
+    // Built in place: the search refers to the curves, the curves to the rectification.
+    RunSearch(StereoRig model_rig, const PseudoRectificationOptions& range)
+        : rig(std::move(model_rig)), rectification(rig, range), curves(rectification), search(curves) {}
+    StereoRig rig;
     PseudoRectification rectification;
     EpipolarCurves curves;
     StereoSearch search;
   };
+  const RunSearch& of(size_t frame) {
+    const size_t run = rigs_.run_of[frame];
+    if (!present_ || present_run_ != run) {
+      present_.reset();
+      const StereoRig& exact = *rigs_.rig_of[frame];
+      present_ = std::make_unique<RunSearch>(model_ == SlamModel::kPerspective ? perspectiveRig(exact, fit_m_) : exact,
+                                             range_);
+      present_run_ = run;
+    }
+    return *present_;
+  }
+  double perspectiveFitM() const { return fit_m_; }
+
+ private:
   LoadedDive::FrameRigs rigs_;
+  SlamModel model_;
   PseudoRectificationOptions range_;
+  double fit_m_ = 0;
   std::unique_ptr<RunSearch> present_;
   size_t present_run_ = 0;
 };
@@ -113,14 +129,15 @@ void runSlam(const SlamOptions& options) {
     // Searched first where the last frame's landmarks lie; over the whole
     // working range where that finds under half as many (the hull fell
     // away, or the view left it).
-    StereoFeatures features = detectStereoFeatures(left, right, searches.of(k), options.features, band);
+    const SearchOfRuns::RunSearch& run = searches.of(k);
+    StereoFeatures features = detectStereoFeatures(left, right, run.search, options.features, band);
     if (band && features.size() < 0.5 * last_landmarks) {
-      features = detectStereoFeatures(left, right, searches.of(k), options.features);
+      features = detectStereoFeatures(left, right, run.search, options.features);
     }
     band = landmarkDepthBand(features);
     last_landmarks = features.size();
     const int corners = features.corners;
-    const TrackedFrame tracked = odometry.track(std::move(features), searches.rig(k));
+    const TrackedFrame tracked = odometry.track(std::move(features), run.rig);
     tracking_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tracking_start).count();
 
     segments = std::max(segments, tracked.segment + 1);
@@ -153,7 +170,8 @@ void runSlam(const SlamOptions& options) {
       {"tracking_frames_per_second", tracking_s > 0 ? frames / tracking_s : 0.0},
       {"frames_per_second_with_decoding", wall_s > 0 ? frames / wall_s : 0.0},
       {"backend", "keyframe visual odometry (no bundle adjustment, no loop closure yet)"},
-      {"model", "refractive"}};
+      {"model", options.model == SlamModel::kPerspective ? "perspective" : "refractive"}};
+  if (options.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = searches.perspectiveFitM();
   const std::filesystem::path& folder = staging.path();
   writeFileAtomically((folder / "poses.tum").string(), trajectoryToTum(poses));
   writeFileAtomically((folder / "keyframes.tum").string(), trajectoryToTum(keyframe_poses));
@@ -186,6 +204,18 @@ void addSlamCommand(CLI::App& app) {
       ->check(finiteIn(0.01, 100, "m"));
   slam->add_option("--max-depth-m", o->max_depth_m, "farthest surface searched for")
       ->capture_default_str()
+      ->check(finiteIn(0.01, 100, "m"));
+  const std::map<std::string, SlamModel> models{{"refractive", SlamModel::kRefractive},
+                                                {"perspective", SlamModel::kPerspective}};
+  slam->add_option("--model", o->model,
+                   "camera model of the whole front end (stereo search, triangulation, motion): refractive (the "
+                   "exact flat-port model) or perspective (a pinhole with distortion fitted in water, the "
+                   "approximation to compare with)")
+      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
+      ->default_str("refractive");
+  slam->add_option("--perspective-fit-m", o->perspective_fit_m,
+                   "with --model perspective: the distance the pinhole is fitted at (default: the harmonic mean "
+                   "of --min-depth-m and --max-depth-m)")
       ->check(finiteIn(0.01, 100, "m"));
   slam->callback([o] { runSlam(*o); });
 }

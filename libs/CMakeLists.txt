@@ -29,7 +29,8 @@ add_library(hullmap_stereo
   stereo/triangulation.cpp
   stereo/pseudo_rectification.cpp
   stereo/epipolar_curves.cpp
-  stereo/covisibility.cpp)
+  stereo/covisibility.cpp
+  stereo/perspective_rig.cpp)
 target_link_libraries(hullmap_stereo PUBLIC hullmap_camera opencv_core PRIVATE OpenMP::OpenMP_CXX)
 
 add_library(hullmap_rig

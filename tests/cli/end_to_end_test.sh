@@ -331,6 +331,10 @@ check "slam writes its sparse map" grep -aq "element vertex" "$work/slam3/map.pl
 run 0 eval poses --gt "$poses3" --est "$work/slam3/poses.tum"
 check "the tiny dive's poses lie within 1 % of its path" \
   awk '/"ate_percent_of_path"/ { gsub(/,/, "", $2); found = 1; if ($2 > 1) exit 1 } END { exit !found }' "$work/out"
+run 0 slam "$work/sim3f" --out "$work/slam3p" --model perspective --perspective-fit-m 0.6
+check "slam says which camera model it ran on" grep -q '"model": "perspective"' "$work/slam3p/summary.json"
+run 2 slam "$work/sim3f" --out "$work/slam-x" --model pinhole
+check "an unknown camera model is named" grep -q "pinhole" "$work/err"
 run 2 slam "$work/sim3f" --out "$work/slam3"
 check "an existing slam folder is not overwritten" grep -q "slam3" "$work/err"
 run 2 slam "$work/no-such-dive" --out "$work/slam-x"
