@@ -20,7 +20,7 @@ namespace hullmap::cli {
 namespace {
 
 struct EvalPosesOptions {
-  std::string truth, estimate, plot;
+  std::string truth, estimate, plot, aligned;
   TrajectoryEvaluationOptions evaluation;
 };
 
@@ -100,6 +100,7 @@ void writeTrajectoryPlot(const std::string& path, const TrajectoryEvaluation& ev
 
 void runEvalPoses(const EvalPosesOptions& options) {
   if (!options.plot.empty()) checkNewFile(options.plot);
+  if (!options.aligned.empty()) checkNewFile(options.aligned);
   const std::vector<StampedPose> truth = parseTum(readFile(options.truth), options.truth);
   const std::vector<StampedPose> estimate = parseTum(readFile(options.estimate), options.estimate);
   const TrajectoryEvaluation evaluation = evaluateTrajectory(truth, estimate, options.evaluation);
@@ -125,6 +126,11 @@ void runEvalPoses(const EvalPosesOptions& options) {
   }
   report["rpe"] = rpe;
   if (!options.plot.empty()) writeTrajectoryPlot(options.plot, evaluation);
+  if (!options.aligned.empty()) {
+    std::vector<StampedPose> aligned = estimate;
+    for (StampedPose& pose : aligned) pose.world_from_camera = evaluation.truth_from_estimate * pose.world_from_camera;
+    writeFileAtomically(options.aligned, trajectoryToTum(aligned));
+  }
   std::printf("%s\n", report.dump(2).c_str());
 }
 
@@ -140,12 +146,15 @@ void addEvalPosesCommand(CLI::App& eval) {
       "JSON: ate_rmse_m (also mean, median, max), path_length_m (along the true path), ate_percent_of_path, and "
       "per length of path in rpe (1m, 2m, 5m) the mean relative pose error, rpe_translation_percent and "
       "rpe_rotation_deg_per_m (null where the path is shorter). --plot draws both paths and the error along "
-      "the path.\n\n"
+      "the path. --aligned writes every estimated pose moved by that one rigid motion into the truth's frame: a "
+      "model built with them can be compared with the true hull, its shape still the estimate's alone.\n\n"
       "Example:\n  hullmap eval poses --gt demo-dive/ground_truth/poses.tum --est demo-dive/slam/poses.tum "
       "--plot demo-dive/slam/poses.png");
   poses->add_option("--gt", o->truth, "the true poses (TUM)")->required()->check(CLI::ExistingFile);
   poses->add_option("--est", o->estimate, "the poses to measure (TUM)")->required()->check(CLI::ExistingFile);
   poses->add_option("--plot", o->plot, "PNG of both paths and the error along the path (must not exist)");
+  poses->add_option("--aligned", o->aligned,
+                    "TUM file of the estimate in the truth's frame, moved by the alignment (must not exist)");
   poses->add_option("--max-time-difference-s", o->evaluation.max_time_difference_s,
                     "largest time between paired poses")
       ->capture_default_str()

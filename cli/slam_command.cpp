@@ -112,7 +112,9 @@ void runSlam(const SlamOptions& options) {
     return std::pair{loaded.readColourImage(k, true), loaded.readColourImage(k, false)};
   };
   std::future<std::pair<cv::Mat3b, cv::Mat3b>> next = std::async(std::launch::async, readPair, 0);
-  std::vector<StampedPose> poses, keyframe_poses;
+  std::vector<double> adjustment_rms_px;
+  int adjusted_landmarks = 0;
+  double adjustment_s = 0;
   std::string table = "frame,timestamp_s,status,segment,keyframe,corners,landmarks,matches,inliers,rms_px\n";
   std::map<std::string, int> counts;
   std::vector<int> inliers;
@@ -142,8 +144,11 @@ void runSlam(const SlamOptions& options) {
 
     segments = std::max(segments, tracked.segment + 1);
     const double timestamp = loaded.dive.frames[k].timestamp_s;
-    poses.push_back({timestamp, tracked.world_from_camera});
-    if (tracked.keyframe) keyframe_poses.push_back({timestamp, tracked.world_from_camera});
+    if (tracked.adjustment && tracked.adjustment->observations > 0) {
+      adjustment_rms_px.push_back(tracked.adjustment->rms_after_px);
+      adjusted_landmarks += tracked.adjustment->landmarks;
+      adjustment_s += tracked.adjustment->seconds;
+    }
     const std::string status = trackingStatusName(tracked.status);
     ++counts[status];
     if (k > 0 && tracked.status != TrackingStatus::kLost) inliers.push_back(tracked.inliers);
@@ -157,7 +162,16 @@ void runSlam(const SlamOptions& options) {
   progress.finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  // Every frame moves with the keyframe it was tracked from, as the bundle
+  // adjustment left it.
+  const std::vector<RigidTransform> frame_poses = odometry.framePoses();
+  std::vector<StampedPose> poses, keyframe_poses;
+  for (size_t k = 0; k < frames; ++k) poses.push_back({loaded.dive.frames[k].timestamp_s, frame_poses[k]});
+  for (const VisualOdometry::Keyframe& keyframe : odometry.keyframes()) {
+    keyframe_poses.push_back({loaded.dive.frames[static_cast<size_t>(keyframe.frame)].timestamp_s, keyframe.world_from_camera});
+  }
   std::sort(inliers.begin(), inliers.end());
+  std::sort(adjustment_rms_px.begin(), adjustment_rms_px.end());
   nlohmann::json summary = {
       {"dive", options.dive},
       {"frames", frames},
@@ -169,7 +183,14 @@ void runSlam(const SlamOptions& options) {
       {"inliers_median", inliers.empty() ? 0 : inliers[inliers.size() / 2]},
       {"tracking_frames_per_second", tracking_s > 0 ? frames / tracking_s : 0.0},
       {"frames_per_second_with_decoding", wall_s > 0 ? frames / wall_s : 0.0},
-      {"backend", "keyframe visual odometry (no bundle adjustment, no loop closure yet)"},
+      {"backend", options.odometry.window.keyframes >= 2 ? "keyframe visual odometry and local bundle adjustment"
+                                                         : "keyframe visual odometry"},
+      {"local_bundle_adjustment",
+       {{"window_keyframes", options.odometry.window.keyframes >= 2 ? options.odometry.window.keyframes : 0},
+        {"runs", adjustment_rms_px.size()},
+        {"landmarks_mean", adjustment_rms_px.empty() ? 0.0 : double(adjusted_landmarks) / adjustment_rms_px.size()},
+        {"rms_px_median", adjustment_rms_px.empty() ? 0.0 : adjustment_rms_px[adjustment_rms_px.size() / 2]},
+        {"seconds", adjustment_s}}},
       {"model", options.model == SlamModel::kPerspective ? "perspective" : "refractive"}};
   if (options.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = searches.perspectiveFitM();
   const std::filesystem::path& folder = staging.path();
@@ -213,6 +234,10 @@ void addSlamCommand(CLI::App& app) {
                    "approximation to compare with)")
       ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
       ->default_str("refractive");
+  slam->add_option("--window-keyframes", o->odometry.window.keyframes,
+                   "keyframes in the local bundle adjustment's sliding window (below 2: no bundle adjustment)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 20));
   slam->add_option("--perspective-fit-m", o->perspective_fit_m,
                    "with --model perspective: the distance the pinhole is fitted at (default: the harmonic mean "
                    "of --min-depth-m and --max-depth-m)")

@@ -33,18 +33,24 @@ fi
 if [ ! -e "$dive/slam" ]; then
   ./build/hullmap slam "$dive" --out "$dive/slam" > /dev/null
 fi
-if [ ! -e "$dive/report/pose_errors.json" ]; then
-  rm -f "$dive/report/pose_errors.png"  # left by a run stopped between the two
+# The evaluation also writes SLAM's poses moved by the one rigid motion
+# that best aligns them with the truth: the model built with them can then
+# be compared with the true hull, while its shape is SLAM's alone (a real
+# dive's stays in its first camera's frame).
+aligned=$dive/slam/poses_aligned_to_truth.tum
+if [ ! -e "$dive/report/pose_errors.json" ] || [ ! -e "$aligned" ]; then
+  rm -f "$dive/report/pose_errors.png" "$aligned"  # left by a run stopped between them
   ./build/hullmap eval poses --gt "$dive/ground_truth/poses.tum" --est "$dive/slam/poses.tum" \
-    --plot "$dive/report/pose_errors.png" > "$dive/report/pose_errors.json.partial"
+    --plot "$dive/report/pose_errors.png" --aligned "$aligned" > "$dive/report/pose_errors.json.partial"
   mv "$dive/report/pose_errors.json.partial" "$dive/report/pose_errors.json"
 fi
-# Fusion with the simulator's true poses (SLAM's world is its first frame's
-# camera, not the hull's, and has no navigation prior yet to tie them)
-# and meshing, each evaluated against the true hull. Each step is done
-# once: its output is written whole or not at all.
+# Fusion, meshing and texturing with SLAM's poses, each evaluated against
+# the true hull (the part of it the simulator's true depth maps saw, from
+# the true poses). Each step is done once: its output is written whole or
+# not at all.
 mkdir -p "$dive/fusion"
-poses=$dive/ground_truth/poses.tum
+poses=$aligned
+truth_poses=$dive/ground_truth/poses.tum
 if [ ! -e "$dive/fusion/cloud.ply" ]; then
   ./build/hullmap fuse "$dive" --depth "$dive/stereo/depth" --poses "$poses" --out "$dive/fusion/cloud.ply" \
     > "$dive/fusion/summary.json.partial"
@@ -52,7 +58,7 @@ if [ ! -e "$dive/fusion/cloud.ply" ]; then
 fi
 if [ ! -e "$dive/report/cloud_errors.json" ]; then
   ./build/hullmap eval mesh --gt "$dive/ground_truth/hull_mesh.ply" --est "$dive/fusion/cloud.ply" \
-    --seen-by "$dive/ground_truth/depth" --poses "$poses" --rig "$dive/rig.json" > "$dive/report/cloud_errors.json.partial"
+    --seen-by "$dive/ground_truth/depth" --poses "$truth_poses" --rig "$dive/rig.json" > "$dive/report/cloud_errors.json.partial"
   mv "$dive/report/cloud_errors.json.partial" "$dive/report/cloud_errors.json"
 fi
 mkdir -p "$dive/mesh"
@@ -63,7 +69,7 @@ fi
 if [ ! -e "$dive/report/mesh_errors.json" ]; then
   rm -f "$dive/report/mesh_error_map.png"  # left by a run stopped between the two
   ./build/hullmap eval mesh --gt "$dive/ground_truth/hull_mesh.ply" --est "$dive/mesh/mesh.ply" \
-    --seen-by "$dive/ground_truth/depth" --poses "$poses" --rig "$dive/rig.json" \
+    --seen-by "$dive/ground_truth/depth" --poses "$truth_poses" --rig "$dive/rig.json" \
     --error-map "$dive/report/mesh_error_map.png" > "$dive/report/mesh_errors.json.partial"
   mv "$dive/report/mesh_errors.json.partial" "$dive/report/mesh_errors.json"
 fi

@@ -6,8 +6,10 @@ add_library(hullmap_slam
   odometry/image_shift.cpp
   odometry/motion_estimation.cpp
   odometry/visual_odometry.cpp
+  backend/local_bundle_adjustment.cpp
+  backend/keyframe_window.cpp
   evaluation/trajectory_evaluation.cpp)
 target_include_directories(hullmap_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_slam
   PUBLIC hullmap_dataset hullmap_geometry hullmap_rig opencv_core Eigen3::Eigen
-  PRIVATE opencv_imgproc opencv_features2d OpenMP::OpenMP_CXX)
+  PRIVATE Ceres::ceres opencv_imgproc opencv_features2d OpenMP::OpenMP_CXX)

@@ -38,10 +38,45 @@ Pairs matchDescriptors(const cv::Mat& earlier, const cv::Mat& later, const Motio
   return pairs;
 }
 
-// Matches near where `shift` moves each earlier landmark in the later
-// left image: the best of the later landmarks within the radius, clearly
+// Where the earlier landmarks' left corners lie in the later image, by
+// the motion the image's shift suggests: the rig moved without turning,
+// towards the hull by what the zoom says (at the landmarks' median depth)
+// and sideways so that the view's centre lands where the shift puts it;
+// each landmark's point is then projected through the exact model. The
+// zoom and shift themselves cannot follow the port's distortion across
+// the view (points moved a third of it come out up to 60 px off); the
+// model can. Nothing for a landmark that leaves the view.
+std::vector<std::optional<Eigen::Vector2d>> predictedByShift(const StereoFeatures& earlier, const ImageShift& shift,
+                                                             const StereoRig& rig) {
+  std::vector<std::optional<Eigen::Vector2d>> predicted(earlier.size());
+  if (earlier.size() == 0) return predicted;
+  std::vector<double> depths;
+  for (const Eigen::Vector3d& point : earlier.points) depths.push_back(point.z());
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  const double depth = depths[depths.size() / 2];
+  const std::optional<Ray> before = rig.left.backproject(shift.centre, Channel::kGreen);
+  const std::optional<Ray> after = rig.left.backproject(shift(shift.centre), Channel::kGreen);
+  std::optional<Eigen::Vector3d> seen_before, seen_after;
+  if (before && after) {
+    seen_before = before->pointAtZ(depth);
+    seen_after = after->pointAtZ(depth / shift.zoom);
+  }
+  if (!seen_before || !seen_after) {
+    for (size_t i = 0; i < earlier.size(); ++i) predicted[i] = shift(earlier.left_pixels[i]);
+    return predicted;
+  }
+  const Eigen::Vector3d later_origin = *seen_before - *seen_after;  // in the earlier camera's frame
+  for (size_t i = 0; i < earlier.size(); ++i) {
+    predicted[i] = rig.left.project(earlier.points[i] - later_origin, Channel::kGreen);
+  }
+  return predicted;
+}
+
+// Matches near where each earlier landmark is predicted in the later left
+// image: the best of the later landmarks within the radius, clearly
 // better than the second, and no better partner of that later landmark.
-Pairs matchNear(const StereoFeatures& earlier, const StereoFeatures& later, const Eigen::Vector2d& shift,
+Pairs matchNear(const StereoFeatures& earlier, const StereoFeatures& later,
+                const std::vector<std::optional<Eigen::Vector2d>>& predicted_pixels,
                 const MotionEstimationOptions& options) {
   const double radius = options.guided_radius_px;
   std::map<std::pair<int, int>, std::vector<int>> cells;
@@ -51,7 +86,8 @@ Pairs matchNear(const StereoFeatures& earlier, const StereoFeatures& later, cons
   for (size_t j = 0; j < later.size(); ++j) cells[cellOf(later.left_pixels[j])].push_back(static_cast<int>(j));
   std::map<int, std::pair<int, int>> best_of_later;  // later -> (distance, earlier)
   for (size_t i = 0; i < earlier.size(); ++i) {
-    const Eigen::Vector2d predicted = earlier.left_pixels[i] + shift;
+    if (!predicted_pixels[i]) continue;
+    const Eigen::Vector2d& predicted = *predicted_pixels[i];
     const auto [cx, cy] = cellOf(predicted);
     int best = -1, best_distance = 257, second_distance = 257;
     for (int y = cy - 1; y <= cy + 1; ++y) {
@@ -242,9 +278,9 @@ RigidTransform refined(const StereoFeatures& earlier, const StereoFeatures& late
 
 MotionEstimate estimateMotion(const StereoFeatures& earlier, const StereoFeatures& later, const StereoRig& rig,
                               const MotionEstimationOptions& options, std::uint64_t seed,
-                              const std::optional<Eigen::Vector2d>& image_shift) {
+                              const std::optional<ImageShift>& image_shift) {
   MotionEstimate estimate;
-  const Pairs pairs = image_shift ? matchNear(earlier, later, *image_shift, options)
+  const Pairs pairs = image_shift ? matchNear(earlier, later, predictedByShift(earlier, *image_shift, rig), options)
                                   : matchDescriptors(earlier.descriptors, later.descriptors, options);
   estimate.matches = static_cast<int>(pairs.size());
   if (pairs.size() < 3 || static_cast<int>(pairs.size()) < options.min_inliers) return estimate;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "features/stereo_features.h"
+#include "odometry/image_shift.h"
 
 namespace hullmap {
 
@@ -42,12 +43,12 @@ struct MotionEstimate {
 };
 
 // `seed` makes the RANSAC's samples repeatable (the frame's index, say).
-// `image_shift`, where given, is how far the left image moved (odometry/
+// `image_shift`, where given, is how the left image moved (odometry/
 // image_shift.h): the descriptors are then matched only near where it
 // puts each landmark, which finds pairs a whole-image match loses among
 // look-alikes.
 MotionEstimate estimateMotion(const StereoFeatures& earlier, const StereoFeatures& later, const StereoRig& rig,
                               const MotionEstimationOptions& options, std::uint64_t seed,
-                              const std::optional<Eigen::Vector2d>& image_shift = std::nullopt);
+                              const std::optional<ImageShift>& image_shift = std::nullopt);
 
 }  // namespace hullmap

@@ -20,7 +20,15 @@ std::string trackingStatusName(TrackingStatus status) {
 }
 
 VisualOdometry::VisualOdometry(const VisualOdometryOptions& options, const RigidTransform& world_from_first)
-    : options_(options), world_from_first_(world_from_first) {}
+    : options_(options), world_from_first_(world_from_first), window_(options.window) {}
+
+std::vector<RigidTransform> VisualOdometry::framePoses() const {
+  std::vector<RigidTransform> poses;
+  for (const FrameReference& reference : frames_) {
+    poses.push_back(keyframes_[reference.keyframe].world_from_camera * reference.keyframe_from_frame);
+  }
+  return poses;
+}
 
 TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig) {
   const int frame = frame_++;
@@ -30,6 +38,8 @@ TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig
     result.world_from_camera = world_from_first_;
     result.keyframe = true;
     keyframes_.push_back({frame, world_from_first_, std::move(features), 0});
+    frames_.push_back({0, RigidTransform{}});
+    if (options_.window.keyframes >= 2) window_.add(0, world_from_first_, keyframes_.back().features, rig);
     last_pose_ = world_from_first_;
     return result;
   }
@@ -46,7 +56,7 @@ TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig
   // puts each landmark, against the last frame measured.
   if (!estimate.found) {
     const Keyframe& last = previous_ ? *previous_ : keyframe;
-    const std::optional<Eigen::Vector2d> shift = imageShift(last.features.left_image, features.left_image);
+    const std::optional<ImageShift> shift = imageShift(last.features.left_image, features.left_image);
     if (shift) {
       estimate = estimateMotion(last.features, features, rig, options_.motion, seed + 2, shift);
       reference = &last;
@@ -55,9 +65,13 @@ TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig
   result.matches = estimate.matches;
   result.inliers = estimate.inliers;
   result.rms_px = estimate.rms_px;
-  bool new_keyframe = false;
+  bool new_keyframe = false, new_segment = false;
+  FrameReference relative{keyframes_.size() - 1, RigidTransform{}};
   if (estimate.found) {
     result.world_from_camera = reference->world_from_camera * estimate.earlier_from_later;
+    relative.keyframe_from_frame =
+        reference == &keyframe ? estimate.earlier_from_later
+                               : frames_[reference->frame].keyframe_from_frame * estimate.earlier_from_later;
     result.status = lost_in_a_row_ > 0 ? TrackingStatus::kRelocalised : TrackingStatus::kTracked;
     lost_in_a_row_ = 0;
     // Matched only through the frame before: the keyframe is out of reach.
@@ -69,8 +83,10 @@ TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig
     result.world_from_camera = last_pose_ * last_motion_;
     result.world_from_camera.rotation.normalize();
     result.status = TrackingStatus::kLost;
+    relative.keyframe_from_frame = keyframe.world_from_camera.inverse() * result.world_from_camera;
     if (++lost_in_a_row_ >= options_.frames_lost_before_new_segment) {
       ++segment_;
+      new_segment = true;
       lost_in_a_row_ = 0;
       new_keyframe = true;
     }
@@ -85,12 +101,22 @@ TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig
     keyframe.features.left_image.release();
     keyframe.features.right_image.release();
     keyframes_.push_back({frame, result.world_from_camera, std::move(features), 0});
+    relative = {keyframes_.size() - 1, RigidTransform{}};
     previous_.reset();
+    if (new_segment) window_.clear();  // nothing measured ties the segments together
+    if (options_.window.keyframes >= 2) {
+      result.adjustment = window_.add(static_cast<int>(keyframes_.size() - 1), result.world_from_camera,
+                                      keyframes_.back().features, rig);
+      for (const auto& [id, pose] : window_.poses()) keyframes_[static_cast<size_t>(id)].world_from_camera = pose;
+      result.world_from_camera = keyframes_.back().world_from_camera;
+      last_pose_ = result.world_from_camera;
+    }
   } else if (estimate.found) {
     previous_ = Keyframe{frame, result.world_from_camera, std::move(features), 0};
   } else {
     previous_.reset();  // a predicted pose is nothing to measure the next frame from
   }
+  frames_.push_back(relative);
   return result;
 }
 

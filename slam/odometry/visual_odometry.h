@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "backend/keyframe_window.h"
 #include "odometry/motion_estimation.h"
 
 namespace hullmap {
@@ -33,6 +34,9 @@ struct VisualOdometryOptions {
   // Lost frames in a row after which tracking gives up on the keyframe
   // and starts a new segment.
   int frames_lost_before_new_segment = 3;
+  // The local bundle adjustment over the latest keyframes, run whenever a
+  // keyframe is added (window.keyframes below 2: none).
+  KeyframeWindowOptions window;
 };
 
 struct TrackedFrame {
@@ -43,6 +47,8 @@ struct TrackedFrame {
   int landmarks = 0;          // stereo features of the frame
   int matches = 0, inliers = 0;
   double rms_px = 0;
+  // Of the local bundle adjustment, where the frame became a keyframe.
+  std::optional<BundleAdjustmentSummary> adjustment;
 };
 
 class VisualOdometry {
@@ -50,9 +56,13 @@ class VisualOdometry {
   explicit VisualOdometry(const VisualOdometryOptions& options,
                           const RigidTransform& world_from_first = RigidTransform{});
 
-  // The next frame's pose; `rig` with that frame's water. `features` are
-  // kept while it is the keyframe or the frame before the next.
+  // The next frame's pose as tracking found it; `rig` with that frame's
+  // water. `features` are kept while it is the keyframe or the frame before
+  // the next.
   TrackedFrame track(StereoFeatures features, const StereoRig& rig);
+  // Every frame's pose so far, with the keyframes as the bundle adjustment
+  // left them: each frame moves with the keyframe it was tracked from.
+  std::vector<RigidTransform> framePoses() const;
 
   struct Keyframe {
     int frame;
@@ -67,7 +77,14 @@ class VisualOdometry {
  private:
   VisualOdometryOptions options_;
   RigidTransform world_from_first_;
+  // Each frame's pose relative to a keyframe (an index into keyframes_).
+  struct FrameReference {
+    size_t keyframe;
+    RigidTransform keyframe_from_frame;
+  };
   std::vector<Keyframe> keyframes_;
+  std::vector<FrameReference> frames_;
+  KeyframeWindow window_;
   std::optional<Keyframe> previous_;   // the last frame, when it is not the keyframe
   RigidTransform last_pose_, last_motion_;  // world_from_camera of the last frame, and its motion from the one before
   int frame_ = 0, segment_ = 0, lost_in_a_row_ = 0;

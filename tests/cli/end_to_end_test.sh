@@ -316,6 +316,11 @@ check "the pose evaluation has the TUM figures" grep -q '"ate_percent_of_path"' 
 check "a moved copy of the truth has no error once aligned" \
   awk '/"ate_rmse_m"/ { gsub(/,/, "", $2); found = 1; if ($2 > 1e-6) exit 1 } END { exit !found }' "$work/out"
 check "the pose plot" test -s "$work/poses.png"
+run 0 eval poses --gt "$poses3" --est "$work/poses-moved.tum" --aligned "$work/poses-aligned.tum"
+check "the moved copy, aligned, is the truth again" \
+  awk 'FNR == 1 { file++ } /^#/ { next } file == 1 { x[++n] = $2; y[n] = $3; z[n] = $4; next }
+       { m++; if ((x[m] - $2)^2 + (y[m] - $3)^2 + (z[m] - $4)^2 > 1e-12) bad = 1 }
+       END { exit bad || m != n || n == 0 }' "$poses3" "$work/poses-aligned.tum"
 run 2 eval poses --gt "$poses3" --est "$work/poses-moved.tum" --plot "$work/poses.png"
 check "an existing plot is not overwritten" grep -q "poses.png" "$work/err"
 awk '/^#/ {next} {$1 += 100; print}' "$poses3" >"$work/poses-late.tum"

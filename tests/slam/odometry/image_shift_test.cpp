@@ -18,6 +18,21 @@ cv::Mat1f luminance(const cv::Mat3b& image) {
   return values;
 }
 
+// How far from where the shift puts the earlier view's centre the plate
+// point seen there truly lands in the later view. (One zoom and shift
+// cannot follow the port's distortion across the view: points moved a
+// third of it are off by up to 60 px; the motion estimation turns them
+// into a motion of the exact model for that.)
+double centreGuessErrorPx(const ImageShift& shift, const StereoRig& rig, const SpeckledPlate& plate,
+                          const RigidTransform& world_from_later) {
+  const ImageSize& size = rig.left.imageSize();
+  const Eigen::Vector2d centre(0.5 * size.width, 0.5 * size.height);
+  const std::optional<Ray> ray = rig.left.backproject(centre, Channel::kGreen);
+  const std::optional<Eigen::Vector2d> moved =
+      rig.left.project(world_from_later.inverse() * plate.hit(*ray, {}), Channel::kGreen);
+  return moved ? (shift(centre) - *moved).norm() : INFINITY;
+}
+
 TEST(ImageShift, FindsAJumpToTheNextTransect) {
   const StereoRig rig = defaultRig();
   const PixelRays rays(rig.left, Channel::kGreen);
@@ -25,20 +40,25 @@ TEST(ImageShift, FindsAJumpToTheNextTransect) {
   RigidTransform below;  // 25 cm down the plate: a third of the view
   below.translation = Eigen::Vector3d(0.01, 0.25, 0);
   const cv::Mat1f earlier = luminance(plate.image(rays, {})), later = luminance(plate.image(rays, below));
-  // Where the plate point at the image's centre moves to.
-  const ImageSize& size = rig.left.imageSize();
-  const Eigen::Vector2d centre(0.5 * size.width, 0.5 * size.height);
-  const std::optional<Ray> ray = rig.left.backproject(centre, Channel::kGreen);
-  ASSERT_TRUE(ray);
-  const Eigen::Vector3d point = plate.hit(*ray, {});
-  const std::optional<Eigen::Vector2d> moved = rig.left.project(below.inverse() * point, Channel::kGreen);
-  ASSERT_TRUE(moved);
-  const std::optional<Eigen::Vector2d> shift = imageShift(earlier, later);
+  const std::optional<ImageShift> shift = imageShift(earlier, later);
   ASSERT_TRUE(shift);
-  // One shift for a view the port magnifies less at its edges than at its
-  // centre (here 249 px where the centre moves 266): close enough for the
-  // guided match, which looks 48 px round it.
-  EXPECT_LT((*shift - (*moved - centre)).norm(), 24.0) << shift->transpose() << " vs " << (*moved - centre).transpose();
+  EXPECT_NEAR(shift->zoom, 1.0, 1e-9);
+  EXPECT_LT(centreGuessErrorPx(*shift, rig, plate, below), 24.0) << shift->shift.transpose();
+}
+
+// The next transect nearer the hull (0.6 to 0.45 m): its view is a third
+// larger.
+TEST(ImageShift, FindsTheZoomWhenTheHullComesNearer) {
+  const StereoRig rig = defaultRig();
+  const PixelRays rays(rig.left, Channel::kGreen);
+  const SpeckledPlate plate(0.6);
+  RigidTransform nearer;
+  nearer.translation = Eigen::Vector3d(0.01, 0.2, 0.15);
+  const cv::Mat1f earlier = luminance(plate.image(rays, {})), later = luminance(plate.image(rays, nearer));
+  const std::optional<ImageShift> shift = imageShift(earlier, later);
+  ASSERT_TRUE(shift);
+  EXPECT_GT(shift->zoom, 1.2);
+  EXPECT_LT(centreGuessErrorPx(*shift, rig, plate, nearer), 30.0) << shift->zoom << " " << shift->shift.transpose();
 }
 
 TEST(ImageShift, TrustsNoPeakBetweenUnrelatedOrBlankViews) {

@@ -36,12 +36,29 @@ TEST(MotionEstimation, MatchesNearWhereAnImageShiftPutsTheLandmarks) {
   const StereoFeatures earlier = scene.featuresAt({});
   const StereoFeatures later = scene.featuresAt(below);
   // Roughly how far the image moved (image_shift_test.cpp: 249 px down).
-  const MotionEstimate estimate = estimateMotion(earlier, later, scene.rig, {}, 1, Eigen::Vector2d(-10, -250));
+  const MotionEstimate estimate = estimateMotion(earlier, later, scene.rig, {}, 1, ImageShift{1, Eigen::Vector2d::Zero(), Eigen::Vector2d(-10, -250)});
   ASSERT_TRUE(estimate.found);
   EXPECT_GT(estimate.inliers, 50);
   EXPECT_LT((estimate.earlier_from_later.translation - below.translation).norm(), 5e-4);
   // A wrong guess, half a view off, pairs nothing.
-  EXPECT_FALSE(estimateMotion(earlier, later, scene.rig, {}, 1, Eigen::Vector2d(300, 250)).found);
+  EXPECT_FALSE(estimateMotion(earlier, later, scene.rig, {}, 1, ImageShift{1, Eigen::Vector2d::Zero(), Eigen::Vector2d(300, 250)}).found);
+}
+
+// The next transect 15 cm nearer the hull: a third larger, which the
+// image's zoom and shift guess and the exact model carries to the view's
+// edges.
+TEST(MotionEstimation, MatchesAcrossTheZoomOfANearerTransect) {
+  const PlateStereo scene;
+  RigidTransform nearer;
+  nearer.translation = Eigen::Vector3d(0.01, 0.2, 0.15);
+  const StereoFeatures earlier = scene.featuresAt({});
+  const StereoFeatures later = scene.featuresAt(nearer);
+  const std::optional<ImageShift> shift = imageShift(earlier.left_image, later.left_image);
+  ASSERT_TRUE(shift);
+  const MotionEstimate estimate = estimateMotion(earlier, later, scene.rig, {}, 1, shift);
+  ASSERT_TRUE(estimate.found);
+  EXPECT_GT(estimate.inliers, 50);
+  EXPECT_LT((estimate.earlier_from_later.translation - nearer.translation).norm(), 5e-4);
 }
 
 TEST(MotionEstimation, FindsNoMotionBetweenUnrelatedViews) {

@@ -44,6 +44,12 @@ TEST(VisualOdometry, TracksAlongAPlateAndFlagsABlackFrameAsLostNotMeasured) {
   }
   EXPECT_GE(odometry.keyframes().size(), 1u);
   EXPECT_EQ(odometry.keyframes().front().frame, 0);
+  // The poses once the keyframes are adjusted: every frame's, still on the truth.
+  const std::vector<RigidTransform> poses = odometry.framePoses();
+  ASSERT_EQ(poses.size(), 6u);
+  for (int frame : {0, 1, 2, 4, 5}) {
+    EXPECT_LT((poses[frame].translation - poseOf(frame).translation).norm(), 1e-3) << frame;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "backend/keyframe_window.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+namespace hullmap {
+namespace {
+
+std::optional<Eigen::Vector2d> projected(const StereoRig& rig, int side, const Eigen::Vector3d& in_left) {
+  return side == 0 ? rig.left.project(in_left, Channel::kGreen)
+                   : rig.right.project(rig.right_from_left * in_left, Channel::kGreen);
+}
+
+// Where `landmark`'s windows of `from`'s images lie in `to`'s, from where
+// the present poses put its point: a sighting per image found.
+template <typename Landmark, typename Entry, typename Sighting>
+void sight(const Landmark& landmark, const Entry& from, const Entry& to, const StereoRig& rig,
+           const PatchAlignmentOptions& options, std::vector<Sighting>& sightings) {
+  const Eigen::Vector3d in_left = to.world_from_camera.inverse() * landmark.world;
+  for (int side = 0; side < 2; ++side) {
+    const std::optional<Eigen::Vector2d> guess = projected(rig, side, in_left);
+    if (!guess) continue;
+    const std::optional<Eigen::Vector2d> found =
+        alignPatch(from.image[side], landmark.pixel[side], to.image[side], *guess, options);
+    if (found) sightings.push_back({to.id, side, *found});
+  }
+}
+
+}  // namespace
+
+BundleAdjustmentSummary KeyframeWindow::add(int id, const RigidTransform& world_from_camera,
+                                            const StereoFeatures& features, const StereoRig& rig) {
+  const auto start = std::chrono::steady_clock::now();
+  Entry entry{id, world_from_camera, {features.left_image, features.right_image}, {}};
+  // Per cell, the landmark whose point is best known (its covariance's trace).
+  std::map<std::pair<int, int>, size_t> best_of_cell;
+  for (size_t i = 0; i < features.size(); ++i) {
+    const std::pair<int, int> cell{static_cast<int>(features.left_pixels[i].x()) / options_.cell_px,
+                                   static_cast<int>(features.left_pixels[i].y()) / options_.cell_px};
+    const auto [at, inserted] = best_of_cell.emplace(cell, i);
+    if (!inserted && features.covariances[i].trace() < features.covariances[at->second].trace()) at->second = i;
+  }
+  for (const auto& [cell, i] : best_of_cell) {
+    entry.landmarks.push_back(
+        {{features.left_pixels[i], features.right_pixels[i]}, world_from_camera * features.points[i], {}});
+  }
+  window_.push_back(std::move(entry));
+  if (static_cast<int>(window_.size()) > options_.keyframes) {
+    const int gone = window_.front().id;
+    window_.pop_front();
+    for (Entry& kept : window_) {
+      for (Landmark& landmark : kept.landmarks) {
+        auto& seen = landmark.elsewhere;
+        seen.erase(std::remove_if(seen.begin(), seen.end(), [gone](const Sighting& s) { return s.keyframe_id == gone; }),
+                   seen.end());
+      }
+    }
+  }
+  lookForOthers(window_.back(), rig);
+  BundleAdjustmentSummary summary = adjust(rig);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+void KeyframeWindow::lookForOthers(Entry& latest, const StereoRig& rig) {
+  for (Entry& other : window_) {
+    if (&other == &latest) continue;
+    std::vector<Landmark>& theirs = other.landmarks;
+#pragma omp parallel for schedule(dynamic, 16)
+    for (size_t i = 0; i < theirs.size(); ++i) sight(theirs[i], other, latest, rig, options_.alignment, theirs[i].elsewhere);
+  }
+  std::vector<Landmark>& ours = latest.landmarks;
+#pragma omp parallel for schedule(dynamic, 16)
+  for (size_t i = 0; i < ours.size(); ++i) {
+    for (const Entry& other : window_) {
+      if (&other != &latest) sight(ours[i], latest, other, rig, options_.alignment, ours[i].elsewhere);
+    }
+  }
+}
+
+BundleAdjustmentSummary KeyframeWindow::adjust(const StereoRig& rig) {
+  if (window_.size() < 2) return {};
+  std::vector<BundleKeyframe> keyframes;
+  std::map<int, int> index_of;
+  for (size_t k = 0; k < window_.size(); ++k) {
+    keyframes.push_back({window_[k].world_from_camera, k == 0});
+    index_of[window_[k].id] = static_cast<int>(k);
+  }
+  // Only landmarks seen in another keyframe tie poses together.
+  std::vector<BundleLandmark> landmarks;
+  std::vector<Landmark*> sources;
+  for (size_t k = 0; k < window_.size(); ++k) {
+    for (Landmark& landmark : window_[k].landmarks) {
+      if (landmark.elsewhere.empty()) continue;
+      BundleLandmark problem{landmark.world, {{static_cast<int>(k), 0, landmark.pixel[0]},
+                                              {static_cast<int>(k), 1, landmark.pixel[1]}}};
+      for (const Sighting& s : landmark.elsewhere) problem.observations.push_back({index_of.at(s.keyframe_id), s.side, s.pixel});
+      landmarks.push_back(std::move(problem));
+      sources.push_back(&landmark);
+    }
+  }
+  const BundleAdjustmentSummary summary = adjustBundle(keyframes, landmarks, rig, options_.adjustment);
+  for (size_t k = 0; k < window_.size(); ++k) window_[k].world_from_camera = keyframes[k].world_from_camera;
+  // The adjusted points, and the sightings that still disagree dropped:
+  // all of a landmark's where its own keyframe no longer agrees.
+  for (size_t j = 0; j < landmarks.size(); ++j) {
+    Landmark& landmark = *sources[j];
+    landmark.world = landmarks[j].world;
+    const BundleKeyframe& own = keyframes[landmarks[j].observations[0].keyframe];
+    bool own_agrees = true;
+    for (int side = 0; side < 2; ++side) {
+      const std::optional<double> error = reprojectionErrorPx(own, landmark.world, side, landmark.pixel[side], rig);
+      own_agrees = own_agrees && error && *error <= options_.max_error_px;
+    }
+    auto& seen = landmark.elsewhere;
+    seen.erase(std::remove_if(seen.begin(), seen.end(),
+                              [&](const Sighting& s) {
+                                const std::optional<double> error = reprojectionErrorPx(
+                                    keyframes[index_of.at(s.keyframe_id)], landmark.world, s.side, s.pixel, rig);
+                                return !own_agrees || !error || *error > options_.max_error_px;
+                              }),
+               seen.end());
+  }
+  return summary;
+}
+
+std::vector<std::pair<int, RigidTransform>> KeyframeWindow::poses() const {
+  std::vector<std::pair<int, RigidTransform>> result;
+  for (const Entry& entry : window_) result.emplace_back(entry.id, entry.world_from_camera);
+  return result;
+}
+
+}  // namespace hullmap

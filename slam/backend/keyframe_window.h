@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <deque>
+#include <utility>
+#include <vector>
+
+#include "backend/local_bundle_adjustment.h"
+#include "features/stereo_features.h"
+#include "odometry/patch_alignment.h"
+
+namespace hullmap {
+
+// The sliding window of the latest keyframes that the local bundle
+// adjustment works on (as ORB-SLAM's local mapping does, Mur-Artal et al.
+// 2015, here on stereo keyframes and the refractive model).
+//
+// Each keyframe brings landmarks: its stereo features, at most one per
+// cell of the image so that the window is held by the whole view. A
+// landmark is seen in its own keyframe where its corner and its stereo
+// partner lie, and in every other keyframe of the window where its 13 x
+// 13 px windows of its own keyframe's images are found again (patch
+// alignment, from where the present poses project it): corners detected
+// anew in another keyframe are the same point only to a pixel or so,
+// windows found again to a few hundredths. So a landmark that stays in
+// view ties three, four or five keyframes together, not only the two a
+// frame-to-frame motion joins. The oldest keyframe of the window is held
+// fixed (the gauge); sightings more than `max_error_px` off after the
+// adjustment are dropped.
+struct KeyframeWindowOptions {
+  // On the demo dive 3, 4, 5 and 8 keyframes gave ATEs of 2.9 to 3.1 mm
+  // (3.9 mm without the adjustment); 3 costs least.
+  int keyframes = 3;
+  int cell_px = 48;  // one landmark per cell followed
+  double max_error_px = 3.0;
+  PatchAlignmentOptions alignment;
+  BundleAdjustmentOptions adjustment;
+};
+
+class KeyframeWindow {
+ public:
+  explicit KeyframeWindow(const KeyframeWindowOptions& options = {}) : options_(options) {}
+
+  // Adds the latest keyframe (`features` with their images), looks for the
+  // window's landmarks in its images and for its landmarks in the
+  // window's, drops the oldest keyframe beyond the window, and adjusts.
+  BundleAdjustmentSummary add(int id, const RigidTransform& world_from_camera, const StereoFeatures& features,
+                              const StereoRig& rig);
+  // Forgets every keyframe (tracking started a new segment: nothing ties
+  // it to the last one).
+  void clear() { window_.clear(); }
+  // The window's keyframes (their ids) and their poses, adjusted.
+  std::vector<std::pair<int, RigidTransform>> poses() const;
+
+ private:
+  struct Sighting {
+    int keyframe_id, side;
+    Eigen::Vector2d pixel;
+  };
+  struct Landmark {
+    Eigen::Vector2d pixel[2];  // in its own keyframe's left and right image
+    Eigen::Vector3d world;
+    std::vector<Sighting> elsewhere;  // in the window's other keyframes
+  };
+  struct Entry {
+    int id;
+    RigidTransform world_from_camera;
+    cv::Mat1f image[2];  // left, right (equalised luminance)
+    std::vector<Landmark> landmarks;
+  };
+  void lookForOthers(Entry& latest, const StereoRig& rig);
+  BundleAdjustmentSummary adjust(const StereoRig& rig);
+
+  KeyframeWindowOptions options_;
+  std::deque<Entry> window_;
+};
+
+}  // namespace hullmap
