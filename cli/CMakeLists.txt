@@ -31,6 +31,8 @@ add_library(hullmap_commands
   eval_texture_command.cpp
   eval_poses_command.cpp
   slam_command.cpp
+  slam_tracking.cpp
+  bench_slam.cpp
   number_checks.cpp
   eval_commands.cpp
   depth_errors.cpp

@@ -12,6 +12,7 @@
 
 #include "bench_mesh.h"
 #include "bench_render.h"
+#include "bench_slam.h"
 #include "bench_stereo.h"
 #include "camera/batch_projection.h"
 #include "camera/gauss_newton_projection.h"
@@ -179,6 +180,7 @@ void addBenchCommands(CLI::App& app) {
   addBenchRenderCommand(*bench);
   addBenchStereoCommand(*bench);
   addBenchMeshCommand(*bench);
+  addBenchSlamCommand(*bench);
 }
 
 }  // namespace hullmap::cli

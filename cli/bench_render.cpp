@@ -2,7 +2,6 @@
 #include "bench_render.h"
 
 #include <omp.h>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,6 +11,7 @@
 
 #include "core/progress.h"
 #include "core/robust_statistics.h"
+#include "process_memory.h"
 #include "rig/default_rig.h"
 #include "simulator/depth_render.h"
 #include "simulator/hull_dive_plan.h"
@@ -68,9 +68,7 @@ RenderBenchmark benchmarkRendering(const std::string& preset, int frames) {
   result.width = size.width;
   result.height = size.height;
   result.rays_per_second = 2.0 * size.width * size.height * result.samples_per_pixel * 3 / result.seconds_per_pair;
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  result.peak_resident_bytes = static_cast<std::size_t>(usage.ru_maxrss) * 1024;
+  result.peak_resident_bytes = static_cast<std::size_t>(peakResidentBytes());
   return result;
 }
 

@@ -20,7 +20,6 @@
 // whole grey levels). Each method is scored on all its pixels and on the
 // pixels every method returned, so that a method that returns only its
 // easy pixels gains nothing by it.
-#include <sys/resource.h>
 
 #include <array>
 #include <chrono>
@@ -45,6 +44,7 @@
 #include "dense_stereo/refractive_stereo.h"
 #include "dense_stereo/search_bounds.h"
 #include "depth_errors.h"
+#include "process_memory.h"
 #include "stereo/covisibility.h"
 #include "stereo_options.h"
 
@@ -292,8 +292,6 @@ void runStereoBenchmark(const BenchOptions& options) {
     progress.advance();
   }
   progress.finish();
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
   nlohmann::json report{
       {"benchmark", "stereo"},
       {"dive", options.dive},
@@ -312,7 +310,7 @@ void runStereoBenchmark(const BenchOptions& options) {
       {"matcher_over_sgbm_per_frame", medianRatio(matcher_s, sgbm_s)},
       {"model_bytes", stereo.modelMemoryBytes()},
       {"matcher_bytes_per_pair", static_cast<double>(workspace.bytes())},
-      {"peak_resident_bytes", static_cast<double>(usage.ru_maxrss) * 1024}};
+      {"peak_resident_bytes", peakResidentBytes()}};
   for (int m = 0; m < kMethods; ++m) {
     report[kMethodNames[m]] = all[m].summary();
     report["common_pixels"][kMethodNames[m]] = common[m].summary();

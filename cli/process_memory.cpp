@@ -2,6 +2,7 @@
 #include "process_memory.h"
 
 #include <malloc.h>
+#include <sys/resource.h>
 
 #include <cstdlib>
 #include <opencv2/core.hpp>
@@ -76,6 +77,12 @@ void prepareProcessMemory() {
   // static ones among them) still need it.
   static HugePageImageAllocator* const allocator = new HugePageImageAllocator;
   cv::Mat::setDefaultAllocator(allocator);
+}
+
+double peakResidentBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) * 1024;  // kB on Linux
 }
 
 }  // namespace hullmap::cli

@@ -12,4 +12,7 @@ namespace hullmap::cli {
 // once, and images of 2 MB or more lie on huge pages (core/huge_pages.h).
 void prepareProcessMemory();
 
+// The largest resident set the process has had so far (getrusage), bytes.
+double peakResidentBytes();
+
 }  // namespace hullmap::cli

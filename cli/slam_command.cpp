@@ -17,67 +17,14 @@
 #include "dataset/ply_file.h"
 #include "dataset/trajectory.h"
 #include "number_checks.h"
-#include "odometry/visual_odometry.h"
-#include "stereo/perspective_rig.h"
+#include "slam_tracking.h"
 
 namespace hullmap::cli {
 namespace {
 
-enum class SlamModel { kRefractive, kPerspective };
-
 struct SlamOptions {
   std::string dive, output;
-  double min_depth_m = 0.3, max_depth_m = 3.0;
-  SlamModel model = SlamModel::kRefractive;
-  // Where the perspective approximation is fitted; 0: the working range's
-  // reference distance (its harmonic mean), as the stereo benchmark does.
-  double perspective_fit_m = 0;
-  StereoFeatureOptions features;
-  VisualOdometryOptions odometry;
-};
-
-// The camera model (the exact rig, or its perspective approximation) and
-// its stereo search (pseudo-rectification, epipolar curves, remap tables)
-// for the run of frames whose water the frame shares. Runs follow one
-// another in time (LoadedDive::frameRigs), so only the present one is kept.
-class SearchOfRuns {
- public:
-  SearchOfRuns(const LoadedDive& loaded, const SlamOptions& options)
-      : rigs_(loaded.frameRigs()), model_(options.model) {
-    range_.nearest_m = options.min_depth_m;
-    range_.farthest_m = options.max_depth_m;
-    fit_m_ = options.perspective_fit_m > 0 ? options.perspective_fit_m
-                                           : 2 / (1 / options.min_depth_m + 1 / options.max_depth_m);
-  }
-  struct RunSearch {
-    // Built in place: the search refers to the curves, the curves to the rectification.
-    RunSearch(StereoRig model_rig, const PseudoRectificationOptions& range)
-        : rig(std::move(model_rig)), rectification(rig, range), curves(rectification), search(curves) {}
-    StereoRig rig;
-    PseudoRectification rectification;
-    EpipolarCurves curves;
-    StereoSearch search;
-  };
-  const RunSearch& of(size_t frame) {
-    const size_t run = rigs_.run_of[frame];
-    if (!present_ || present_run_ != run) {
-      present_.reset();
-      const StereoRig& exact = *rigs_.rig_of[frame];
-      present_ = std::make_unique<RunSearch>(model_ == SlamModel::kPerspective ? perspectiveRig(exact, fit_m_) : exact,
-                                             range_);
-      present_run_ = run;
-    }
-    return *present_;
-  }
-  double perspectiveFitM() const { return fit_m_; }
-
- private:
-  LoadedDive::FrameRigs rigs_;
-  SlamModel model_;
-  PseudoRectificationOptions range_;
-  double fit_m_ = 0;
-  std::unique_ptr<RunSearch> present_;
-  size_t present_run_ = 0;
+  SlamTrackingOptions tracking;
 };
 
 // The keyframes' landmarks in the world frame: the sparse map.
@@ -98,15 +45,11 @@ std::string sparseMapPly(const std::vector<VisualOdometry::Keyframe>& keyframes)
 }
 
 void runSlam(const SlamOptions& options) {
-  if (!(options.min_depth_m > 0 && options.max_depth_m > options.min_depth_m)) {
-    throw InputError("slam: --min-depth-m must be above 0 and below --max-depth-m");
-  }
   const LoadedDive loaded = loadDive(options.dive);
   printWarnings(loaded.warnings);
+  SlamTracking tracking(loaded, options.tracking);
   StagingFolder staging(options.output);
   const size_t frames = loaded.dive.frames.size();
-  SearchOfRuns searches(loaded, options);
-  VisualOdometry odometry(options.odometry);
 
   auto readPair = [&loaded](size_t k) {
     return std::pair{loaded.readColourImage(k, true), loaded.readColourImage(k, false)};
@@ -119,28 +62,16 @@ void runSlam(const SlamOptions& options) {
   std::map<std::string, int> counts;
   std::vector<int> inliers;
   double tracking_s = 0;
-  std::optional<DepthBand> band;
-  size_t last_landmarks = 0;
   int segments = 0;
   Progress progress("slam", static_cast<long>(frames));
   const auto start = std::chrono::steady_clock::now();
   for (size_t k = 0; k < frames; ++k) {
     const auto [left, right] = next.get();
     if (k + 1 < frames) next = std::async(std::launch::async, readPair, k + 1);
-    const auto tracking_start = std::chrono::steady_clock::now();
-    // Searched first where the last frame's landmarks lie; over the whole
-    // working range where that finds under half as many (the hull fell
-    // away, or the view left it).
-    const SearchOfRuns::RunSearch& run = searches.of(k);
-    StereoFeatures features = detectStereoFeatures(left, right, run.search, options.features, band);
-    if (band && features.size() < 0.5 * last_landmarks) {
-      features = detectStereoFeatures(left, right, run.search, options.features);
-    }
-    band = landmarkDepthBand(features);
-    last_landmarks = features.size();
-    const int corners = features.corners;
-    const TrackedFrame tracked = odometry.track(std::move(features), run.rig);
-    tracking_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tracking_start).count();
+    const SlamTracking::Step step = tracking.track(k, left, right);
+    const TrackedFrame& tracked = step.tracked;
+    const int corners = step.corners;
+    tracking_s += step.features_s + step.odometry_s;
 
     segments = std::max(segments, tracked.segment + 1);
     const double timestamp = loaded.dive.frames[k].timestamp_s;
@@ -164,10 +95,10 @@ void runSlam(const SlamOptions& options) {
 
   // Every frame moves with the keyframe it was tracked from, as the bundle
   // adjustment left it.
-  const std::vector<RigidTransform> frame_poses = odometry.framePoses();
+  const std::vector<RigidTransform> frame_poses = tracking.odometry().framePoses();
   std::vector<StampedPose> poses, keyframe_poses;
   for (size_t k = 0; k < frames; ++k) poses.push_back({loaded.dive.frames[k].timestamp_s, frame_poses[k]});
-  for (const VisualOdometry::Keyframe& keyframe : odometry.keyframes()) {
+  for (const VisualOdometry::Keyframe& keyframe : tracking.odometry().keyframes()) {
     keyframe_poses.push_back({loaded.dive.frames[static_cast<size_t>(keyframe.frame)].timestamp_s, keyframe.world_from_camera});
   }
   std::sort(inliers.begin(), inliers.end());
@@ -179,25 +110,25 @@ void runSlam(const SlamOptions& options) {
       {"frames_relocalised", counts["relocalised"]},
       {"frames_lost", counts["lost"]},
       {"segments", segments},
-      {"keyframes", odometry.keyframes().size()},
+      {"keyframes", tracking.odometry().keyframes().size()},
       {"inliers_median", inliers.empty() ? 0 : inliers[inliers.size() / 2]},
       {"tracking_frames_per_second", tracking_s > 0 ? frames / tracking_s : 0.0},
       {"frames_per_second_with_decoding", wall_s > 0 ? frames / wall_s : 0.0},
-      {"backend", options.odometry.window.keyframes >= 2 ? "keyframe visual odometry and local bundle adjustment"
+      {"backend", options.tracking.odometry.window.keyframes >= 2 ? "keyframe visual odometry and local bundle adjustment"
                                                          : "keyframe visual odometry"},
       {"local_bundle_adjustment",
-       {{"window_keyframes", options.odometry.window.keyframes >= 2 ? options.odometry.window.keyframes : 0},
+       {{"window_keyframes", options.tracking.odometry.window.keyframes >= 2 ? options.tracking.odometry.window.keyframes : 0},
         {"runs", adjustment_rms_px.size()},
         {"landmarks_mean", adjustment_rms_px.empty() ? 0.0 : double(adjusted_landmarks) / adjustment_rms_px.size()},
         {"rms_px_median", adjustment_rms_px.empty() ? 0.0 : adjustment_rms_px[adjustment_rms_px.size() / 2]},
         {"seconds", adjustment_s}}},
-      {"model", options.model == SlamModel::kPerspective ? "perspective" : "refractive"}};
-  if (options.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = searches.perspectiveFitM();
+      {"model", options.tracking.model == SlamModel::kPerspective ? "perspective" : "refractive"}};
+  if (options.tracking.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = tracking.perspectiveFitM();
   const std::filesystem::path& folder = staging.path();
   writeFileAtomically((folder / "poses.tum").string(), trajectoryToTum(poses));
   writeFileAtomically((folder / "keyframes.tum").string(), trajectoryToTum(keyframe_poses));
   writeFileAtomically((folder / "frames.csv").string(), table);
-  writeFileAtomically((folder / "map.ply").string(), sparseMapPly(odometry.keyframes()));
+  writeFileAtomically((folder / "map.ply").string(), sparseMapPly(tracking.odometry().keyframes()));
   writeFileAtomically((folder / "summary.json").string(), summary.dump(2) + "\n");
   staging.commit();
   std::printf("%s\n", summary.dump(2).c_str());
@@ -220,25 +151,25 @@ void addSlamCommand(CLI::App& app) {
       "  hullmap eval poses --gt demo-dive/ground_truth/poses.tum --est demo-dive/slam/poses.tum");
   slam->add_option("dive", o->dive, "dive folder")->required();
   slam->add_option("--out", o->output, "folder to write (must not exist)")->required();
-  slam->add_option("--min-depth-m", o->min_depth_m, "nearest surface searched for")
+  slam->add_option("--min-depth-m", o->tracking.min_depth_m, "nearest surface searched for")
       ->capture_default_str()
       ->check(finiteIn(0.01, 100, "m"));
-  slam->add_option("--max-depth-m", o->max_depth_m, "farthest surface searched for")
+  slam->add_option("--max-depth-m", o->tracking.max_depth_m, "farthest surface searched for")
       ->capture_default_str()
       ->check(finiteIn(0.01, 100, "m"));
   const std::map<std::string, SlamModel> models{{"refractive", SlamModel::kRefractive},
                                                 {"perspective", SlamModel::kPerspective}};
-  slam->add_option("--model", o->model,
+  slam->add_option("--model", o->tracking.model,
                    "camera model of the whole front end (stereo search, triangulation, motion): refractive (the "
                    "exact flat-port model) or perspective (a pinhole with distortion fitted in water, the "
                    "approximation to compare with)")
       ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
       ->default_str("refractive");
-  slam->add_option("--window-keyframes", o->odometry.window.keyframes,
+  slam->add_option("--window-keyframes", o->tracking.odometry.window.keyframes,
                    "keyframes in the local bundle adjustment's sliding window (below 2: no bundle adjustment)")
       ->capture_default_str()
       ->check(CLI::Range(0, 20));
-  slam->add_option("--perspective-fit-m", o->perspective_fit_m,
+  slam->add_option("--perspective-fit-m", o->tracking.perspective_fit_m,
                    "with --model perspective: the distance the pinhole is fitted at (default: the harmonic mean "
                    "of --min-depth-m and --max-depth-m)")
       ->check(finiteIn(0.01, 100, "m"));

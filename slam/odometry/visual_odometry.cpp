@@ -84,7 +84,10 @@ TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig
     result.world_from_camera.rotation.normalize();
     result.status = TrackingStatus::kLost;
     relative.keyframe_from_frame = keyframe.world_from_camera.inverse() * result.world_from_camera;
-    if (++lost_in_a_row_ >= options_.frames_lost_before_new_segment) {
+    // A new segment starts on a frame that has landmarks to track against
+    // (not on one of bare paint, say).
+    if (++lost_in_a_row_ >= options_.frames_lost_before_new_segment &&
+        static_cast<int>(features.size()) >= options_.keyframe_min_inliers) {
       ++segment_;
       new_segment = true;
       lost_in_a_row_ = 0;

@@ -32,7 +32,8 @@ struct VisualOdometryOptions {
   double keyframe_overlap = 0.5;
   int keyframe_min_inliers = 30;
   // Lost frames in a row after which tracking gives up on the keyframe
-  // and starts a new segment.
+  // and starts a new segment (on the first one after them with at least
+  // keyframe_min_inliers landmarks).
   int frames_lost_before_new_segment = 3;
   // The local bundle adjustment over the latest keyframes, run whenever a
   // keyframe is added (window.keyframes below 2: none).

@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses" "slam"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses" "slam" "bench slam"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -338,6 +338,8 @@ check "the tiny dive's poses lie within 1 % of its path" \
   awk '/"ate_percent_of_path"/ { gsub(/,/, "", $2); found = 1; if ($2 > 1) exit 1 } END { exit !found }' "$work/out"
 run 0 slam "$work/sim3f" --out "$work/slam3p" --model perspective --perspective-fit-m 0.6
 check "slam says which camera model it ran on" grep -q '"model": "perspective"' "$work/slam3p/summary.json"
+run 0 bench slam --dive "$work/sim3f" --frames 3 --repetitions 1 --json "$work/bench-slam.json"
+check "bench slam reports the tracking speed" grep -q '"tracking_frames_per_second_median"' "$work/bench-slam.json"
 run 2 slam "$work/sim3f" --out "$work/slam-x" --model pinhole
 check "an unknown camera model is named" grep -q "pinhole" "$work/err"
 run 2 slam "$work/sim3f" --out "$work/slam3"

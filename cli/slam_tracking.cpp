@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "slam_tracking.h"
+
+#include <chrono>
+
+#include "core/error.h"
+#include "stereo/perspective_rig.h"
+
+namespace hullmap::cli {
+
+// The camera model (the exact rig, or its perspective approximation) and
+// its stereo search (pseudo-rectification, epipolar curves, remap tables)
+// for the run of frames whose water the frame shares. Runs follow one
+// another in time (LoadedDive::frameRigs), so only the present one is
+// kept. Built in place: the search refers to the curves, the curves to
+// the rectification.
+struct SlamTracking::RunSearch {
+  RunSearch(StereoRig model_rig, const PseudoRectificationOptions& range)
+      : rig(std::move(model_rig)), rectification(rig, range), curves(rectification), search(curves) {}
+  StereoRig rig;
+  PseudoRectification rectification;
+  EpipolarCurves curves;
+  StereoSearch search;
+};
+
+SlamTracking::SlamTracking(const LoadedDive& loaded, const SlamTrackingOptions& options)
+    : options_(options), rigs_(loaded.frameRigs()), odometry_(options.odometry) {
+  if (!(options.min_depth_m > 0 && options.max_depth_m > options.min_depth_m)) {
+    throw InputError("slam: --min-depth-m must be above 0 and below --max-depth-m");
+  }
+  fit_m_ = options.perspective_fit_m > 0 ? options.perspective_fit_m
+                                         : 2 / (1 / options.min_depth_m + 1 / options.max_depth_m);
+}
+
+SlamTracking::~SlamTracking() = default;
+
+const SlamTracking::RunSearch& SlamTracking::searchOf(size_t frame) {
+  const size_t run = rigs_.run_of[frame];
+  if (!present_ || present_run_ != run) {
+    present_.reset();
+    PseudoRectificationOptions range;
+    range.nearest_m = options_.min_depth_m;
+    range.farthest_m = options_.max_depth_m;
+    const StereoRig& exact = *rigs_.rig_of[frame];
+    present_ = std::make_unique<RunSearch>(
+        options_.model == SlamModel::kPerspective ? perspectiveRig(exact, fit_m_) : exact, range);
+    present_run_ = run;
+  }
+  return *present_;
+}
+
+SlamTracking::Step SlamTracking::track(size_t frame, const cv::Mat3b& left, const cv::Mat3b& right) {
+  using Clock = std::chrono::steady_clock;
+  Step step;
+  const auto start = Clock::now();
+  // Searched first where the last frame's landmarks lie; over the whole
+  // working range where that finds under half as many (the hull fell
+  // away, or the view left it).
+  const RunSearch& run = searchOf(frame);
+  StereoFeatures features = detectStereoFeatures(left, right, run.search, options_.features, band_);
+  if (band_ && features.size() < 0.5 * last_landmarks_) {
+    features = detectStereoFeatures(left, right, run.search, options_.features);
+  }
+  band_ = landmarkDepthBand(features);
+  last_landmarks_ = features.size();
+  step.corners = features.corners;
+  const auto detected = Clock::now();
+  step.tracked = odometry_.track(std::move(features), run.rig);
+  step.features_s = std::chrono::duration<double>(detected - start).count();
+  step.odometry_s = std::chrono::duration<double>(Clock::now() - detected).count();
+  return step;
+}
+
+}  // namespace hullmap::cli

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "dataset/loaded_dive.h"
+#include "odometry/visual_odometry.h"
+
+namespace hullmap::cli {
+
+enum class SlamModel { kRefractive, kPerspective };
+
+struct SlamTrackingOptions {
+  double min_depth_m = 0.3, max_depth_m = 3.0;
+  SlamModel model = SlamModel::kRefractive;
+  // Where the perspective approximation is fitted; 0: the working range's
+  // reference distance (its harmonic mean), as the stereo benchmark does.
+  double perspective_fit_m = 0;
+  StereoFeatureOptions features;
+  VisualOdometryOptions odometry;
+};
+
+// What `hullmap slam` does with each frame, and `hullmap bench slam`
+// times: the stereo features found with the frame's camera model, then
+// tracked by the visual odometry and its bundle adjustment.
+class SlamTracking {
+ public:
+  // Throws InputError for an impossible depth range.
+  SlamTracking(const LoadedDive& loaded, const SlamTrackingOptions& options);
+  ~SlamTracking();
+
+  struct Step {
+    TrackedFrame tracked;
+    int corners = 0;
+    double features_s = 0, odometry_s = 0;  // the odometry's with its bundle adjustment
+  };
+  // Frame `frame` of the dive (its images as readColourImage gives them), in order.
+  Step track(size_t frame, const cv::Mat3b& left, const cv::Mat3b& right);
+
+  const VisualOdometry& odometry() const { return odometry_; }
+  double perspectiveFitM() const { return fit_m_; }
+
+ private:
+  struct RunSearch;
+  const RunSearch& searchOf(size_t frame);
+
+  SlamTrackingOptions options_;
+  LoadedDive::FrameRigs rigs_;
+  double fit_m_ = 0;
+  std::unique_ptr<RunSearch> present_;
+  size_t present_run_ = 0;
+  VisualOdometry odometry_;
+  std::optional<DepthBand> band_;
+  size_t last_landmarks_ = 0;
+};
+
+}  // namespace hullmap::cli
