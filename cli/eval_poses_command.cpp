@@ -114,7 +114,8 @@ void runEvalPoses(const EvalPosesOptions& options) {
                            {"ate_mean_m", evaluation.ate_mean_m},
                            {"ate_median_m", evaluation.ate_median_m},
                            {"ate_max_m", evaluation.ate_max_m},
-                           {"ate_percent_of_path", evaluation.ate_percent_of_path}};
+                           {"ate_percent_of_path", evaluation.ate_percent_of_path},
+                           {"scale", evaluation.scale}};
   nlohmann::json rpe = nlohmann::json::object();
   for (const RelativePoseError& error : evaluation.rpe) {
     char key[32];
@@ -128,7 +129,10 @@ void runEvalPoses(const EvalPosesOptions& options) {
   if (!options.plot.empty()) writeTrajectoryPlot(options.plot, evaluation);
   if (!options.aligned.empty()) {
     std::vector<StampedPose> aligned = estimate;
-    for (StampedPose& pose : aligned) pose.world_from_camera = evaluation.truth_from_estimate * pose.world_from_camera;
+    for (StampedPose& pose : aligned) {
+      pose.world_from_camera.translation *= evaluation.scale;
+      pose.world_from_camera = evaluation.truth_from_estimate * pose.world_from_camera;
+    }
     writeFileAtomically(options.aligned, trajectoryToTum(aligned));
   }
   std::printf("%s\n", report.dump(2).c_str());
@@ -153,6 +157,9 @@ void addEvalPosesCommand(CLI::App& eval) {
   poses->add_option("--gt", o->truth, "the true poses (TUM)")->required()->check(CLI::ExistingFile);
   poses->add_option("--est", o->estimate, "the poses to measure (TUM)")->required()->check(CLI::ExistingFile);
   poses->add_option("--plot", o->plot, "PNG of both paths and the error along the path (must not exist)");
+  poses->add_flag("--with-scale", o->evaluation.with_scale,
+                  "align with a scale as well (for a monocular estimate, e.g. COLMAP's): the estimate is scaled "
+                  "first by the similarity that fits best (Umeyama), reported as scale");
   poses->add_option("--aligned", o->aligned,
                     "TUM file of the estimate in the truth's frame, moved by the alignment (must not exist)");
   poses->add_option("--max-time-difference-s", o->evaluation.max_time_difference_s,

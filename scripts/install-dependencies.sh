@@ -18,6 +18,7 @@ packages=(
   libcgal-dev          # surface reconstruction (GPL: the reason hullmap is GPL-3.0-or-later)
   libopenmesh-dev      # mesh cleanup and quadric decimation
   python3-open3d       # the meshing peer that bench mesh runs beside hullmap
+  colmap               # the structure-from-motion peer that slam is compared with (scripts/peers/colmap_poses.py)
   libtinygltf-dev libstb-dev  # glTF export (tinygltf's header includes stb_image)
   libboost-graph-dev   # texturing's view selection: Boykov-Kolmogorov max-flow
 )

@@ -17,4 +17,13 @@ namespace hullmap {
 std::optional<RigidTransform> alignRigidly(const std::vector<Eigen::Vector3d>& from,
                                            const std::vector<Eigen::Vector3d>& to);
 
+// The same with a scale as well (Umeyama's similarity): to ~ s R from + t,
+// for a monocular trajectory, whose unit is unknown.
+struct SimilarityAlignment {
+  double scale = 1;
+  RigidTransform motion;  // applied after the scale
+};
+std::optional<SimilarityAlignment> alignSimilarly(const std::vector<Eigen::Vector3d>& from,
+                                                  const std::vector<Eigen::Vector3d>& to);
+
 }  // namespace hullmap

@@ -51,7 +51,8 @@ TrajectoryEvaluation evaluateTrajectory(const std::vector<StampedPose>& truth_po
   if (truth_poses.empty() || estimate_poses.empty()) {
     throw InputError("trajectory evaluation: both trajectories need poses");
   }
-  const std::vector<StampedPose> truth = sortedByTime(truth_poses), estimate = sortedByTime(estimate_poses);
+  const std::vector<StampedPose> truth = sortedByTime(truth_poses);
+  std::vector<StampedPose> estimate = sortedByTime(estimate_poses);
 
   // Pairs of mutually nearest poses in time, within the tolerance.
   std::vector<const StampedPose*> true_pairs, estimated_pairs;
@@ -78,6 +79,14 @@ TrajectoryEvaluation evaluateTrajectory(const std::vector<StampedPose>& truth_po
     result.path_m.push_back(path);
   }
   result.path_length_m = path;
+  if (options.with_scale) {
+    const std::optional<SimilarityAlignment> similarity = alignSimilarly(from, to);
+    if (similarity) {
+      result.scale = similarity->scale;
+      for (StampedPose& pose : estimate) pose.world_from_camera.translation *= result.scale;
+      for (Eigen::Vector3d& position : from) position *= result.scale;
+    }
+  }
   const std::optional<RigidTransform> alignment = alignRigidly(from, to);
   if (!alignment || !(path > 0)) {
     throw InputError("trajectory evaluation: the paired true poses all lie at one place; there is no path to align");

@@ -26,6 +26,11 @@ struct TrajectoryEvaluationOptions {
   // TUM tools' default).
   double max_time_difference_s = 0.02;
   std::vector<double> rpe_lengths_m = {1, 2, 5};
+  // Align with a scale as well, for a monocular estimate (structure from
+  // motion on one camera), whose unit is unknown: the estimate is scaled
+  // first, by the similarity that fits the positions best, and then
+  // measured as a metric one.
+  bool with_scale = false;
 };
 
 struct RelativePoseError {
@@ -42,7 +47,8 @@ struct TrajectoryEvaluation {
   std::vector<double> timestamps_s;
   std::vector<Eigen::Vector3d> truth_positions, aligned_positions;
   std::vector<double> path_m, error_m;
-  RigidTransform truth_from_estimate;  // the alignment
+  RigidTransform truth_from_estimate;  // the alignment, of the scaled estimate
+  double scale = 1;                    // the estimate's translations multiplied by this first
   double path_length_m = 0;
   double ate_rmse_m = 0, ate_mean_m = 0, ate_median_m = 0, ate_max_m = 0;
   double ate_percent_of_path = 0;

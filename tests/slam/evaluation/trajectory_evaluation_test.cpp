@@ -53,6 +53,25 @@ TEST(TrajectoryEvaluation, AnEstimateInAnotherWorldFrameHasNoError) {
   EXPECT_LT(recovered.rotation.angularDistance(Eigen::Quaterniond::Identity()), 1e-9);
 }
 
+// A monocular estimate: in another frame and a third of the size. Without
+// the scale that is an error; with it, none.
+TEST(TrajectoryEvaluation, AlignsAMonocularEstimateWithItsScale) {
+  std::vector<StampedPose> truth = straightPath(81);
+  std::vector<StampedPose> estimate = truth;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    truth[i].world_from_camera.translation.y() = 0.3 * std::sin(0.5 * static_cast<double>(i));
+    estimate[i].world_from_camera = someMotion() * truth[i].world_from_camera;
+    estimate[i].world_from_camera.translation /= 3;
+  }
+  EXPECT_GT(evaluateTrajectory(truth, estimate).ate_rmse_m, 0.1);
+  TrajectoryEvaluationOptions options;
+  options.with_scale = true;
+  const TrajectoryEvaluation evaluation = evaluateTrajectory(truth, estimate, options);
+  EXPECT_NEAR(evaluation.scale, 3.0, 1e-9);
+  EXPECT_LT(evaluation.ate_rmse_m, 1e-9);
+  for (const RelativePoseError& rpe : evaluation.rpe) EXPECT_LT(rpe.translation_percent, 1e-7);
+}
+
 TEST(TrajectoryEvaluation, AScaleDriftOfOnePercentReadsAsOnePercent) {
   // 10 m along x, the estimate 1 % too long.
   const std::vector<StampedPose> truth = straightPath(81);
