@@ -13,22 +13,19 @@ std::optional<Eigen::Vector2d> projected(const StereoRig& rig, int side, const E
                    : rig.right.project(rig.right_from_left * in_left, Channel::kGreen);
 }
 
-// Where `landmark`'s windows of `from`'s images lie in `to`'s, from where
-// the present poses put its point: a sighting per image found.
-template <typename Landmark, typename Entry, typename Sighting>
-void sight(const Landmark& landmark, const Entry& from, const Entry& to, const StereoRig& rig,
-           const PatchAlignmentOptions& options, std::vector<Sighting>& sightings) {
+}  // namespace
+
+void KeyframeWindow::sight(const Landmark& landmark, const Entry& from, const Entry& to, const StereoRig& rig,
+                           std::vector<Sighting>& sightings) const {
   const Eigen::Vector3d in_left = to.world_from_camera.inverse() * landmark.world;
   for (int side = 0; side < 2; ++side) {
     const std::optional<Eigen::Vector2d> guess = projected(rig, side, in_left);
     if (!guess) continue;
     const std::optional<Eigen::Vector2d> found =
-        alignPatch(from.image[side], landmark.pixel[side], to.image[side], *guess, options);
+        alignPatch(from.image[side], landmark.pixel[side], to.image[side], *guess, options_.alignment);
     if (found) sightings.push_back({to.id, side, *found});
   }
 }
-
-}  // namespace
 
 BundleAdjustmentSummary KeyframeWindow::add(int id, const RigidTransform& world_from_camera,
                                             const StereoFeatures& features, const StereoRig& rig) {
@@ -69,13 +66,13 @@ void KeyframeWindow::lookForOthers(Entry& latest, const StereoRig& rig) {
     if (&other == &latest) continue;
     std::vector<Landmark>& theirs = other.landmarks;
 #pragma omp parallel for schedule(dynamic, 16)
-    for (size_t i = 0; i < theirs.size(); ++i) sight(theirs[i], other, latest, rig, options_.alignment, theirs[i].elsewhere);
+    for (size_t i = 0; i < theirs.size(); ++i) sight(theirs[i], other, latest, rig, theirs[i].elsewhere);
   }
   std::vector<Landmark>& ours = latest.landmarks;
 #pragma omp parallel for schedule(dynamic, 16)
   for (size_t i = 0; i < ours.size(); ++i) {
     for (const Entry& other : window_) {
-      if (&other != &latest) sight(ours[i], latest, other, rig, options_.alignment, ours[i].elsewhere);
+      if (&other != &latest) sight(ours[i], latest, other, rig, ours[i].elsewhere);
     }
   }
 }

@@ -68,6 +68,10 @@ class KeyframeWindow {
     cv::Mat1f image[2];  // left, right (equalised luminance)
     std::vector<Landmark> landmarks;
   };
+  // Where `landmark`'s windows of `from`'s images lie in `to`'s, from where
+  // the present poses put its point: a sighting per image found.
+  void sight(const Landmark& landmark, const Entry& from, const Entry& to, const StereoRig& rig,
+             std::vector<Sighting>& sightings) const;
   void lookForOthers(Entry& latest, const StereoRig& rig);
   BundleAdjustmentSummary adjust(const StereoRig& rig);
 
