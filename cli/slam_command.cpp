@@ -17,6 +17,7 @@
 #include "dataset/ply_file.h"
 #include "dataset/trajectory.h"
 #include "number_checks.h"
+#include "odometry/lost_frames.h"
 #include "slam_tracking.h"
 
 namespace hullmap::cli {
@@ -58,48 +59,61 @@ void runSlam(const SlamOptions& options) {
   std::vector<double> adjustment_rms_px;
   int adjusted_landmarks = 0;
   double adjustment_s = 0;
-  std::string table = "frame,timestamp_s,status,segment,keyframe,corners,landmarks,matches,inliers,rms_px\n";
-  std::map<std::string, int> counts;
-  std::vector<int> inliers;
+  std::vector<TrackedFrame> tracked_frames;
+  std::vector<int> corners;
   double tracking_s = 0;
-  int segments = 0;
   Progress progress("slam", static_cast<long>(frames));
   const auto start = std::chrono::steady_clock::now();
   for (size_t k = 0; k < frames; ++k) {
     const auto [left, right] = next.get();
     if (k + 1 < frames) next = std::async(std::launch::async, readPair, k + 1);
-    const SlamTracking::Step step = tracking.track(k, left, right);
-    const TrackedFrame& tracked = step.tracked;
-    const int corners = step.corners;
+    SlamTracking::Step step = tracking.track(k, left, right);
     tracking_s += step.features_s + step.odometry_s;
-
-    segments = std::max(segments, tracked.segment + 1);
-    const double timestamp = loaded.dive.frames[k].timestamp_s;
+    const TrackedFrame& tracked = step.tracked;
     if (tracked.adjustment && tracked.adjustment->observations > 0) {
       adjustment_rms_px.push_back(tracked.adjustment->rms_after_px);
       adjusted_landmarks += tracked.adjustment->landmarks;
       adjustment_s += tracked.adjustment->seconds;
     }
-    const std::string status = trackingStatusName(tracked.status);
-    ++counts[status];
-    if (k > 0 && tracked.status != TrackingStatus::kLost) inliers.push_back(tracked.inliers);
-    char line[256];
-    std::snprintf(line, sizeof line, "%zu,%.9g,%s,%d,%d,%d,%d,%d,%d,%.3f\n", k, timestamp, status.c_str(),
-                  tracked.segment, tracked.keyframe ? 1 : 0, corners, tracked.landmarks, tracked.matches,
-                  tracked.inliers, tracked.rms_px);
-    table += line;
+    corners.push_back(step.corners);
+    tracked_frames.push_back(std::move(step.tracked));
     progress.advance();
   }
   progress.finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // Every frame moves with the keyframe it was tracked from, as the bundle
-  // adjustment left it.
-  const std::vector<RigidTransform> frame_poses = tracking.odometry().framePoses();
+  // adjustment left it; lost frames that tracking found its way back from
+  // are interpolated.
+  std::vector<RigidTransform> frame_poses = tracking.odometry().framePoses();
+  std::vector<double> timestamps;
+  std::vector<int> segment_of;
+  std::vector<TrackingStatus> statuses;
+  for (size_t k = 0; k < frames; ++k) {
+    timestamps.push_back(loaded.dive.frames[k].timestamp_s);
+    segment_of.push_back(tracked_frames[k].segment);
+    statuses.push_back(tracked_frames[k].status);
+  }
+  interpolateLostFrames(timestamps, segment_of, statuses, frame_poses);
+
+  std::string table = "frame,timestamp_s,status,segment,keyframe,corners,landmarks,matches,inliers,rms_px\n";
+  std::map<std::string, int> counts;
+  std::vector<int> inliers;
   std::vector<StampedPose> poses, keyframe_poses;
-  for (size_t k = 0; k < frames; ++k) poses.push_back({loaded.dive.frames[k].timestamp_s, frame_poses[k]});
+  for (size_t k = 0; k < frames; ++k) {
+    const TrackedFrame& tracked = tracked_frames[k];
+    const std::string status = trackingStatusName(statuses[k]);
+    ++counts[status];
+    if (k > 0 && tracked.status != TrackingStatus::kLost) inliers.push_back(tracked.inliers);
+    char line[256];
+    std::snprintf(line, sizeof line, "%zu,%.9g,%s,%d,%d,%d,%d,%d,%d,%.3f\n", k, timestamps[k], status.c_str(),
+                  tracked.segment, tracked.keyframe ? 1 : 0, corners[k], tracked.landmarks, tracked.matches,
+                  tracked.inliers, tracked.rms_px);
+    table += line;
+    poses.push_back({timestamps[k], frame_poses[k]});
+  }
   for (const VisualOdometry::Keyframe& keyframe : tracking.odometry().keyframes()) {
-    keyframe_poses.push_back({loaded.dive.frames[static_cast<size_t>(keyframe.frame)].timestamp_s, keyframe.world_from_camera});
+    keyframe_poses.push_back({timestamps[static_cast<size_t>(keyframe.frame)], keyframe.world_from_camera});
   }
   std::sort(inliers.begin(), inliers.end());
   std::sort(adjustment_rms_px.begin(), adjustment_rms_px.end());
@@ -108,8 +122,9 @@ void runSlam(const SlamOptions& options) {
       {"frames", frames},
       {"frames_tracked", counts["tracked"]},
       {"frames_relocalised", counts["relocalised"]},
+      {"frames_interpolated", counts["interpolated"]},
       {"frames_lost", counts["lost"]},
-      {"segments", segments},
+      {"segments", tracked_frames.empty() ? 0 : tracked_frames.back().segment + 1},
       {"keyframes", tracking.odometry().keyframes().size()},
       {"inliers_median", inliers.empty() ? 0 : inliers[inliers.size() / 2]},
       {"tracking_frames_per_second", tracking_s > 0 ? frames / tracking_s : 0.0},
@@ -146,7 +161,7 @@ void addSlamCommand(CLI::App& app) {
       "refractive reprojection error; the latest keyframes and their shared landmarks adjusted together by a local "
       "bundle adjustment (Ceres) on that error. Writes into --out (a new folder, whole or not at all): poses.tum (the "
       "left camera's world_from_camera, every frame; the world is the first frame's camera), keyframes.tum, "
-      "frames.csv (each frame's status: tracked, relocalised or lost, its segment and inliers), map.ply (the "
+      "frames.csv (each frame's status: tracked, relocalised, interpolated or lost, its segment and inliers), map.ply (the "
       "keyframes' landmarks) and summary.json.\n\n"
       "Example:\n  hullmap slam demo-dive --out demo-dive/slam\n"
       "  hullmap slam demo-dive --out demo-dive/slam-perspective --model perspective\n"

@@ -6,6 +6,7 @@ add_library(hullmap_slam
   odometry/image_shift.cpp
   odometry/motion_estimation.cpp
   odometry/visual_odometry.cpp
+  odometry/lost_frames.cpp
   backend/local_bundle_adjustment.cpp
   backend/keyframe_window.cpp
   evaluation/trajectory_evaluation.cpp)

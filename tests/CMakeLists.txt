@@ -122,5 +122,6 @@ hullmap_test(test_patch_alignment slam/odometry/patch_alignment_test.cpp hullmap
 hullmap_test(test_motion_estimation slam/odometry/motion_estimation_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_visual_odometry slam/odometry/visual_odometry_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_image_shift slam/odometry/image_shift_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_lost_frames slam/odometry/lost_frames_test.cpp hullmap_slam)
 hullmap_test(test_local_bundle_adjustment slam/backend/local_bundle_adjustment_test.cpp hullmap_slam hullmap_rig)
 hullmap_test(test_keyframe_window slam/backend/keyframe_window_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)

@@ -87,9 +87,13 @@ TrajectoryEvaluation evaluateTrajectory(const std::vector<StampedPose>& truth_po
       for (Eigen::Vector3d& position : from) position *= result.scale;
     }
   }
-  const std::optional<RigidTransform> alignment = alignRigidly(from, to);
-  if (!alignment || !(path > 0)) {
+  if (!(path > 0)) {
     throw InputError("trajectory evaluation: the paired true poses all lie at one place; there is no path to align");
+  }
+  const std::optional<RigidTransform> alignment = alignRigidly(from, to);
+  if (!alignment) {
+    throw InputError("trajectory evaluation: the paired estimated poses all lie at one place; there is nothing to "
+                     "align (did tracking lose every frame?)");
   }
   result.truth_from_estimate = *alignment;
 

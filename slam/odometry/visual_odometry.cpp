@@ -15,6 +15,8 @@ std::string trackingStatusName(TrackingStatus status) {
       return "relocalised";
     case TrackingStatus::kLost:
       return "lost";
+    case TrackingStatus::kInterpolated:
+      return "interpolated";
   }
   return "lost";
 }

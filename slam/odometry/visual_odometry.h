@@ -21,7 +21,9 @@ namespace hullmap {
 // is relocalised; where none does, tracking starts a new segment from
 // the predicted pose, and every pose of that segment carries its number,
 // since its offset from the ones before is only as good as the prediction.
-enum class TrackingStatus { kTracked, kRelocalised, kLost };
+// Interpolated: lost at the time, its pose interpolated afterwards between
+// measured frames either side (odometry/lost_frames.h).
+enum class TrackingStatus { kTracked, kRelocalised, kLost, kInterpolated };
 std::string trackingStatusName(TrackingStatus status);
 
 struct VisualOdometryOptions {

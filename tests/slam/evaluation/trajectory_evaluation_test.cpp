@@ -140,6 +140,13 @@ TEST(TrajectoryEvaluation, RefusesWhatCannotBeEvaluated) {
   std::vector<StampedPose> standing = truth;
   for (StampedPose& pose : standing) pose.world_from_camera.translation.setZero();
   EXPECT_THROW(evaluateTrajectory(standing, standing), InputError);
+  // An estimate that never moved (tracking lost every frame) is named as such.
+  try {
+    evaluateTrajectory(truth, standing);
+    ADD_FAILURE() << "an estimate at one place was evaluated";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("estimated poses all lie at one place"), std::string::npos) << error.what();
+  }
   TrajectoryEvaluationOptions bad;
   bad.rpe_lengths_m = {1, NAN};
   EXPECT_THROW(evaluateTrajectory(truth, truth, bad), InputError);
