@@ -347,6 +347,13 @@ check "an existing slam folder is not overwritten" grep -q "slam3" "$work/err"
 run 2 slam "$work/no-such-dive" --out "$work/slam-x"
 check "a missing dive is named" grep -q "no-such-dive" "$work/err"
 check "nothing is written for a refused slam" test ! -e "$work/slam-x"
+# A dive whose last right image is cut short: named, exit 2, nothing written.
+cp -r "$work/sim3f" "$work/sim3cut"
+last_right=$(ls "$work/sim3cut/right/" | tail -1)
+head -c 3000 "$work/sim3f/right/$last_right" >"$work/sim3cut/right/$last_right"
+run 2 slam "$work/sim3cut" --out "$work/slam-cut"
+check "slam names an unreadable image" grep -q "right/$last_right" "$work/err"
+check "nothing is written for a dive with an unreadable image" test ! -e "$work/slam-cut"
 # The unfused depth points lie on the true hull: nine in ten within 5 mm
 # (a pinhole back projection would put the image's edges centimetres off).
 run 0 points "$work/sim3f" --depth "$work/sim3f-depth" --poses "$poses3" --out "$work/points3.ply" --stride 4
