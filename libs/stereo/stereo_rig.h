@@ -34,6 +34,12 @@ struct StereoRig {
   RigidTransform right_from_left;
 
   double baselineM() const { return right_from_left.translation.norm(); }
+  // The camera of a side (0: left, 1: right), and a point of the left
+  // camera's frame in that camera's frame.
+  const RefractiveCamera& camera(int side) const { return side == 0 ? left : right; }
+  Eigen::Vector3d inCamera(int side, const Eigen::Vector3d& in_left) const {
+    return side == 0 ? in_left : right_from_left * in_left;
+  }
 };
 
 }  // namespace hullmap

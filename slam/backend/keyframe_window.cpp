@@ -6,20 +6,11 @@
 #include <map>
 
 namespace hullmap {
-namespace {
-
-std::optional<Eigen::Vector2d> projected(const StereoRig& rig, int side, const Eigen::Vector3d& in_left) {
-  return side == 0 ? rig.left.project(in_left, Channel::kGreen)
-                   : rig.right.project(rig.right_from_left * in_left, Channel::kGreen);
-}
-
-}  // namespace
-
 void KeyframeWindow::sight(const Landmark& landmark, const Entry& from, const Entry& to, const StereoRig& rig,
                            std::vector<Sighting>& sightings) const {
   const Eigen::Vector3d in_left = to.world_from_camera.inverse() * landmark.world;
   for (int side = 0; side < 2; ++side) {
-    const std::optional<Eigen::Vector2d> guess = projected(rig, side, in_left);
+    const std::optional<Eigen::Vector2d> guess = rig.camera(side).project(rig.inCamera(side, in_left), Channel::kGreen);
     if (!guess) continue;
     const std::optional<Eigen::Vector2d> found =
         alignPatch(from.image[side], landmark.pixel[side], to.image[side], *guess, options_.alignment);
@@ -101,24 +92,21 @@ BundleAdjustmentSummary KeyframeWindow::adjust(const StereoRig& rig) {
   const BundleAdjustmentSummary summary = adjustBundle(keyframes, landmarks, rig, options_.adjustment);
   for (size_t k = 0; k < window_.size(); ++k) window_[k].world_from_camera = keyframes[k].world_from_camera;
   // The adjusted points, and the sightings that still disagree dropped:
-  // all of a landmark's where its own keyframe no longer agrees.
+  // all of a landmark's where its own keyframe no longer agrees. A
+  // landmark's observations are its own two, then its sightings in order.
+  auto agrees = [this](const BundleObservation& o) {
+    return o.error_after_px && *o.error_after_px <= options_.max_error_px;
+  };
   for (size_t j = 0; j < landmarks.size(); ++j) {
     Landmark& landmark = *sources[j];
+    const std::vector<BundleObservation>& observed = landmarks[j].observations;
     landmark.world = landmarks[j].world;
-    const BundleKeyframe& own = keyframes[landmarks[j].observations[0].keyframe];
-    bool own_agrees = true;
-    for (int side = 0; side < 2; ++side) {
-      const std::optional<double> error = reprojectionErrorPx(own, landmark.world, side, landmark.pixel[side], rig);
-      own_agrees = own_agrees && error && *error <= options_.max_error_px;
+    const bool own_agrees = agrees(observed[0]) && agrees(observed[1]);
+    std::vector<Sighting> kept;
+    for (size_t i = 0; i < landmark.elsewhere.size(); ++i) {
+      if (own_agrees && agrees(observed[2 + i])) kept.push_back(landmark.elsewhere[i]);
     }
-    auto& seen = landmark.elsewhere;
-    seen.erase(std::remove_if(seen.begin(), seen.end(),
-                              [&](const Sighting& s) {
-                                const std::optional<double> error = reprojectionErrorPx(
-                                    keyframes[index_of.at(s.keyframe_id)], landmark.world, s.side, s.pixel, rig);
-                                return !own_agrees || !error || *error > options_.max_error_px;
-                              }),
-               seen.end());
+    landmark.elsewhere = std::move(kept);
   }
   return summary;
 }

@@ -38,12 +38,10 @@ class RefractiveReprojection : public ceres::SizedCostFunction<2, 6, 3> {
       in_left[i] = turned[i].a + update[3 + i];
       d_left_d_omega.row(i) = turned[i].v.transpose();
     }
-    const CameraModel& camera = side_ == 0 ? static_cast<const CameraModel&>(rig_.left) : rig_.right;
     const Eigen::Matrix3d to_side =
         side_ == 0 ? Eigen::Matrix3d::Identity() : rig_.right_from_left.rotation.toRotationMatrix();
-    const Eigen::Vector3d in_camera = side_ == 0 ? in_left : rig_.right_from_left * in_left;
-    const std::optional<ProjectionWithJacobian> projection =
-        camera.projectWithJacobian(in_camera, Channel::kGreen, ImageBounds::kUnbounded);
+    const std::optional<ProjectionWithJacobian> projection = rig_.camera(side_).projectWithJacobian(
+        rig_.inCamera(side_, in_left), Channel::kGreen, ImageBounds::kUnbounded);
     if (!projection) return false;
     Eigen::Map<Eigen::Vector2d> residual(residuals);
     residual = projection->pixel - seen_;
@@ -82,17 +80,17 @@ RigidTransform applied(const double* update, const RigidTransform& camera_from_w
   return result;
 }
 
-}  // namespace
-
+// The pixel error of one observation with the present pose and point.
 std::optional<double> reprojectionErrorPx(const BundleKeyframe& keyframe, const Eigen::Vector3d& world, int side,
                                           const Eigen::Vector2d& pixel, const StereoRig& rig) {
   const Eigen::Vector3d in_left = keyframe.world_from_camera.inverse() * world;
-  const CameraModel& camera = side == 0 ? static_cast<const CameraModel&>(rig.left) : rig.right;
-  const std::optional<ProjectionWithJacobian> projection = camera.projectWithJacobian(
-      side == 0 ? in_left : rig.right_from_left * in_left, Channel::kGreen, ImageBounds::kUnbounded);
+  const std::optional<ProjectionWithJacobian> projection =
+      rig.camera(side).projectWithJacobian(rig.inCamera(side, in_left), Channel::kGreen, ImageBounds::kUnbounded);
   if (!projection) return std::nullopt;
   return (projection->pixel - pixel).norm();
 }
+
+}  // namespace
 
 BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std::vector<BundleLandmark>& landmarks,
                                      const StereoRig& rig, const BundleAdjustmentOptions& options) {
@@ -120,7 +118,7 @@ BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std
     ++summary.landmarks;
     summary.observations += used;
   }
-  if (summary.observations == 0) return summary;
+  if (summary.observations == 0) return summary;  // and no observation has an error
   summary.rms_before_px = std::sqrt(squares / summary.observations);
   for (size_t k = 0; k < keyframes.size(); ++k) {
     if (keyframes[k].fixed && problem.HasParameterBlock(updates[k].data())) {
@@ -139,12 +137,11 @@ BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std
   }
   squares = 0;
   int counted = 0;
-  for (const BundleLandmark& landmark : landmarks) {
-    for (const BundleObservation& o : landmark.observations) {
-      const std::optional<double> error =
-          reprojectionErrorPx(keyframes[o.keyframe], landmark.world, o.side, o.pixel, rig);
-      if (!error) continue;
-      squares += *error * *error;
+  for (BundleLandmark& landmark : landmarks) {
+    for (BundleObservation& o : landmark.observations) {
+      o.error_after_px = reprojectionErrorPx(keyframes[o.keyframe], landmark.world, o.side, o.pixel, rig);
+      if (!o.error_after_px) continue;
+      squares += *o.error_after_px * *o.error_after_px;
       ++counted;
     }
   }

@@ -19,6 +19,9 @@ struct BundleObservation {
   int keyframe = 0;  // index into the problem's keyframes
   int side = 0;      // 0: left image, 1: right
   Eigen::Vector2d pixel;
+  // Set by adjustBundle: the pixel error with the adjusted pose and point;
+  // nothing where the point cannot be projected.
+  std::optional<double> error_after_px;
 };
 
 struct BundleLandmark {
@@ -44,14 +47,10 @@ struct BundleAdjustmentSummary {
   double seconds = 0;  // with the search for the sightings, where a caller adds it
 };
 
-// Refines `keyframes` and `landmarks` in place. Observations whose point
-// cannot be projected at the start are left out.
+// Refines `keyframes` and `landmarks` in place, and gives each
+// observation its error afterwards. Observations whose point cannot be
+// projected at the start are left out of the adjustment.
 BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std::vector<BundleLandmark>& landmarks,
                                      const StereoRig& rig, const BundleAdjustmentOptions& options = {});
-
-// The pixel error of one observation with the present poses and points;
-// nothing where the point cannot be projected.
-std::optional<double> reprojectionErrorPx(const BundleKeyframe& keyframe, const Eigen::Vector3d& world, int side,
-                                          const Eigen::Vector2d& pixel, const StereoRig& rig);
 
 }  // namespace hullmap

@@ -173,9 +173,8 @@ struct CrossSightings {
 };
 
 std::optional<Eigen::Vector2d> projected(const StereoRig& rig, int side, const Eigen::Vector3d& in_left) {
-  const CameraModel& camera = side == 0 ? static_cast<const CameraModel&>(rig.left) : rig.right;
-  const std::optional<ProjectionWithJacobian> projection = camera.projectWithJacobian(
-      side == 0 ? in_left : rig.right_from_left * in_left, Channel::kGreen, ImageBounds::kUnbounded);
+  const std::optional<ProjectionWithJacobian> projection =
+      rig.camera(side).projectWithJacobian(rig.inCamera(side, in_left), Channel::kGreen, ImageBounds::kUnbounded);
   if (!projection) return std::nullopt;
   return projection->pixel;
 }
@@ -214,10 +213,8 @@ std::vector<Observation> pairObservations(const StereoFeatures& earlier, const S
                      const std::optional<Eigen::Vector2d>* seen) {
     for (int side = 0; side < 2; ++side) {
       if (!seen[side]) continue;
-      const CameraModel& camera = side == 0 ? static_cast<const CameraModel&>(rig.left) : rig.right;
-      const Eigen::Vector3d point = side == 0 ? in_left : rig.right_from_left * in_left;
-      const std::optional<ProjectionWithJacobian> projection =
-          camera.projectWithJacobian(point, Channel::kGreen, ImageBounds::kUnbounded);
+      const std::optional<ProjectionWithJacobian> projection = rig.camera(side).projectWithJacobian(
+          rig.inCamera(side, in_left), Channel::kGreen, ImageBounds::kUnbounded);
       if (!projection) continue;
       const Eigen::Matrix<double, 3, 6> d_camera_point =
           side == 0 ? d_point : Eigen::Matrix<double, 3, 6>(right_rotation * d_point);
