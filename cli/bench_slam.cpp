@@ -21,7 +21,6 @@
 #include "core/error.h"
 #include "core/lanes.h"
 #include "core/progress.h"
-#include "number_checks.h"
 #include "process_memory.h"
 #include "slam_tracking.h"
 
@@ -84,7 +83,7 @@ void runSlamBenchmark(const BenchSlamOptions& options) {
       {"frames", frames},
       {"image_width", size.width},
       {"image_height", size.height},
-      {"model", options.tracking.model == SlamModel::kPerspective ? "perspective" : "refractive"},
+      {"model", slamModelName(options.tracking.model)},
       {"window_keyframes", options.tracking.odometry.window.keyframes},
       {"threads", omp_get_max_threads()},
       {"simd_doubles", kLanes},
@@ -115,15 +114,7 @@ void addBenchSlamCommand(CLI::App& bench) {
   command->add_option("--repetitions", o->repetitions, "times the frames are tracked")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
-  command->add_option("--window-keyframes", o->tracking.odometry.window.keyframes,
-                      "keyframes in the bundle adjustment's window (below 2: none)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 20));
-  const std::map<std::string, SlamModel> models{{"refractive", SlamModel::kRefractive},
-                                                {"perspective", SlamModel::kPerspective}};
-  command->add_option("--model", o->tracking.model, "camera model: refractive or perspective")
-      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
-      ->default_str("refractive");
+  addSlamTrackingOptions(*command, o->tracking);
   command->add_option("--json", o->json, "also write the report here (must not exist)");
   command->callback([o] { runSlamBenchmark(*o); });
 }

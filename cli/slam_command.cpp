@@ -16,7 +16,6 @@
 #include "dataset/loaded_dive.h"
 #include "dataset/ply_file.h"
 #include "dataset/trajectory.h"
-#include "number_checks.h"
 #include "odometry/lost_frames.h"
 #include "slam_tracking.h"
 
@@ -137,7 +136,7 @@ void runSlam(const SlamOptions& options) {
         {"landmarks_mean", adjustment_rms_px.empty() ? 0.0 : double(adjusted_landmarks) / adjustment_rms_px.size()},
         {"rms_px_median", adjustment_rms_px.empty() ? 0.0 : adjustment_rms_px[adjustment_rms_px.size() / 2]},
         {"seconds", adjustment_s}}},
-      {"model", options.tracking.model == SlamModel::kPerspective ? "perspective" : "refractive"}};
+      {"model", slamModelName(options.tracking.model)}};
   if (options.tracking.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = tracking.perspectiveFitM();
   const std::filesystem::path& folder = staging.path();
   writeFileAtomically((folder / "poses.tum").string(), trajectoryToTum(poses));
@@ -168,28 +167,7 @@ void addSlamCommand(CLI::App& app) {
       "  hullmap eval poses --gt demo-dive/ground_truth/poses.tum --est demo-dive/slam/poses.tum");
   slam->add_option("dive", o->dive, "dive folder")->required();
   slam->add_option("--out", o->output, "folder to write (must not exist)")->required();
-  slam->add_option("--min-depth-m", o->tracking.min_depth_m, "nearest surface searched for")
-      ->capture_default_str()
-      ->check(finiteIn(0.01, 100, "m"));
-  slam->add_option("--max-depth-m", o->tracking.max_depth_m, "farthest surface searched for")
-      ->capture_default_str()
-      ->check(finiteIn(0.01, 100, "m"));
-  const std::map<std::string, SlamModel> models{{"refractive", SlamModel::kRefractive},
-                                                {"perspective", SlamModel::kPerspective}};
-  slam->add_option("--model", o->tracking.model,
-                   "camera model of the whole front end (stereo search, triangulation, motion): refractive (the "
-                   "exact flat-port model) or perspective (a pinhole with distortion fitted in water, the "
-                   "approximation to compare with)")
-      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
-      ->default_str("refractive");
-  slam->add_option("--window-keyframes", o->tracking.odometry.window.keyframes,
-                   "keyframes in the local bundle adjustment's sliding window (below 2: no bundle adjustment)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 20));
-  slam->add_option("--perspective-fit-m", o->tracking.perspective_fit_m,
-                   "with --model perspective: the distance the pinhole is fitted at (default: the harmonic mean "
-                   "of --min-depth-m and --max-depth-m)")
-      ->check(finiteIn(0.01, 100, "m"));
+  addSlamTrackingOptions(*slam, o->tracking);
   slam->callback([o] { runSlam(*o); });
 }
 

@@ -2,11 +2,45 @@
 #include "slam_tracking.h"
 
 #include <chrono>
+#include <map>
 
 #include "core/error.h"
+#include "number_checks.h"
 #include "stereo/perspective_rig.h"
 
 namespace hullmap::cli {
+
+std::string slamModelName(SlamModel model) {
+  return model == SlamModel::kPerspective ? "perspective" : "refractive";
+}
+
+void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
+  command.add_option("--min-depth-m", options.min_depth_m, "nearest surface searched for")
+      ->capture_default_str()
+      ->check(finiteIn(0.01, 100, "m"));
+  command.add_option("--max-depth-m", options.max_depth_m, "farthest surface searched for")
+      ->capture_default_str()
+      ->check(finiteIn(0.01, 100, "m"));
+  const std::map<std::string, SlamModel> models{{slamModelName(SlamModel::kRefractive), SlamModel::kRefractive},
+                                                {slamModelName(SlamModel::kPerspective), SlamModel::kPerspective}};
+  command
+      .add_option("--model", options.model,
+                  "camera model of the whole front end (stereo search, triangulation, motion): refractive (the "
+                  "exact flat-port model) or perspective (a pinhole with distortion fitted in water, the "
+                  "approximation to compare with)")
+      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
+      ->default_str(slamModelName(options.model));
+  command
+      .add_option("--window-keyframes", options.odometry.window.keyframes,
+                  "keyframes in the local bundle adjustment's sliding window (below 2: no bundle adjustment)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 20));
+  command
+      .add_option("--perspective-fit-m", options.perspective_fit_m,
+                  "with --model perspective: the distance the pinhole is fitted at (default: the harmonic mean "
+                  "of --min-depth-m and --max-depth-m)")
+      ->check(finiteIn(0.01, 100, "m"));
+}
 
 // The camera model (the exact rig, or its perspective approximation) and
 // its stereo search (pseudo-rectification, epipolar curves, remap tables)

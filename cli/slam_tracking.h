@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 namespace hullmap::cli {
 
 enum class SlamModel { kRefractive, kPerspective };
+std::string slamModelName(SlamModel model);
 
 struct SlamTrackingOptions {
   double min_depth_m = 0.3, max_depth_m = 3.0;
@@ -21,6 +23,11 @@ struct SlamTrackingOptions {
   StereoFeatureOptions features;
   VisualOdometryOptions odometry;
 };
+
+// The options of the tracking, as `hullmap slam` and `hullmap bench slam`
+// both take them: the depth range, the camera model and where the
+// perspective one is fitted, the bundle adjustment's window.
+void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options);
 
 // What `hullmap slam` does with each frame, and `hullmap bench slam`
 // times: the stereo features found with the frame's camera model, then

@@ -31,14 +31,23 @@ RigidTransform someMotion() {
   return motion;
 }
 
-TEST(TrajectoryEvaluation, AnEstimateInAnotherWorldFrameHasNoError) {
-  std::vector<StampedPose> truth = straightPath(81);
-  std::vector<StampedPose> estimate = truth;
-  // A wavy path, so that the alignment has a plane to fix.
-  for (size_t i = 0; i < truth.size(); ++i) {
-    truth[i].world_from_camera.translation.y() = 0.3 * std::sin(0.5 * static_cast<double>(i));
-    estimate[i].world_from_camera = someMotion() * truth[i].world_from_camera;
+// The straight path made wavy, so that an alignment has a plane to fix,
+// and the same path seen from another world frame (someMotion).
+struct WavyPath {
+  std::vector<StampedPose> truth, moved;
+};
+WavyPath wavyPath() {
+  WavyPath path{straightPath(81), {}};
+  path.moved = path.truth;
+  for (size_t i = 0; i < path.truth.size(); ++i) {
+    path.truth[i].world_from_camera.translation.y() = 0.3 * std::sin(0.5 * static_cast<double>(i));
+    path.moved[i].world_from_camera = someMotion() * path.truth[i].world_from_camera;
   }
+  return path;
+}
+
+TEST(TrajectoryEvaluation, AnEstimateInAnotherWorldFrameHasNoError) {
+  const auto [truth, estimate] = wavyPath();
   const TrajectoryEvaluation evaluation = evaluateTrajectory(truth, estimate);
   EXPECT_EQ(evaluation.error_m.size(), truth.size());
   EXPECT_LT(evaluation.ate_rmse_m, 1e-9);
@@ -56,13 +65,8 @@ TEST(TrajectoryEvaluation, AnEstimateInAnotherWorldFrameHasNoError) {
 // A monocular estimate: in another frame and a third of the size. Without
 // the scale that is an error; with it, none.
 TEST(TrajectoryEvaluation, AlignsAMonocularEstimateWithItsScale) {
-  std::vector<StampedPose> truth = straightPath(81);
-  std::vector<StampedPose> estimate = truth;
-  for (size_t i = 0; i < truth.size(); ++i) {
-    truth[i].world_from_camera.translation.y() = 0.3 * std::sin(0.5 * static_cast<double>(i));
-    estimate[i].world_from_camera = someMotion() * truth[i].world_from_camera;
-    estimate[i].world_from_camera.translation /= 3;
-  }
+  auto [truth, estimate] = wavyPath();
+  for (StampedPose& pose : estimate) pose.world_from_camera.translation /= 3;
   EXPECT_GT(evaluateTrajectory(truth, estimate).ate_rmse_m, 0.1);
   TrajectoryEvaluationOptions options;
   options.with_scale = true;
