@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "geometry/rigid_update.h"
+
 namespace hullmap {
 namespace {
 
@@ -69,17 +71,6 @@ class RefractiveReprojection : public ceres::SizedCostFunction<2, 6, 3> {
   Eigen::Vector2d seen_;
 };
 
-RigidTransform applied(const double* update, const RigidTransform& camera_from_world) {
-  const Eigen::Vector3d omega(update[0], update[1], update[2]);
-  const double angle = omega.norm();
-  const Eigen::Quaterniond turn =
-      angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega / angle)) : Eigen::Quaterniond::Identity();
-  RigidTransform result;
-  result.rotation = (turn * camera_from_world.rotation).normalized();
-  result.translation = turn * camera_from_world.translation + Eigen::Vector3d(update[3], update[4], update[5]);
-  return result;
-}
-
 // The pixel error of one observation with the present pose and point.
 std::optional<double> reprojectionErrorPx(const BundleKeyframe& keyframe, const Eigen::Vector3d& world, int side,
                                           const Eigen::Vector2d& pixel, const StereoRig& rig) {
@@ -133,7 +124,11 @@ BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std
   ceres::Solve(solver, &problem, &report);
   summary.converged = report.termination_type == ceres::CONVERGENCE;
   for (size_t k = 0; k < keyframes.size(); ++k) {
-    keyframes[k].world_from_camera = applied(updates[k].data(), camera_from_world[k]).inverse();
+    const double* update = updates[k].data();
+    keyframes[k].world_from_camera =
+        updatedOnTheLeft(camera_from_world[k], Eigen::Vector3d(update[0], update[1], update[2]),
+                         Eigen::Vector3d(update[3], update[4], update[5]))
+            .inverse();
   }
   squares = 0;
   int counted = 0;

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "geometry/rigid_alignment.h"
+#include "geometry/rigid_update.h"
 #include "odometry/patch_alignment.h"
 
 namespace hullmap {
@@ -235,17 +236,6 @@ std::vector<Observation> pairObservations(const StereoFeatures& earlier, const S
   return observations;
 }
 
-RigidTransform updated(const RigidTransform& motion, const Eigen::Matrix<double, 6, 1>& delta) {
-  const Eigen::Vector3d omega = delta.head<3>();
-  const double angle = omega.norm();
-  const Eigen::Quaterniond turn =
-      angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega / angle)) : Eigen::Quaterniond::Identity();
-  RigidTransform result;
-  result.rotation = (turn * motion.rotation).normalized();
-  result.translation = turn * motion.translation + delta.tail<3>();
-  return result;
-}
-
 // Gauss-Newton with Huber weights on the pairs' reprojection errors.
 RigidTransform refined(const StereoFeatures& earlier, const StereoFeatures& later, const Pairs& pairs,
                        const std::vector<CrossSightings>& sightings, RigidTransform motion, const StereoRig& rig,
@@ -265,7 +255,7 @@ RigidTransform refined(const StereoFeatures& earlier, const StereoFeatures& late
     if (solver.info() != Eigen::Success) break;
     const Eigen::Matrix<double, 6, 1> delta = -solver.solve(gradient);
     if (!delta.allFinite()) break;
-    motion = updated(motion, delta);
+    motion = updatedOnTheLeft(motion, delta.head<3>(), delta.tail<3>());
     if (delta.head<3>().norm() < 1e-8 && delta.tail<3>().norm() < 1e-8) break;
   }
   return motion;
