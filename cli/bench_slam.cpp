@@ -21,6 +21,7 @@
 #include "core/error.h"
 #include "core/lanes.h"
 #include "core/progress.h"
+#include "core/robust_statistics.h"
 #include "process_memory.h"
 #include "slam_tracking.h"
 
@@ -32,11 +33,6 @@ struct BenchSlamOptions {
   int frames = 60, repetitions = 3;
   SlamTrackingOptions tracking;
 };
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
-}
 
 void runSlamBenchmark(const BenchSlamOptions& options) {
   const LoadedDive loaded = loadDive(options.dive);
