@@ -81,10 +81,6 @@ void runSlam(const SlamOptions& options) {
   progress.finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Every frame moves with the keyframe it was tracked from, as the bundle
-  // adjustment left it; lost frames that tracking found its way back from
-  // are interpolated.
-  std::vector<RigidTransform> frame_poses = tracking.odometry().framePoses();
   std::vector<double> timestamps;
   std::vector<int> segment_of;
   std::vector<TrackingStatus> statuses;
@@ -93,6 +89,11 @@ void runSlam(const SlamOptions& options) {
     segment_of.push_back(tracked_frames[k].segment);
     statuses.push_back(tracked_frames[k].status);
   }
+  const LoopClosureSummary loops = tracking.closeLoops(loaded, segment_of);
+  // Every frame moves with the keyframe it was tracked from, as the bundle
+  // adjustment and the loop closure left it; lost frames that tracking
+  // found its way back from are interpolated.
+  std::vector<RigidTransform> frame_poses = tracking.odometry().framePoses();
   interpolateLostFrames(timestamps, segment_of, statuses, frame_poses);
 
   std::string table = "frame,timestamp_s,status,segment,keyframe,corners,landmarks,matches,inliers,rms_px\n";
@@ -136,6 +137,14 @@ void runSlam(const SlamOptions& options) {
         {"landmarks_mean", adjustment_rms_px.empty() ? 0.0 : double(adjusted_landmarks) / adjustment_rms_px.size()},
         {"rms_px_median", adjustment_rms_px.empty() ? 0.0 : adjustment_rms_px[adjustment_rms_px.size() / 2]},
         {"seconds", adjustment_s}}},
+      {"loop_closure",
+       {{"enabled", options.tracking.close_loops},
+        {"candidates", loops.detection.candidates},
+        {"verified", loops.detection.verified},
+        {"closures", loops.closures},
+        {"largest_correction_m", loops.largest_correction_m},
+        {"pose_graph_edges", loops.pose_graph.edges},
+        {"seconds", loops.detection.seconds + loops.pose_graph.seconds}}},
       {"model", slamModelName(options.tracking.model)}};
   if (options.tracking.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = tracking.perspectiveFitM();
   const std::filesystem::path& folder = staging.path();

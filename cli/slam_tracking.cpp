@@ -36,6 +36,13 @@ void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
       ->capture_default_str()
       ->check(CLI::Range(0, 20));
   command
+      .add_option("--loop-closure", options.close_loops,
+                  "after tracking, find keyframes that see the same plates again (a survey's next transect) and "
+                  "spread the drift they reveal over the path by a pose graph (true or false; off by default: on the "
+                  "simulated dives its closures across transects are off by about 1 mm and 0.1 degrees, more than "
+                  "the odometry drifts, see the README)")
+      ->capture_default_str();
+  command
       .add_option("--perspective-fit-m", options.perspective_fit_m,
                   "with --model perspective: the distance the pinhole is fitted at (default: the harmonic mean "
                   "of --min-depth-m and --max-depth-m)")
@@ -49,9 +56,10 @@ void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
 // kept. Built in place: the search refers to the curves, the curves to
 // the rectification.
 struct SlamTracking::RunSearch {
-  RunSearch(StereoRig model_rig, const PseudoRectificationOptions& range)
-      : rig(std::move(model_rig)), rectification(rig, range), curves(rectification), search(curves) {}
-  StereoRig rig;
+  RunSearch(std::shared_ptr<const StereoRig> model_rig, const PseudoRectificationOptions& range)
+      : rig(*model_rig), model(std::move(model_rig)), rectification(rig, range), curves(rectification), search(curves) {}
+  const StereoRig& rig;
+  std::shared_ptr<const StereoRig> model;
   PseudoRectification rectification;
   EpipolarCurves curves;
   StereoSearch search;
@@ -76,8 +84,12 @@ const SlamTracking::RunSearch& SlamTracking::searchOf(size_t frame) {
     range.nearest_m = options_.min_depth_m;
     range.farthest_m = options_.max_depth_m;
     const StereoRig& exact = *rigs_.rig_of[frame];
-    present_ = std::make_unique<RunSearch>(
-        options_.model == SlamModel::kPerspective ? perspectiveRig(exact, fit_m_) : exact, range);
+    std::shared_ptr<const StereoRig>& model = model_rig_of_run_[run];
+    if (!model) {
+      model = options_.model == SlamModel::kPerspective ? std::make_shared<const StereoRig>(perspectiveRig(exact, fit_m_))
+                                                        : rigs_.rig_of[frame];
+    }
+    present_ = std::make_unique<RunSearch>(model, range);
     present_run_ = run;
   }
   return *present_;
@@ -103,6 +115,26 @@ SlamTracking::Step SlamTracking::track(size_t frame, const cv::Mat3b& left, cons
   step.features_s = std::chrono::duration<double>(detected - start).count();
   step.odometry_s = std::chrono::duration<double>(Clock::now() - detected).count();
   return step;
+}
+
+LoopClosureSummary SlamTracking::closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame) {
+  LoopClosureSummary summary;
+  if (!options_.close_loops) return summary;
+  const std::vector<VisualOdometry::Keyframe>& tracked = odometry_.keyframes();
+  std::vector<LoopClosureKeyframe> keyframes;
+  for (const VisualOdometry::Keyframe& keyframe : tracked) {
+    const size_t frame = static_cast<size_t>(keyframe.frame);
+    const StereoRig* rig = model_rig_of_run_.at(rigs_.run_of[frame]).get();
+    keyframes.push_back({{keyframe.world_from_camera, &keyframe.features, rig}, segment_of_frame.at(frame)});
+  }
+  // The images the features' windows were compared in, as detectStereoFeatures makes them.
+  const KeyframeImages images = [&](int keyframe) {
+    const size_t frame = static_cast<size_t>(tracked[static_cast<size_t>(keyframe)].frame);
+    return std::array<cv::Mat1f, 2>{matchingChannel(loaded.readColourImage(frame, true)),
+                                    matchingChannel(loaded.readColourImage(frame, false))};
+  };
+  odometry_.moveKeyframes(hullmap::closeLoops(keyframes, images, options_.loops, &summary));
+  return summary;
 }
 
 }  // namespace hullmap::cli

@@ -2,11 +2,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "dataset/loaded_dive.h"
+#include "backend/loop_closure.h"
 #include "odometry/visual_odometry.h"
 
 namespace hullmap::cli {
@@ -22,6 +24,8 @@ struct SlamTrackingOptions {
   double perspective_fit_m = 0;
   StereoFeatureOptions features;
   VisualOdometryOptions odometry;
+  bool close_loops = false;  // see --loop-closure
+  LoopClosureOptions loops;
 };
 
 // The options of the tracking, as `hullmap slam` and `hullmap bench slam`
@@ -46,6 +50,12 @@ class SlamTracking {
   // Frame `frame` of the dive (its images as readColourImage gives them), in order.
   Step track(size_t frame, const cv::Mat3b& left, const cv::Mat3b& right);
 
+  // After the last frame: closes the loops between the keyframes
+  // (backend/loop_closure.h; their images read again from `loaded`) and
+  // moves them, and their frames, to where the pose graph puts them.
+  // `segment_of_frame`: each frame's segment, as tracking gave it.
+  LoopClosureSummary closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame);
+
   const VisualOdometry& odometry() const { return odometry_; }
   double perspectiveFitM() const { return fit_m_; }
 
@@ -58,6 +68,9 @@ class SlamTracking {
   double fit_m_ = 0;
   std::unique_ptr<RunSearch> present_;
   size_t present_run_ = 0;
+  // The camera model of each run of frames met so far (the exact rig, or
+  // its perspective approximation), for the loop closures between them.
+  std::map<size_t, std::shared_ptr<const StereoRig>> model_rig_of_run_;
   VisualOdometry odometry_;
   std::optional<DepthBand> band_;
   size_t last_landmarks_ = 0;

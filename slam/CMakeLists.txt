@@ -9,6 +9,9 @@ add_library(hullmap_slam
   odometry/lost_frames.cpp
   backend/local_bundle_adjustment.cpp
   backend/keyframe_window.cpp
+  backend/loop_detection.cpp
+  backend/pose_graph.cpp
+  backend/loop_closure.cpp
   evaluation/trajectory_evaluation.cpp)
 target_include_directories(hullmap_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_slam

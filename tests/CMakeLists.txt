@@ -125,3 +125,6 @@ hullmap_test(test_image_shift slam/odometry/image_shift_test.cpp hullmap_slam hu
 hullmap_test(test_lost_frames slam/odometry/lost_frames_test.cpp hullmap_slam)
 hullmap_test(test_local_bundle_adjustment slam/backend/local_bundle_adjustment_test.cpp hullmap_slam hullmap_rig)
 hullmap_test(test_keyframe_window slam/backend/keyframe_window_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_pose_graph slam/backend/pose_graph_test.cpp hullmap_slam)
+hullmap_test(test_loop_detection slam/backend/loop_detection_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_loop_closure slam/backend/loop_closure_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)

@@ -14,7 +14,9 @@ std::string trajectoryToTum(const std::vector<StampedPose>& poses) {
   std::string text = "# timestamp tx ty tz qx qy qz qw (world_from_camera, metres)\n";
   for (const StampedPose& pose : poses) {
     const Eigen::Vector3d& t = pose.world_from_camera.translation;
-    const Eigen::Quaterniond& q = pose.world_from_camera.rotation;
+    // Products of many rotations let a quaternion's norm drift; the file's
+    // readers (this one included) take only unit ones.
+    const Eigen::Quaterniond q = pose.world_from_camera.rotation.normalized();
     char line[256];
     std::snprintf(line, sizeof line, "%.9f %.9f %.9f %.9f %.12f %.12f %.12f %.12f\n", pose.timestamp_s,
                   t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());

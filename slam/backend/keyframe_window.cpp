@@ -22,15 +22,7 @@ BundleAdjustmentSummary KeyframeWindow::add(int id, const RigidTransform& world_
                                             const StereoFeatures& features, const StereoRig& rig) {
   const auto start = std::chrono::steady_clock::now();
   Entry entry{id, world_from_camera, {features.left_image, features.right_image}, {}};
-  // Per cell, the landmark whose point is best known (its covariance's trace).
-  std::map<std::pair<int, int>, size_t> best_of_cell;
-  for (size_t i = 0; i < features.size(); ++i) {
-    const std::pair<int, int> cell{static_cast<int>(features.left_pixels[i].x()) / options_.cell_px,
-                                   static_cast<int>(features.left_pixels[i].y()) / options_.cell_px};
-    const auto [at, inserted] = best_of_cell.emplace(cell, i);
-    if (!inserted && features.covariances[i].trace() < features.covariances[at->second].trace()) at->second = i;
-  }
-  for (const auto& [cell, i] : best_of_cell) {
+  for (const size_t i : bestLandmarkPerCell(features, options_.cell_px)) {
     entry.landmarks.push_back(
         {{features.left_pixels[i], features.right_pixels[i]}, world_from_camera * features.points[i], {}});
   }
@@ -82,9 +74,11 @@ BundleAdjustmentSummary KeyframeWindow::adjust(const StereoRig& rig) {
   for (size_t k = 0; k < window_.size(); ++k) {
     for (Landmark& landmark : window_[k].landmarks) {
       if (landmark.elsewhere.empty()) continue;
-      BundleLandmark problem{landmark.world, {{static_cast<int>(k), 0, landmark.pixel[0]},
-                                              {static_cast<int>(k), 1, landmark.pixel[1]}}};
-      for (const Sighting& s : landmark.elsewhere) problem.observations.push_back({index_of.at(s.keyframe_id), s.side, s.pixel});
+      BundleLandmark problem{landmark.world, {{static_cast<int>(k), 0, landmark.pixel[0], std::nullopt},
+                                              {static_cast<int>(k), 1, landmark.pixel[1], std::nullopt}}};
+      for (const Sighting& s : landmark.elsewhere) {
+        problem.observations.push_back({index_of.at(s.keyframe_id), s.side, s.pixel, std::nullopt});
+      }
       landmarks.push_back(std::move(problem));
       sources.push_back(&landmark);
     }

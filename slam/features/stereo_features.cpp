@@ -146,6 +146,30 @@ cv::Mat featureLuminance(const cv::Mat& image, double clahe_clip_limit) {
   return equalised;
 }
 
+cv::Mat1f matchingChannel(const cv::Mat& image) {
+  cv::Mat green = image;
+  if (image.channels() >= 3) cv::extractChannel(image, green, 1);  // BGR(A): green is the second
+  if (green.channels() != 1 || (green.depth() != CV_8U && green.depth() != CV_16U)) {
+    throw InputError("features: an 8 or 16-bit grey or colour image is needed");
+  }
+  cv::Mat1f values;
+  green.convertTo(values, CV_32F, green.depth() == CV_16U ? 1.0 / 257 : 1.0);
+  return values;
+}
+
+std::vector<size_t> bestLandmarkPerCell(const StereoFeatures& features, int cell_px) {
+  std::map<std::pair<int, int>, size_t> best_of_cell;
+  for (size_t i = 0; i < features.size(); ++i) {
+    const std::pair<int, int> cell{static_cast<int>(features.left_pixels[i].x()) / cell_px,
+                                   static_cast<int>(features.left_pixels[i].y()) / cell_px};
+    const auto [at, inserted] = best_of_cell.emplace(cell, i);
+    if (!inserted && features.covariances[i].trace() < features.covariances[at->second].trace()) at->second = i;
+  }
+  std::vector<size_t> chosen;
+  for (const auto& [cell, i] : best_of_cell) chosen.push_back(i);
+  return chosen;
+}
+
 std::optional<DepthBand> landmarkDepthBand(const StereoFeatures& features, double margin) {
   if (features.size() < 50) return std::nullopt;
   std::vector<double> depths;
@@ -179,8 +203,11 @@ StereoFeatures detectStereoFeatures(const cv::Mat& left, const cv::Mat& right, c
   cv::Mat descriptors;
   orb->compute(left_luminance, corners, descriptors);  // drops corners too near the border
 
-  const cv::Mat1f left_pseudo = search.pseudoRectified(Side::kLeft, left_luminance);
-  const cv::Mat1f right_pseudo = search.pseudoRectified(Side::kRight, right_luminance);
+  StereoFeatures features;
+  features.left_image = matchingChannel(left);
+  features.right_image = matchingChannel(right);
+  const cv::Mat1f left_pseudo = search.pseudoRectified(Side::kLeft, features.left_image);
+  const cv::Mat1f right_pseudo = search.pseudoRectified(Side::kRight, features.right_image);
   struct Found {
     bool found = false;
     Eigen::Vector2d right_pixel;
@@ -207,10 +234,7 @@ StereoFeatures detectStereoFeatures(const cv::Mat& left, const cv::Mat& right, c
     found[i] = {true, *right_pixel, *point};
   }
 
-  StereoFeatures features;
   features.corners = static_cast<int>(corners.size());
-  left_luminance.convertTo(features.left_image, CV_32F);
-  right_luminance.convertTo(features.right_image, CV_32F);
   std::vector<int> kept_rows;
   for (size_t i = 0; i < corners.size(); ++i) {
     if (!found[i].found) continue;

@@ -50,8 +50,8 @@ struct StereoFeatures {
   std::vector<Eigen::Vector3d> points;          // left camera frame, m
   std::vector<Eigen::Matrix3d> covariances;     // m^2
   int corners = 0;                              // left corners found, before the stereo search
-  // The equalised luminance of both raw images (float), for the landmarks'
-  // windows to be found again in other frames.
+  // Both raw images as their windows are compared (matchingChannel), for
+  // the landmarks' windows to be found again in other frames.
   cv::Mat1f left_image, right_image;
   size_t size() const { return points.size(); }
 };
@@ -63,7 +63,7 @@ class StereoSearch {
   explicit StereoSearch(const EpipolarCurves& curves);
   const EpipolarCurves& curves() const { return curves_; }
   const PseudoRectification& rectification() const { return curves_.rectification(); }
-  // A raw luminance image (8-bit) as the pseudo-rectified camera sees it.
+  // A raw image (one channel, 8-bit or float) as the pseudo-rectified camera sees it.
   cv::Mat pseudoRectified(PseudoRectification::Side side, const cv::Mat& raw) const;
 
  private:
@@ -71,10 +71,24 @@ class StereoSearch {
   std::pair<cv::Mat, cv::Mat> left_tables_, right_tables_;
 };
 
-// The luminance the features are found on: the mean of the colour
+// The luminance the corners are found on: the mean of the colour
 // channels, equalised by CLAHE so that the paint's faint texture and the
 // edges in a dark corner of the view count like those in its bright middle.
 cv::Mat featureLuminance(const cv::Mat& image, double clahe_clip_limit);
+
+// The image the landmarks' windows are compared in, left with right and
+// frame with frame: the green channel, the one the camera model traces,
+// as the camera recorded it (float). In the mean of the channels a
+// corner's window lies where the port's chromatic aberration spreads red
+// and blue about the green, differently in the two cameras; and CLAHE's
+// tone curves change from tile to tile and between the two images, so a
+// window's correlation follows their slopes. Either biases the stereo
+// partner by hundredths of a pixel, which the motion turns into a drift:
+// on the first 600 frames of the survey dive, matching in the equalised
+// mean bent the trajectory by 4.5 degrees over the first 19 m transect
+// (ATE 62 mm), in the recorded mean by 3.3 (46 mm), in the recorded green
+// by 0.3 (6.2 mm).
+cv::Mat1f matchingChannel(const cv::Mat& image);
 
 // Where the surface is expected (left camera z, metres): the right image is
 // searched only at the disparities between, within the working range. A
@@ -89,6 +103,12 @@ struct DepthBand {
 // widened by `margin` (nearest / margin to farthest * margin); nothing
 // for fewer than 50 landmarks.
 std::optional<DepthBand> landmarkDepthBand(const StereoFeatures& features, double margin = 1.3);
+
+// One landmark per square cell of the left image, the one whose point is
+// best known (its covariance's smallest trace): what a bundle adjustment
+// or a loop closure follows, so that the whole view holds the pose and no
+// cluster weighs more than its share. Indices into `features`.
+std::vector<size_t> bestLandmarkPerCell(const StereoFeatures& features, int cell_px);
 
 StereoFeatures detectStereoFeatures(const cv::Mat& left, const cv::Mat& right, const StereoSearch& search,
                                     const StereoFeatureOptions& options = {},

@@ -2,6 +2,7 @@
 #include "odometry/visual_odometry.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "odometry/image_shift.h"
 
@@ -30,6 +31,15 @@ std::vector<RigidTransform> VisualOdometry::framePoses() const {
     poses.push_back(keyframes_[reference.keyframe].world_from_camera * reference.keyframe_from_frame);
   }
   return poses;
+}
+
+void VisualOdometry::moveKeyframes(const std::vector<RigidTransform>& world_from_camera) {
+  if (world_from_camera.size() != keyframes_.size()) {
+    throw std::invalid_argument("VisualOdometry::moveKeyframes: one pose per keyframe");
+  }
+  for (size_t k = 0; k < keyframes_.size(); ++k) {
+    keyframes_[k].world_from_camera = world_from_camera[k];
+  }
 }
 
 TrackedFrame VisualOdometry::track(StereoFeatures features, const StereoRig& rig) {

@@ -76,6 +76,9 @@ class VisualOdometry {
   // The keyframes so far, the latest last (their landmarks: the sparse map;
   // only the latest keeps its images).
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  // Gives the keyframes new poses (one each, in their order: a loop
+  // closure's); every frame moves with its keyframe.
+  void moveKeyframes(const std::vector<RigidTransform>& world_from_camera);
 
  private:
   VisualOdometryOptions options_;

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "backend/loop_closure.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "support/plate_stereo.h"
+
+namespace hullmap {
+namespace {
+
+using testing_support::PlateStereo;
+
+// A small lawn-mower survey of the plate: 6 keyframes out along x, 6 back
+// 12 cm to the side; its odometry turned a little too far at every step,
+// so the way back has drifted.
+TEST(LoopClosure, BringsTheWayBackOverTheWayOut) {
+  const PlateStereo scene;
+  std::vector<RigidTransform> truth;
+  for (int i = 0; i < 12; ++i) {
+    RigidTransform pose;
+    pose.translation = i < 6 ? Eigen::Vector3d(0.05 * i, 0, 0) : Eigen::Vector3d(0.05 * (11 - i), 0.12, 0);
+    truth.push_back(pose);
+  }
+  std::vector<RigidTransform> odometry{truth[0]};
+  const Eigen::Quaterniond bias(Eigen::AngleAxisd(0.2 * M_PI / 180, Eigen::Vector3d::UnitZ()));
+  for (size_t k = 1; k < truth.size(); ++k) {
+    RigidTransform step = truth[k - 1].inverse() * truth[k];
+    step.rotation = bias * step.rotation;
+    odometry.push_back(odometry.back() * step);
+  }
+  std::vector<StereoFeatures> features;
+  for (const RigidTransform& pose : truth) features.push_back(scene.featuresAt(pose));
+  std::vector<LoopClosureKeyframe> keyframes;
+  for (size_t k = 0; k < truth.size(); ++k) keyframes.push_back({{odometry[k], &features[k], &scene.rig}, 0});
+  const KeyframeImages images = [&features](int k) {
+    return std::array<cv::Mat1f, 2>{features[static_cast<size_t>(k)].left_image,
+                                    features[static_cast<size_t>(k)].right_image};
+  };
+  LoopClosureOptions options;
+  options.detection.min_keyframe_gap = 3;
+  LoopClosureSummary summary;
+  const std::vector<RigidTransform> closed = closeLoops(keyframes, images, options, &summary);
+  ASSERT_EQ(closed.size(), truth.size());
+  EXPECT_GE(summary.closures, 6);
+  const double drift = (odometry.back().translation - truth.back().translation).norm();
+  ASSERT_GT(drift, 0.005);
+  EXPECT_LT((closed.back().translation - truth.back().translation).norm(), drift / 5);
+  EXPECT_NEAR(summary.largest_correction_m, drift, drift / 5);
+}
+
+}  // namespace
+}  // namespace hullmap
