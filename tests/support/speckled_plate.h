@@ -52,6 +52,31 @@ class SpeckledPlate {
     return picture;
   }
 
+  // The same in colour as the port's dispersion makes it: each channel of
+  // each pixel shows the paint where that channel's own water ray meets the
+  // plate (the rays of the red, green and blue channels of one camera), so
+  // that red and blue fringe about green more the farther out in the view.
+  cv::Mat3b colourImage(const PixelRays& red, const PixelRays& green, const PixelRays& blue,
+                        const RigidTransform& world_from_camera) const {
+    cv::Mat3b picture(green.height(), green.width(), cv::Vec3b(0, 0, 0));
+    const PixelRays* bgr[3] = {&blue, &green, &red};
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < green.height(); ++v) {
+      for (int u = 0; u < green.width(); ++u) {
+        for (int c = 0; c < 3; ++c) {
+          const std::optional<PixelRays::FloatRay> ray = bgr[c]->ray(u, v);
+          if (!ray) continue;
+          const Eigen::Vector3d origin = world_from_camera * ray->origin.cast<double>();
+          const Eigen::Vector3d direction = world_from_camera.rotation * ray->direction.cast<double>();
+          const double along = (plate_z_m_ - origin.z()) / direction.z();
+          if (along > 0) picture(v, u)[c] = cv::saturate_cast<uchar>(paint(origin.x() + along * direction.x(),
+                                                                              origin.y() + along * direction.y()));
+        }
+      }
+    }
+    return picture;
+  }
+
   // Where a camera-frame ray of the camera at world_from_camera meets the plate.
   Eigen::Vector3d hit(const Ray& ray, const RigidTransform& world_from_camera) const {
     const Eigen::Vector3d origin = world_from_camera * ray.origin;
