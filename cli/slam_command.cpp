@@ -142,6 +142,7 @@ void runSlam(const SlamOptions& options) {
         {"candidates", loops.detection.candidates},
         {"verified", loops.detection.verified},
         {"closures", loops.closures},
+        {"closures_rejected", loops.pose_graph.rejected},
         {"largest_correction_m", loops.largest_correction_m},
         {"pose_graph_edges", loops.pose_graph.edges},
         {"seconds", loops.detection.seconds + loops.pose_graph.seconds}}},
@@ -164,15 +165,17 @@ void addSlamCommand(CLI::App& app) {
   CLI::App* slam = app.add_subcommand(
       "slam",
       "the dive's own camera poses from its stereo images: ORB corners on the equalised luminance, found again in "
-      "the right image along their refractive epipolar curves and triangulated through the exact model; each "
-      "frame's motion against the latest keyframe by RANSAC on the landmarks' points, refined on the exact "
-      "refractive reprojection error; the latest keyframes and their shared landmarks adjusted together by a local "
-      "bundle adjustment (Ceres) on that error. Writes into --out (a new folder, whole or not at all): poses.tum (the "
+      "the right image's green channel along their refractive epipolar curves and triangulated through the exact "
+      "model; each frame's motion against the latest keyframe by RANSAC on the landmarks' points, refined on the "
+      "exact refractive reprojection error; the latest keyframes and their shared landmarks adjusted together by a "
+      "local bundle adjustment (Ceres) on that error; with --loop-closure true, keyframes that see the same plates "
+      "again tied by a pose graph. Writes into --out (a new folder, whole or not at all): poses.tum (the "
       "left camera's world_from_camera, every frame; the world is the first frame's camera), keyframes.tum, "
       "frames.csv (each frame's status: tracked, relocalised, interpolated or lost, its segment and inliers), map.ply (the "
       "keyframes' landmarks) and summary.json.\n\n"
       "Example:\n  hullmap slam demo-dive --out demo-dive/slam\n"
       "  hullmap slam demo-dive --out demo-dive/slam-perspective --model perspective\n"
+      "  hullmap slam survey-dive --out survey-dive/slam --loop-closure true\n"
       "  hullmap eval poses --gt demo-dive/ground_truth/poses.tum --est demo-dive/slam/poses.tum");
   slam->add_option("dive", o->dive, "dive folder")->required();
   slam->add_option("--out", o->output, "folder to write (must not exist)")->required();

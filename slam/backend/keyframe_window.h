@@ -65,7 +65,7 @@ class KeyframeWindow {
   struct Entry {
     int id;
     RigidTransform world_from_camera;
-    cv::Mat1f image[2];  // left, right (equalised luminance)
+    cv::Mat1f image[2];  // left, right (as their windows are compared: matchingChannel)
     std::vector<Landmark> landmarks;
   };
   // Where `landmark`'s windows of `from`'s images lie in `to`'s, from where

@@ -73,6 +73,7 @@ std::vector<RigidTransform> closeLoops(const std::vector<LoopClosureKeyframe>& k
     edges.insert(edges.end(), loops.begin(), loops.end());
     const PoseGraphSummary run = optimisePoseGraph(poses, edges, 0);
     report.pose_graph.edges = run.edges;
+    report.pose_graph.rejected = run.rejected;  // of every closure so far, as the last solve judged them
     report.pose_graph.seconds += run.seconds;
     report.pose_graph.converged = run.converged;
     const RigidTransform correction = poses.back() * placed[static_cast<size_t>(later)].world_from_camera.inverse();

@@ -74,9 +74,9 @@ struct LoopKeyframe {
   const StereoRig* rig = nullptr;  // its water's
 };
 
-// A keyframe's images as the features were found on (equalised luminance,
-// float; left, right): read again when a loop needs them, since keeping
-// every keyframe's would hold gigabytes.
+// A keyframe's images as its features' windows were compared in
+// (matchingChannel; left, right): read again when a loop needs them, since
+// keeping every keyframe's would hold gigabytes.
 using KeyframeImages = std::function<std::array<cv::Mat1f, 2>(int keyframe)>;
 
 struct LoopClosure {

@@ -9,7 +9,7 @@ namespace hullmap {
 
 // How the view moved between two frames as one zoom about the image's
 // centre and one shift, by phase correlation (Kuglin and Hines 1975) of
-// their equalised luminance at half size, band-passed (a difference of
+// two images of one channel at half size, band-passed (a difference of
 // Gaussians of 1 and 6 px there) so that the lamps' cone, which moves with
 // the camera, does not pull the peak to no shift; the earlier image is
 // zoomed by each of a ladder of factors first, and the zoom whose
