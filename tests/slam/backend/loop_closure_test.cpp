@@ -50,5 +50,39 @@ TEST(LoopClosure, BringsTheWayBackOverTheWayOut) {
   EXPECT_NEAR(summary.largest_correction_m, drift, drift / 5);
 }
 
+// Tracking lost its way at the turn and started a new segment from a
+// prediction 2 cm off: the chain's edge there is weak, and the closures
+// bring the whole second segment over the first.
+TEST(LoopClosure, MovesANewSegmentIntoPlace) {
+  const PlateStereo scene;
+  std::vector<RigidTransform> truth, odometry;
+  std::vector<int> segment;
+  for (int i = 0; i < 8; ++i) {
+    RigidTransform pose;
+    pose.translation = i < 4 ? Eigen::Vector3d(0.05 * i, 0, 0) : Eigen::Vector3d(0.05 * (7 - i), 0.12, 0);
+    truth.push_back(pose);
+    segment.push_back(i < 4 ? 0 : 1);
+    RigidTransform predicted = pose;
+    if (i >= 4) predicted.translation += Eigen::Vector3d(0.015, -0.012, 0.004);
+    odometry.push_back(predicted);
+  }
+  std::vector<StereoFeatures> features;
+  for (const RigidTransform& pose : truth) features.push_back(scene.featuresAt(pose));
+  std::vector<LoopClosureKeyframe> keyframes;
+  for (size_t k = 0; k < truth.size(); ++k) keyframes.push_back({{odometry[k], &features[k], &scene.rig}, segment[k]});
+  const KeyframeImages images = [&features](int k) {
+    return std::array<cv::Mat1f, 2>{features[static_cast<size_t>(k)].left_image,
+                                    features[static_cast<size_t>(k)].right_image};
+  };
+  LoopClosureOptions options;
+  options.detection.min_keyframe_gap = 2;
+  LoopClosureSummary summary;
+  const std::vector<RigidTransform> closed = closeLoops(keyframes, images, options, &summary);
+  EXPECT_GE(summary.closures, 3);
+  for (size_t k = 4; k < truth.size(); ++k) {
+    EXPECT_LT((closed[k].translation - truth[k].translation).norm(), 1e-3) << k;
+  }
+}
+
 }  // namespace
 }  // namespace hullmap
