@@ -72,7 +72,7 @@ void runSlamBenchmark(const BenchSlamOptions& options) {
                     {"frames_lost", lost}});
   }
   progress.finish();
-  const ImageSize& size = loaded.frameRigs().rig_of[0]->left.imageSize();
+  const ImageSize& size = loaded.rig.left.imageSize();
   const nlohmann::json report = {
       {"benchmark", "slam"},
       {"dive", options.dive},

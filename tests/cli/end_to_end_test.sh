@@ -340,6 +340,9 @@ run 0 slam "$work/sim3f" --out "$work/slam3p" --model perspective --perspective-
 check "slam says which camera model it ran on" grep -q '"model": "perspective"' "$work/slam3p/summary.json"
 run 0 bench slam --dive "$work/sim3f" --frames 3 --repetitions 1 --json "$work/bench-slam.json"
 check "bench slam reports the tracking speed" grep -q '"tracking_frames_per_second_median"' "$work/bench-slam.json"
+check "bench slam reports the image size" grep -Eq '"image_width": [1-9]' "$work/bench-slam.json"
+run 0 slam "$work/sim3f" --out "$work/slam3l" --loop-closure true
+check "slam reports its loop closure" grep -q '"closures_rejected"' "$work/slam3l/summary.json"
 run 2 slam "$work/sim3f" --out "$work/slam-x" --model pinhole
 check "an unknown camera model is named" grep -q "pinhole" "$work/err"
 run 2 slam "$work/sim3f" --out "$work/slam3"
