@@ -80,6 +80,7 @@ void runSlamBenchmark(const BenchSlamOptions& options) {
       {"image_width", size.width},
       {"image_height", size.height},
       {"model", slamModelName(options.tracking.model)},
+      {"backend", slamBackendName(options.tracking.backend)},
       {"window_keyframes", options.tracking.odometry.window.keyframes},
       {"threads", omp_get_max_threads()},
       {"simd_doubles", kLanes},
@@ -101,10 +102,11 @@ void addBenchSlamCommand(CLI::App& bench) {
   CLI::App* command = bench.add_subcommand(
       "slam",
       "how fast hullmap slam's tracking runs: the first --frames frames of a dive decoded into memory, then "
-      "tracked from scratch --repetitions times (stereo features, visual odometry, local bundle adjustment, "
-      "each timed apart). Prints JSON: tracking_frames_per_second_median and the milliseconds per frame of "
+      "tracked from scratch --repetitions times (stereo features, then the back end: visual odometry and local "
+      "bundle adjustment timed apart, or the EKF as odometry). Prints JSON: tracking_frames_per_second_median and the milliseconds per frame of "
       "each part (the issue's target: 15 frames per second at 1024 x 768 on 2 cores).\n\n"
-      "Example:\n  hullmap bench slam --dive demo-dive --frames 60 --repetitions 3");
+      "Example:\n  hullmap bench slam --dive demo-dive --frames 60 --repetitions 3\n"
+      "  hullmap bench slam --dive demo-dive --frames 60 --backend ekf");
   command->add_option("--dive", o->dive, "the dive whose first frames are tracked")->required()->check(CLI::ExistingDirectory);
   command->add_option("--frames", o->frames, "frames tracked per repetition")->capture_default_str()->check(CLI::Range(2, 100000));
   command->add_option("--repetitions", o->repetitions, "times the frames are tracked")

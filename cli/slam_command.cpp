@@ -27,19 +27,16 @@ struct SlamOptions {
   SlamTrackingOptions tracking;
 };
 
-// The keyframes' landmarks in the world frame: the sparse map.
-std::string sparseMapPly(const std::vector<VisualOdometry::Keyframe>& keyframes) {
-  size_t points = 0;
-  for (const auto& keyframe : keyframes) points += keyframe.features.size();
-  std::string ply = plyHeaderStart({"hullmap slam: keyframe landmarks, world frame, metres"});
-  ply += "element vertex " + std::to_string(points) +
+// The landmarks in the world frame: the sparse map, each with the frame
+// it was found in.
+std::string sparseMapPly(const std::vector<EkfSlam::MapPoint>& points) {
+  std::string ply = plyHeaderStart({"hullmap slam: landmarks, world frame, metres; keyframe: the frame each was found in"});
+  ply += "element vertex " + std::to_string(points.size()) +
          "\nproperty float x\nproperty float y\nproperty float z\nproperty int keyframe\nend_header\n";
-  for (const auto& keyframe : keyframes) {
-    for (const Eigen::Vector3d& point : keyframe.features.points) {
-      const Eigen::Vector3f world = (keyframe.world_from_camera * point).cast<float>();
-      appendPlyBytes(ply, world.data(), 3 * sizeof(float));
-      appendPlyBytes(ply, &keyframe.frame, sizeof(int));
-    }
+  for (const EkfSlam::MapPoint& point : points) {
+    const Eigen::Vector3f world = point.world.cast<float>();
+    appendPlyBytes(ply, world.data(), 3 * sizeof(float));
+    appendPlyBytes(ply, &point.frame, sizeof(int));
   }
   return ply;
 }
@@ -57,6 +54,8 @@ void runSlam(const SlamOptions& options) {
   std::future<std::pair<cv::Mat3b, cv::Mat3b>> next = std::async(std::launch::async, readPair, 0);
   std::vector<double> adjustment_rms_px;
   int adjusted_landmarks = 0;
+  long ekf_state_landmarks = 0;
+  int placed_by_odometry = 0;
   double adjustment_s = 0;
   std::vector<TrackedFrame> tracked_frames;
   std::vector<int> corners;
@@ -74,6 +73,8 @@ void runSlam(const SlamOptions& options) {
       adjusted_landmarks += tracked.adjustment->landmarks;
       adjustment_s += tracked.adjustment->seconds;
     }
+    ekf_state_landmarks += step.ekf_state_landmarks;
+    placed_by_odometry += step.placed_by_odometry ? 1 : 0;
     corners.push_back(step.corners);
     tracked_frames.push_back(std::move(step.tracked));
     progress.advance();
@@ -93,7 +94,7 @@ void runSlam(const SlamOptions& options) {
   // Every frame moves with the keyframe it was tracked from, as the bundle
   // adjustment and the loop closure left it; lost frames that tracking
   // found its way back from are interpolated.
-  std::vector<RigidTransform> frame_poses = tracking.odometry().framePoses();
+  std::vector<RigidTransform> frame_poses = tracking.framePoses();
   interpolateLostFrames(timestamps, segment_of, statuses, frame_poses);
 
   std::string table = "frame,timestamp_s,status,segment,keyframe,corners,landmarks,matches,inliers,rms_px\n";
@@ -112,9 +113,8 @@ void runSlam(const SlamOptions& options) {
     table += line;
     poses.push_back({timestamps[k], frame_poses[k]});
   }
-  for (const VisualOdometry::Keyframe& keyframe : tracking.odometry().keyframes()) {
-    keyframe_poses.push_back({timestamps[static_cast<size_t>(keyframe.frame)], keyframe.world_from_camera});
-  }
+  const std::vector<std::pair<int, RigidTransform>> keyframes = tracking.keyframes();
+  for (const auto& [frame, pose] : keyframes) keyframe_poses.push_back({timestamps[static_cast<size_t>(frame)], pose});
   std::sort(inliers.begin(), inliers.end());
   std::sort(adjustment_rms_px.begin(), adjustment_rms_px.end());
   nlohmann::json summary = {
@@ -125,12 +125,11 @@ void runSlam(const SlamOptions& options) {
       {"frames_interpolated", counts["interpolated"]},
       {"frames_lost", counts["lost"]},
       {"segments", tracked_frames.empty() ? 0 : tracked_frames.back().segment + 1},
-      {"keyframes", tracking.odometry().keyframes().size()},
+      {"keyframes", keyframes.size()},
       {"inliers_median", inliers.empty() ? 0 : inliers[inliers.size() / 2]},
       {"tracking_frames_per_second", tracking_s > 0 ? frames / tracking_s : 0.0},
       {"frames_per_second_with_decoding", wall_s > 0 ? frames / wall_s : 0.0},
-      {"backend", options.tracking.odometry.window.keyframes >= 2 ? "keyframe visual odometry and local bundle adjustment"
-                                                         : "keyframe visual odometry"},
+      {"backend", slamBackendName(options.tracking.backend)},
       {"local_bundle_adjustment",
        {{"window_keyframes", options.tracking.odometry.window.keyframes >= 2 ? options.tracking.odometry.window.keyframes : 0},
         {"runs", adjustment_rms_px.size()},
@@ -148,11 +147,16 @@ void runSlam(const SlamOptions& options) {
         {"seconds", loops.detection.seconds + loops.pose_graph.seconds}}},
       {"model", slamModelName(options.tracking.model)}};
   if (options.tracking.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = tracking.perspectiveFitM();
+  if (options.tracking.backend == SlamBackend::kEkf) {
+    summary["ekf"] = {{"max_landmarks", options.tracking.ekf.max_landmarks},
+                      {"state_landmarks_mean", frames > 0 ? double(ekf_state_landmarks) / frames : 0.0},
+                      {"frames_placed_by_odometry", placed_by_odometry}};
+  }
   const std::filesystem::path& folder = staging.path();
   writeFileAtomically((folder / "poses.tum").string(), trajectoryToTum(poses));
   writeFileAtomically((folder / "keyframes.tum").string(), trajectoryToTum(keyframe_poses));
   writeFileAtomically((folder / "frames.csv").string(), table);
-  writeFileAtomically((folder / "map.ply").string(), sparseMapPly(tracking.odometry().keyframes()));
+  writeFileAtomically((folder / "map.ply").string(), sparseMapPly(tracking.map()));
   writeFileAtomically((folder / "summary.json").string(), summary.dump(2) + "\n");
   staging.commit();
   std::printf("%s\n", summary.dump(2).c_str());
@@ -168,13 +172,15 @@ void addSlamCommand(CLI::App& app) {
       "the right image's green channel along their refractive epipolar curves and triangulated through the exact "
       "model; each frame's motion against the latest keyframe by RANSAC on the landmarks' points, refined on the "
       "exact refractive reprojection error; the latest keyframes and their shared landmarks adjusted together by a "
-      "local bundle adjustment (Ceres) on that error; with --loop-closure true, keyframes that see the same plates "
+      "local bundle adjustment (Ceres) on that error (--backend ba), or one EKF over the pose, its velocity and the "
+      "landmarks in view with the refractive observation model (--backend ekf); with --loop-closure true, keyframes that see the same plates "
       "again tied by a pose graph. Writes into --out (a new folder, whole or not at all): poses.tum (the "
       "left camera's world_from_camera, every frame; the world is the first frame's camera), keyframes.tum, "
       "frames.csv (each frame's status: tracked, relocalised, interpolated or lost, its segment and inliers), map.ply (the "
       "keyframes' landmarks) and summary.json.\n\n"
       "Example:\n  hullmap slam demo-dive --out demo-dive/slam\n"
       "  hullmap slam demo-dive --out demo-dive/slam-perspective --model perspective\n"
+      "  hullmap slam demo-dive --out demo-dive/slam-ekf --backend ekf\n"
       "  hullmap slam survey-dive --out survey-dive/slam --loop-closure true\n"
       "  hullmap eval poses --gt demo-dive/ground_truth/poses.tum --est demo-dive/slam/poses.tum");
   slam->add_option("dive", o->dive, "dive folder")->required();

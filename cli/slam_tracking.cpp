@@ -14,6 +14,8 @@ std::string slamModelName(SlamModel model) {
   return model == SlamModel::kPerspective ? "perspective" : "refractive";
 }
 
+std::string slamBackendName(SlamBackend backend) { return backend == SlamBackend::kEkf ? "ekf" : "ba"; }
+
 void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
   command.add_option("--min-depth-m", options.min_depth_m, "nearest surface searched for")
       ->capture_default_str()
@@ -30,6 +32,21 @@ void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
                   "approximation to compare with)")
       ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
       ->default_str(slamModelName(options.model));
+  const std::map<std::string, SlamBackend> backends{
+      {slamBackendName(SlamBackend::kBundleAdjustment), SlamBackend::kBundleAdjustment},
+      {slamBackendName(SlamBackend::kEkf), SlamBackend::kEkf}};
+  command
+      .add_option("--backend", options.backend,
+                  "what turns the landmarks into poses: ba (keyframe visual odometry and a local bundle adjustment "
+                  "over a sliding window of keyframes) or ekf (the thesis' EKF-SLAM: one Kalman filter over the "
+                  "pose, its velocity and the landmarks in view, with the refractive observation model)")
+      ->transform(CLI::CheckedTransformer(backends, CLI::ignore_case))
+      ->default_str(slamBackendName(options.backend));
+  command
+      .add_option("--ekf-landmarks", options.ekf.max_landmarks,
+                  "with --backend ekf: landmarks in the filter's state at once (its update costs their cube)")
+      ->capture_default_str()
+      ->check(CLI::Range(20, 400));
   command
       .add_option("--window-keyframes", options.odometry.window.keyframes,
                   "keyframes in the local bundle adjustment's sliding window (below 2: no bundle adjustment)")
@@ -70,6 +87,11 @@ SlamTracking::SlamTracking(const LoadedDive& loaded, const SlamTrackingOptions& 
   if (!(options.min_depth_m > 0 && options.max_depth_m > options.min_depth_m)) {
     throw InputError("slam: --min-depth-m must be above 0 and below --max-depth-m");
   }
+  if (options.backend == SlamBackend::kEkf) {
+    if (options.close_loops) throw InputError("slam: --loop-closure works on the keyframes of --backend ba, not ekf");
+    ekf_.emplace(options.ekf);
+  }
+  for (const StereoFrame& frame : loaded.dive.frames) timestamps_s_.push_back(frame.timestamp_s);
   fit_m_ = options.perspective_fit_m > 0 ? options.perspective_fit_m
                                          : 2 / (1 / options.min_depth_m + 1 / options.max_depth_m);
 }
@@ -111,10 +133,45 @@ SlamTracking::Step SlamTracking::track(size_t frame, const cv::Mat3b& left, cons
   last_landmarks_ = features.size();
   step.corners = features.corners;
   const auto detected = Clock::now();
-  step.tracked = odometry_.track(std::move(features), run.rig);
+  if (ekf_) {
+    const EkfSlamFrame tracked = ekf_->track(std::move(features), run.rig, timestamps_s_.at(frame));
+    step.tracked = tracked.tracked;
+    step.ekf_state_landmarks = tracked.state_landmarks;
+    step.placed_by_odometry = tracked.placed_by_odometry;
+    if (tracked.tracked.keyframe) ekf_keyframes_.push_back(static_cast<int>(frame));
+  } else {
+    step.tracked = odometry_.track(std::move(features), run.rig);
+  }
   step.features_s = std::chrono::duration<double>(detected - start).count();
   step.odometry_s = std::chrono::duration<double>(Clock::now() - detected).count();
   return step;
+}
+
+std::vector<RigidTransform> SlamTracking::framePoses() const {
+  return ekf_ ? ekf_->framePoses() : odometry_.framePoses();
+}
+
+std::vector<std::pair<int, RigidTransform>> SlamTracking::keyframes() const {
+  std::vector<std::pair<int, RigidTransform>> result;
+  if (ekf_) {
+    for (const int frame : ekf_keyframes_) result.emplace_back(frame, ekf_->framePoses().at(static_cast<size_t>(frame)));
+  } else {
+    for (const VisualOdometry::Keyframe& keyframe : odometry_.keyframes()) {
+      result.emplace_back(keyframe.frame, keyframe.world_from_camera);
+    }
+  }
+  return result;
+}
+
+std::vector<EkfSlam::MapPoint> SlamTracking::map() const {
+  if (ekf_) return ekf_->map();
+  std::vector<EkfSlam::MapPoint> points;
+  for (const VisualOdometry::Keyframe& keyframe : odometry_.keyframes()) {
+    for (const Eigen::Vector3d& point : keyframe.features.points) {
+      points.push_back({keyframe.world_from_camera * point, keyframe.frame});
+    }
+  }
+  return points;
 }
 
 LoopClosureSummary SlamTracking::closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame) {
