@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "odometry/image_shift.h"
 
@@ -60,6 +61,37 @@ std::optional<Prediction> predictPixels(const Eigen::Vector3d& world, const Eige
     prediction.d_point.middleRows<2>(2 * side) = d_left * world_from_camera.transpose();
   }
   return prediction;
+}
+
+// Where the window of `patch` about `at` shows best in `image` within
+// `radius` of `centre` (zero-mean normalised cross-correlation at whole
+// pixels, the window's own fraction of a pixel carried over); nothing
+// where the best is not clearly better than any other more than 2 px
+// from it (a repeating pattern, bare paint) or the area leaves the image.
+std::optional<Eigen::Vector2d> searchWindow(const cv::Mat1f& patch, const Eigen::Vector2d& at, const cv::Mat1f& image,
+                                            const Eigen::Vector2d& centre, double radius, int window_radius,
+                                            double margin) {
+  const int r = window_radius, reach = static_cast<int>(std::ceil(radius));
+  const cv::Point anchor(static_cast<int>(std::lround(at.x())), static_cast<int>(std::lround(at.y())));
+  const cv::Rect window(anchor.x - r, anchor.y - r, 2 * r + 1, 2 * r + 1);
+  const cv::Point middle(static_cast<int>(std::lround(centre.x())), static_cast<int>(std::lround(centre.y())));
+  const cv::Rect area(middle.x - reach - r, middle.y - reach - r, 2 * (reach + r) + 1, 2 * (reach + r) + 1);
+  if ((window & cv::Rect(0, 0, patch.cols, patch.rows)) != window ||
+      (area & cv::Rect(0, 0, image.cols, image.rows)) != area) {
+    return std::nullopt;
+  }
+  cv::Mat1f correlation;
+  cv::matchTemplate(image(area), patch(window), correlation, cv::TM_CCOEFF_NORMED);
+  double best = 0;
+  cv::Point at_best;
+  cv::minMaxLoc(correlation, nullptr, &best, nullptr, &at_best);
+  const cv::Rect near(at_best.x - 2, at_best.y - 2, 5, 5);
+  cv::Mat1b elsewhere(correlation.size(), 255);
+  elsewhere(near & cv::Rect(0, 0, correlation.cols, correlation.rows)).setTo(0);
+  double second = -1;
+  cv::minMaxLoc(correlation, nullptr, &second, nullptr, nullptr, elsewhere);
+  if (best - second < margin) return std::nullopt;
+  return Eigen::Vector2d(area.x + at_best.x + r, area.y + at_best.y + r) + (at - Eigen::Vector2d(anchor.x, anchor.y));
 }
 
 }  // namespace
@@ -199,45 +231,66 @@ EkfSlam::Association EkfSlam::associate(const StereoFeatures& features, const St
     const Eigen::Vector2d predicted_left = prediction->pixels.head<2>();
     const double spread = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(left_innovation).eigenvalues()(1));
     const double radius = std::min(options_.max_search_radius_px, std::sqrt(options_.corner_gate_chi2) * spread);
-    // The candidate corner with the nearest descriptor inside the gate.
-    int best_distance = options_.max_hamming + 1;
-    std::optional<size_t> best;
-    const int x0 = static_cast<int>((predicted_left.x() - radius) / cell), x1 = static_cast<int>((predicted_left.x() + radius) / cell);
-    const int y0 = static_cast<int>((predicted_left.y() - radius) / cell), y1 = static_cast<int>((predicted_left.y() + radius) / cell);
-    for (int cy = y0; cy <= y1; ++cy) {
-      for (int cx = x0; cx <= x1; ++cx) {
-        const auto corners = corners_of_cell.find({cx, cy});
-        if (corners == corners_of_cell.end()) continue;
-        for (const size_t i : corners->second) {
-          const Eigen::Vector2d offset = features.left_pixels[i] - predicted_left;
-          if (offset.norm() > radius || offset.dot(left_information * offset) > options_.corner_gate_chi2) continue;
-          const int distance = static_cast<int>(cv::norm(landmarks_[j].descriptor, features.descriptors.row(static_cast<int>(i)), cv::NORM_HAMMING));
-          if (distance < best_distance) {
-            best_distance = distance;
-            best = i;
+    // Where the gate is small, the landmark's window is correlated over all
+    // of it (MonoSLAM's active search: no corner needs to be found again);
+    // where it is wide, the corner with the nearest descriptor inside it
+    // is the guess.
+    Eigen::Vector2d guess[2];
+    const Landmark& landmark = landmarks_[j];
+    if (radius <= options_.max_window_search_px) {
+      const std::optional<Eigen::Vector2d> left =
+          searchWindow(landmark.patch[0], landmark.at[0], features.left_image, predicted_left, radius,
+                       options_.alignment.radius_px, options_.window_margin);
+      if (!left) continue;
+      // The right pixel given the left one: its conditional innovation.
+      const Eigen::Matrix2d right_given_left = innovation.bottomRightCorner<2, 2>() -
+                                               innovation.bottomLeftCorner<2, 2>() * left_information *
+                                                   innovation.topRightCorner<2, 2>();
+      const Eigen::Vector2d right_centre = prediction->pixels.tail<2>() + innovation.bottomLeftCorner<2, 2>() *
+                                                                               left_information *
+                                                                               (*left - predicted_left);
+      const double right_spread =
+          std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(right_given_left).eigenvalues()(1));
+      const double right_radius = std::max(2.0, std::sqrt(options_.corner_gate_chi2) * right_spread);
+      const std::optional<Eigen::Vector2d> right =
+          searchWindow(landmark.patch[1], landmark.at[1], features.right_image, right_centre, right_radius,
+                       options_.alignment.radius_px, options_.window_margin);
+      if (!right) continue;
+      guess[0] = *left;
+      guess[1] = *right;
+    } else {
+      int best_distance = options_.max_hamming + 1;
+      std::optional<size_t> best;
+      const int x0 = static_cast<int>((predicted_left.x() - radius) / cell);
+      const int x1 = static_cast<int>((predicted_left.x() + radius) / cell);
+      const int y0 = static_cast<int>((predicted_left.y() - radius) / cell);
+      const int y1 = static_cast<int>((predicted_left.y() + radius) / cell);
+      for (int cy = y0; cy <= y1; ++cy) {
+        for (int cx = x0; cx <= x1; ++cx) {
+          const auto corners = corners_of_cell.find({cx, cy});
+          if (corners == corners_of_cell.end()) continue;
+          for (const size_t i : corners->second) {
+            const Eigen::Vector2d offset = features.left_pixels[i] - predicted_left;
+            if (offset.norm() > radius || offset.dot(left_information * offset) > options_.corner_gate_chi2) continue;
+            const int distance = static_cast<int>(
+                cv::norm(landmark.descriptor, features.descriptors.row(static_cast<int>(i)), cv::NORM_HAMMING));
+            if (distance < best_distance) {
+              best_distance = distance;
+              best = i;
+            }
           }
         }
       }
-    }
-    // Where no corner was found again but the prediction is sharp, the
-    // windows are looked for from the prediction itself (MonoSLAM's
-    // active search).
-    Eigen::Vector2d guess[2];
-    if (best) {
+      if (!best) continue;
       guess[0] = features.left_pixels[*best];
       guess[1] = features.right_pixels[*best];
-    } else if (3 * spread <= options_.alignment.max_shift_px) {
-      guess[0] = predicted_left;
-      guess[1] = prediction->pixels.tail<2>();
-    } else {
-      continue;
     }
     Measurement measurement{j, {}};
     bool aligned = true;
     const cv::Mat1f* image[2] = {&features.left_image, &features.right_image};
     for (int side = 0; side < 2 && aligned; ++side) {
-      const std::optional<Eigen::Vector2d> pixel = alignPatch(landmarks_[j].patch[side], landmarks_[j].at[side],
-                                                              *image[side], guess[side], options_.alignment);
+      const std::optional<Eigen::Vector2d> pixel =
+          alignPatch(landmark.patch[side], landmark.at[side], *image[side], guess[side], options_.alignment);
       if (pixel) measurement.pixel[side] = *pixel;
       aligned = pixel.has_value();
     }
@@ -483,12 +536,15 @@ EkfSlamFrame EkfSlam::track(StereoFeatures features, const StereoRig& rig, doubl
   }
   tracked.matches = association.landmarks_in_view;
   tracked.inliers = static_cast<int>(association.measurements.size());
-  const bool measured = tracked.inliers >= options_.min_measurements;
-  if (measured) {
+  // Measured by enough landmarks, or by the odometry's motion (a jump to
+  // the next transect leaves few landmarks in view; those few that agree
+  // are fused all the same).
+  const bool measured = tracked.inliers >= options_.min_measurements || result.placed_by_odometry;
+  if (measured && tracked.inliers >= 4) {
     update(association.measurements, rig);
     // With the pose now known to a fraction of a pixel, the landmarks in
     // view that were not measured are looked for again from their sharper
-    // predictions (no corner needed), and fused as a second update.
+    // predictions, and fused as a second update.
     const Association again = associate(features, rig, association.measured);
     if (!again.measurements.empty()) {
       update(again.measurements, rig);
@@ -499,6 +555,8 @@ EkfSlamFrame EkfSlam::track(StereoFeatures features, const StereoRig& rig, doubl
       tracked.inliers = static_cast<int>(association.measurements.size());
     }
     tracked.rms_px = residualRmsPx(association.measurements, rig);
+  }
+  if (measured) {
     tracked.status = lost_in_a_row_ > 0 ? TrackingStatus::kRelocalised : TrackingStatus::kTracked;
     lost_in_a_row_ = 0;
     velocity_known_ = true;

@@ -32,14 +32,16 @@ namespace hullmap {
 //   its stereo triangulation and the present pose, with its covariance and
 //   its cross-covariance with the whole state.
 // - Data association, gated: each landmark's predicted pixel and
-//   innovation covariance bound where its ORB corner may lie in the new
-//   frame (chi-square, 2 degrees of freedom); the candidate corner with the
-//   nearest descriptor is taken, its landmark's 13 x 13 px windows of the
-//   frame it was found in are found again in both new images from there
-//   (patch alignment: a corner found again is the same point only to a
-//   pixel or so), and the pair of pixels is kept only within the 4-degree
-//   chi-square gate of the innovation and near a robust fit of the pose
-//   to all of the frame's pairs.
+//   innovation covariance bound where it may lie in the new frame
+//   (chi-square, 2 degrees of freedom). A small gate is searched whole for
+//   the landmark's 13 x 13 px window of the frame it was found in (active
+//   search, MonoSLAM's), then the right image within the right pixel's
+//   gate given the left; in a wide gate the ORB corner with the nearest
+//   descriptor is the guess. Either way the windows are then found again
+//   to a hundredth of a pixel (patch alignment: a corner found again is
+//   the same point only to a pixel or so), and the pair of pixels is kept
+//   only within the 4-degree chi-square gate of the innovation and near a
+//   robust fit of the pose to all of the frame's pairs.
 //
 // Where the prediction is no guide (the first frames, or a sharp turn at
 // the end of a transect) the transition is the frame's motion from the
@@ -47,23 +49,26 @@ namespace hullmap {
 // odometry's motion as the control input with its own noise), and the
 // association is tried again. The odometry sees the same corners as the
 // observations, so the two are not quite independent; it is used only
-// where the constant velocity fails. A frame with too few landmarks measured is
-// lost: its pose is the prediction, flagged; after a few in a row the
-// filter starts a new segment from the predicted pose, as the keyframe
-// back end does.
+// where the constant velocity fails. A frame measured neither by enough
+// landmarks nor by the odometry is lost: its pose is the prediction,
+// flagged; after a few in a row the filter starts a new segment from the
+// predicted pose, as the keyframe back end does.
 //
 // Landmarks leave the state when their point leaves either image or they
 // go unmeasured a few frames: the map the filter carries is the one in
 // view, so its cost per frame stays bounded (the update costs the cube of
 // the landmarks in view, not of the dive's).
 struct EkfSlamOptions {
-  int max_landmarks = 100;  // in the state at once
+  // In the state at once. On the demo dive 60, 100, 150, 200 and 300 gave
+  // ATEs of 8.6, 8.5, 3.9, 2.9 and 2.5 mm at about the same speed (the
+  // features dominate); 200 is about what a frame's cells bring.
+  int max_landmarks = 200;
   // New landmarks fill the cells of the left image (this size) that hold
   // no landmark measured in the frame.
   int cell_px = 64;
   double measurement_sigma_px = 0.25;    // a landmark's window found again, each pixel coordinate
-  double acceleration_sigma = 1.0;        // m/s^2 per sqrt(Hz): the white noise driving v
-  double angular_acceleration_sigma = 1.0;  // rad/s^2 per sqrt(Hz): the white noise driving w
+  double acceleration_sigma = 0.05;       // m/s^2 per sqrt(Hz): the white noise driving v
+  double angular_acceleration_sigma = 0.05;  // rad/s^2 per sqrt(Hz): the white noise driving w
   // The odometry's motion, where it drives the transition: its noise.
   double odometry_translation_sigma_m = 0.001;
   double odometry_rotation_sigma_rad = 0.001;
@@ -72,6 +77,11 @@ struct EkfSlamOptions {
   double corner_gate_chi2 = 13.82;
   double measurement_gate_chi2 = 18.47;
   double max_search_radius_px = 64;  // however uncertain the prediction
+  // A gate of at most this radius is searched whole for the landmark's
+  // window; a wider one for its corner. The best window must beat any
+  // other more than 2 px away by window_margin (correlation).
+  double max_window_search_px = 32;
+  double window_margin = 0.05;
   // Gated pairings further than this (either image) from the pose fitted
   // to all of a frame's (a robust fit of the pose alone) are dropped
   // before the update: with a wide gate a wrong corner can pass it.
@@ -80,7 +90,10 @@ struct EkfSlamOptions {
   int min_measurements = 12;  // in a frame, to call it tracked
   int max_misses = 2;         // frames in a row a landmark in view may go unmeasured
   int frames_lost_before_new_segment = 3;
-  PatchAlignmentOptions alignment;
+  // Windows found again several frames later on the hull's faint paint
+  // correlate less than 0.8 (the keyframe window's threshold) about half
+  // the time; at 0.8 the demo dive's ATE was 57 mm, at 0.6 8.5 mm.
+  PatchAlignmentOptions alignment = {6, 12, 3.0, 0.6};
   MotionEstimationOptions motion;  // the odometry that places the pose where the prediction cannot
 };
 
