@@ -16,6 +16,21 @@ option(HULLMAP_BUILD_TESTS "Build the GoogleTest tests and benchmarks" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
+# Debian's Ceres target names its static library, whose objects carry
+# their own copies of Eigen's templates (product blocking sizes, GEMM
+# buffers) compiled for plain x86-64. Linked statically they are merged
+# with hullmap's copies of the same templates, compiled for this build's
+# vector unit, and the linker keeps one of each: Ceres' code then ran on
+# blocking computed for AVX-512 (`calibrate air` died freeing a buffer in
+# Ceres' covariance). The shared library keeps its Eigen code to itself
+# (it exports none of it), so it is linked instead.
+find_library(HULLMAP_CERES_SHARED_LIBRARY NAMES libceres.so)
+if(HULLMAP_CERES_SHARED_LIBRARY)
+  set_target_properties(Ceres::ceres PROPERTIES IMPORTED_LOCATION "${HULLMAP_CERES_SHARED_LIBRARY}"
+                                                IMPORTED_LOCATION_RELEASE "${HULLMAP_CERES_SHARED_LIBRARY}")
+else()
+  message(FATAL_ERROR "hullmap needs Ceres' shared library (Debian's libceres3; scripts/install-dependencies.sh installs it)")
+endif()
 # imgcodecs for the tests only: they read the program's files back with
 # OpenCV's decoders, as a user's tools would. The program itself codes its
 # images with the formats' own libraries (libs/dataset/image_codecs.h).

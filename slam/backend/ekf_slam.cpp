@@ -523,7 +523,8 @@ EkfSlamFrame EkfSlam::track(StereoFeatures features, const StereoRig& rig, doubl
   }
   Association association = associate(features, rig);
   const int wanted = std::max(options_.min_measurements, association.landmarks_in_view / 4);
-  if (static_cast<int>(association.measurements.size()) < wanted && !result.placed_by_odometry &&
+  // (Where the velocity was unknown the odometry was tried already.)
+  if (static_cast<int>(association.measurements.size()) < wanted && velocity_known_ &&
       (motion = odometryMotion(features, rig))) {
     position_ = before.position;
     orientation_ = before.orientation;
@@ -567,9 +568,9 @@ EkfSlamFrame EkfSlam::track(StereoFeatures features, const StereoRig& rig, doubl
   prune(association.measured, association.in_view, measured);
   const RigidTransform pose{orientation_, position_};
   if (measured) {
-    const size_t before = landmarks_.size();
+    const size_t landmarks_before = landmarks_.size();
     expandMap(features, association.measurements, frame);
-    tracked.keyframe = landmarks_.size() > before;
+    tracked.keyframe = landmarks_.size() > landmarks_before;
     previous_ = std::move(features);
   } else if (lost_in_a_row_ >= options_.frames_lost_before_new_segment &&
              static_cast<int>(features.size()) >= options_.min_measurements) {
