@@ -177,7 +177,7 @@ void addSlamCommand(CLI::App& app) {
       "again tied by a pose graph. Writes into --out (a new folder, whole or not at all): poses.tum (the "
       "left camera's world_from_camera, every frame; the world is the first frame's camera), keyframes.tum, "
       "frames.csv (each frame's status: tracked, relocalised, interpolated or lost, its segment and inliers), map.ply (the "
-      "keyframes' landmarks) and summary.json.\n\n"
+      "landmarks) and summary.json.\n\n"
       "Example:\n  hullmap slam demo-dive --out demo-dive/slam\n"
       "  hullmap slam demo-dive --out demo-dive/slam-perspective --model perspective\n"
       "  hullmap slam demo-dive --out demo-dive/slam-ekf --backend ekf\n"

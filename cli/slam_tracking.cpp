@@ -16,6 +16,21 @@ std::string slamModelName(SlamModel model) {
 
 std::string slamBackendName(SlamBackend backend) { return backend == SlamBackend::kEkf ? "ekf" : "ba"; }
 
+namespace {
+
+// An option that takes one of an enum's names (in any case).
+template <typename Choice>
+void addChoiceOption(CLI::App& command, const std::string& flag, Choice& value, const std::vector<Choice>& choices,
+                     std::string (*nameOf)(Choice), const std::string& description) {
+  std::map<std::string, Choice> by_name;
+  for (const Choice choice : choices) by_name[nameOf(choice)] = choice;
+  command.add_option(flag, value, description)
+      ->transform(CLI::CheckedTransformer(by_name, CLI::ignore_case))
+      ->default_str(nameOf(value));
+}
+
+}  // namespace
+
 void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
   command.add_option("--min-depth-m", options.min_depth_m, "nearest surface searched for")
       ->capture_default_str()
@@ -23,25 +38,15 @@ void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
   command.add_option("--max-depth-m", options.max_depth_m, "farthest surface searched for")
       ->capture_default_str()
       ->check(finiteIn(0.01, 100, "m"));
-  const std::map<std::string, SlamModel> models{{slamModelName(SlamModel::kRefractive), SlamModel::kRefractive},
-                                                {slamModelName(SlamModel::kPerspective), SlamModel::kPerspective}};
-  command
-      .add_option("--model", options.model,
+  addChoiceOption(command, "--model", options.model, {SlamModel::kRefractive, SlamModel::kPerspective}, slamModelName,
                   "camera model of the whole front end (stereo search, triangulation, motion): refractive (the "
                   "exact flat-port model) or perspective (a pinhole with distortion fitted in water, the "
-                  "approximation to compare with)")
-      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
-      ->default_str(slamModelName(options.model));
-  const std::map<std::string, SlamBackend> backends{
-      {slamBackendName(SlamBackend::kBundleAdjustment), SlamBackend::kBundleAdjustment},
-      {slamBackendName(SlamBackend::kEkf), SlamBackend::kEkf}};
-  command
-      .add_option("--backend", options.backend,
+                  "approximation to compare with)");
+  addChoiceOption(command, "--backend", options.backend, {SlamBackend::kBundleAdjustment, SlamBackend::kEkf},
+                  slamBackendName,
                   "what turns the landmarks into poses: ba (keyframe visual odometry and a local bundle adjustment "
                   "over a sliding window of keyframes) or ekf (the thesis' EKF-SLAM: one Kalman filter over the "
-                  "pose, its velocity and the landmarks in view, with the refractive observation model)")
-      ->transform(CLI::CheckedTransformer(backends, CLI::ignore_case))
-      ->default_str(slamBackendName(options.backend));
+                  "pose, its velocity and the landmarks in view, with the refractive observation model)");
   command
       .add_option("--ekf-landmarks", options.ekf.max_landmarks,
                   "with --backend ekf: landmarks in the filter's state at once (its update costs their cube)")
