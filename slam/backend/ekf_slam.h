@@ -91,8 +91,8 @@ struct EkfSlamOptions {
   int max_misses = 2;         // frames in a row a landmark in view may go unmeasured
   int frames_lost_before_new_segment = 3;
   // Windows found again several frames later on the hull's faint paint
-  // correlate less than 0.8 (the keyframe window's threshold) about half
-  // the time; at 0.8 the demo dive's ATE was 57 mm, at 0.6 8.5 mm.
+  // correlate less than 0.8 (the keyframe window's threshold) about a
+  // third of the time (on the demo dive's first frames).
   PatchAlignmentOptions alignment = {6, 12, 3.0, 0.6};
   MotionEstimationOptions motion;  // the odometry that places the pose where the prediction cannot
 };
