@@ -124,6 +124,15 @@ void EkfSlam::start(const StereoFeatures& features, int frame) {
   expandMap(features, {}, frame);
 }
 
+void EkfSlam::transformMotionCovariance(const Eigen::Matrix<double, 12, 12>& transition) {
+  // P = F P F^T with F the identity outside the motion block: its rows,
+  // then its columns.
+  const Eigen::MatrixXd rows = transition * covariance_.topRows<kMotionSize>();
+  covariance_.topRows<kMotionSize>() = rows;
+  const Eigen::MatrixXd columns = covariance_.leftCols<kMotionSize>() * transition.transpose();
+  covariance_.leftCols<kMotionSize>() = columns;
+}
+
 void EkfSlam::predict(double dt) {
   const Eigen::Quaterniond turn = exponential(angular_velocity_ * dt);
   position_ += velocity_ * dt;
@@ -136,10 +145,7 @@ void EkfSlam::predict(double dt) {
   transition.block<3, 3>(kPosition, kVelocity) = dt * Eigen::Matrix3d::Identity();
   transition.block<3, 3>(kRotation, kRotation) = turn.toRotationMatrix().transpose();
   transition.block<3, 3>(kRotation, kAngularVelocity) = dt * Eigen::Matrix3d::Identity();
-  const Eigen::MatrixXd rows = transition * covariance_.topRows<kMotionSize>();
-  covariance_.topRows<kMotionSize>() = rows;
-  const Eigen::MatrixXd columns = covariance_.leftCols<kMotionSize>() * transition.transpose();
-  covariance_.leftCols<kMotionSize>() = columns;
+  transformMotionCovariance(transition);
   // White-noise accelerations integrated over the interval (Bar-Shalom et
   // al. 2001, the continuous white noise acceleration model): per axis,
   // q [dt^3/3, dt^2/2; dt^2/2, dt] over (position, velocity).
@@ -178,10 +184,7 @@ void EkfSlam::transitionByOdometry(const RigidTransform& motion, double dt) {
   transition.block<3, 3>(kPosition, kPosition).setIdentity();
   transition.block<3, 3>(kPosition, kRotation) = -rotation * skew(motion.translation);
   transition.block<3, 3>(kRotation, kRotation) = motion.rotation.toRotationMatrix().transpose();
-  const Eigen::MatrixXd rows = transition * covariance_.topRows<kMotionSize>();
-  covariance_.topRows<kMotionSize>() = rows;
-  const Eigen::MatrixXd columns = covariance_.leftCols<kMotionSize>() * transition.transpose();
-  covariance_.leftCols<kMotionSize>() = columns;
+  transformMotionCovariance(transition);
   const double translation_variance = options_.odometry_translation_sigma_m * options_.odometry_translation_sigma_m;
   const double rotation_variance = options_.odometry_rotation_sigma_rad * options_.odometry_rotation_sigma_rad;
   const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();

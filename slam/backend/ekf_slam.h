@@ -148,6 +148,9 @@ class EkfSlam {
   };
 
   void start(const StereoFeatures& features, int frame);
+  // The covariance through a transition that changes only the motion
+  // block (pose and velocities) by its Jacobian `transition`.
+  void transformMotionCovariance(const Eigen::Matrix<double, 12, 12>& transition);
   void predict(double dt);
   // The motion from the last frame measured by the stereo visual
   // odometry (RANSAC on the landmarks' points, refined on the refractive

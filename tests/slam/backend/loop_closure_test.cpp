@@ -12,6 +12,26 @@ namespace {
 
 using testing_support::PlateStereo;
 
+// Keyframes at the true poses `truth` (their images and landmarks), placed
+// where the odometry put them, each in its segment; their loops closed
+// with at least `min_keyframe_gap` keyframes between a pair.
+std::vector<RigidTransform> closeLoopsOverThePlate(const PlateStereo& scene, const std::vector<RigidTransform>& truth,
+                                                   const std::vector<RigidTransform>& odometry,
+                                                   const std::vector<int>& segment, int min_keyframe_gap,
+                                                   LoopClosureSummary* summary) {
+  std::vector<StereoFeatures> features;
+  for (const RigidTransform& pose : truth) features.push_back(scene.featuresAt(pose));
+  std::vector<LoopClosureKeyframe> keyframes;
+  for (size_t k = 0; k < truth.size(); ++k) keyframes.push_back({{odometry[k], &features[k], &scene.rig}, segment[k]});
+  const KeyframeImages images = [&features](int k) {
+    return std::array<cv::Mat1f, 2>{features[static_cast<size_t>(k)].left_image,
+                                    features[static_cast<size_t>(k)].right_image};
+  };
+  LoopClosureOptions options;
+  options.detection.min_keyframe_gap = min_keyframe_gap;
+  return closeLoops(keyframes, images, options, summary);
+}
+
 // A small lawn-mower survey of the plate: 6 keyframes out along x, 6 back
 // 12 cm to the side; its odometry turned a little too far at every step,
 // so the way back has drifted.
@@ -30,18 +50,9 @@ TEST(LoopClosure, BringsTheWayBackOverTheWayOut) {
     step.rotation = bias * step.rotation;
     odometry.push_back(odometry.back() * step);
   }
-  std::vector<StereoFeatures> features;
-  for (const RigidTransform& pose : truth) features.push_back(scene.featuresAt(pose));
-  std::vector<LoopClosureKeyframe> keyframes;
-  for (size_t k = 0; k < truth.size(); ++k) keyframes.push_back({{odometry[k], &features[k], &scene.rig}, 0});
-  const KeyframeImages images = [&features](int k) {
-    return std::array<cv::Mat1f, 2>{features[static_cast<size_t>(k)].left_image,
-                                    features[static_cast<size_t>(k)].right_image};
-  };
-  LoopClosureOptions options;
-  options.detection.min_keyframe_gap = 3;
   LoopClosureSummary summary;
-  const std::vector<RigidTransform> closed = closeLoops(keyframes, images, options, &summary);
+  const std::vector<RigidTransform> closed =
+      closeLoopsOverThePlate(scene, truth, odometry, std::vector<int>(truth.size(), 0), 3, &summary);
   ASSERT_EQ(closed.size(), truth.size());
   EXPECT_GE(summary.closures, 6);
   const double drift = (odometry.back().translation - truth.back().translation).norm();
@@ -66,18 +77,8 @@ TEST(LoopClosure, MovesANewSegmentIntoPlace) {
     if (i >= 4) predicted.translation += Eigen::Vector3d(0.015, -0.012, 0.004);
     odometry.push_back(predicted);
   }
-  std::vector<StereoFeatures> features;
-  for (const RigidTransform& pose : truth) features.push_back(scene.featuresAt(pose));
-  std::vector<LoopClosureKeyframe> keyframes;
-  for (size_t k = 0; k < truth.size(); ++k) keyframes.push_back({{odometry[k], &features[k], &scene.rig}, segment[k]});
-  const KeyframeImages images = [&features](int k) {
-    return std::array<cv::Mat1f, 2>{features[static_cast<size_t>(k)].left_image,
-                                    features[static_cast<size_t>(k)].right_image};
-  };
-  LoopClosureOptions options;
-  options.detection.min_keyframe_gap = 2;
   LoopClosureSummary summary;
-  const std::vector<RigidTransform> closed = closeLoops(keyframes, images, options, &summary);
+  const std::vector<RigidTransform> closed = closeLoopsOverThePlate(scene, truth, odometry, segment, 2, &summary);
   EXPECT_GE(summary.closures, 3);
   for (size_t k = 4; k < truth.size(); ++k) {
     EXPECT_LT((closed[k].translation - truth[k].translation).norm(), 1e-3) << k;
