@@ -90,7 +90,8 @@ void runSlam(const SlamOptions& options) {
     segment_of.push_back(tracked_frames[k].segment);
     statuses.push_back(tracked_frames[k].status);
   }
-  const LoopClosureSummary loops = tracking.closeLoops(loaded, segment_of);
+  const SlamTracking::WholeDive whole_dive = tracking.closeLoops(loaded, segment_of);
+  const LoopClosureSummary& loops = whole_dive.loops;
   // Every frame moves with the keyframe it was tracked from, as the bundle
   // adjustment and the loop closure left it; lost frames that tracking
   // found its way back from are interpolated.
@@ -137,7 +138,7 @@ void runSlam(const SlamOptions& options) {
         {"rms_px_median", adjustment_rms_px.empty() ? 0.0 : adjustment_rms_px[adjustment_rms_px.size() / 2]},
         {"seconds", adjustment_s}}},
       {"loop_closure",
-       {{"enabled", options.tracking.close_loops},
+       {{"enabled", options.tracking.close_loops && options.tracking.backend == SlamBackend::kBundleAdjustment},
         {"candidates", loops.detection.candidates},
         {"verified", loops.detection.verified},
         {"closures", loops.closures},
@@ -146,6 +147,18 @@ void runSlam(const SlamOptions& options) {
         {"pose_graph_edges", loops.pose_graph.edges},
         {"seconds", loops.detection.seconds + loops.pose_graph.seconds}}},
       {"model", slamModelName(options.tracking.model)}};
+  if (whole_dive.global_adjustment) {
+    const GlobalBundleAdjustmentSummary& adjusted = *whole_dive.global_adjustment;
+    summary["global_bundle_adjustment"] = {{"keyframes", adjusted.keyframes},
+                                           {"gauges", adjusted.gauges},
+                                           {"landmarks", adjusted.landmarks},
+                                           {"observations", adjusted.observations},
+                                           {"observations_dropped", adjusted.observations_dropped},
+                                           {"rms_before_px", adjusted.rms_before_px},
+                                           {"rms_after_px", adjusted.rms_after_px},
+                                           {"converged", adjusted.converged},
+                                           {"seconds", adjusted.seconds}};
+  }
   if (options.tracking.model == SlamModel::kPerspective) summary["perspective_fit_distance_m"] = tracking.perspectiveFitM();
   if (options.tracking.backend == SlamBackend::kEkf) {
     summary["ekf"] = {{"max_landmarks", options.tracking.ekf.max_landmarks},
@@ -172,16 +185,16 @@ void addSlamCommand(CLI::App& app) {
       "the right image's green channel along their refractive epipolar curves and triangulated through the exact "
       "model; each frame's motion against the latest keyframe by RANSAC on the landmarks' points, refined on the "
       "exact refractive reprojection error; the latest keyframes and their shared landmarks adjusted together by a "
-      "local bundle adjustment (Ceres) on that error (--backend ba), or one EKF over the pose, its velocity and the "
-      "landmarks in view with the refractive observation model (--backend ekf); with --loop-closure true, keyframes that see the same plates "
-      "again tied by a pose graph. Writes into --out (a new folder, whole or not at all): poses.tum (the "
+      "local bundle adjustment (Ceres) on that error, keyframes that see the same plates again tied by a pose graph "
+      "and then every keyframe and landmark adjusted together (--backend ba, the default), or one EKF over the pose, "
+      "its velocity and the landmarks in view with the refractive observation model (--backend ekf). Writes into --out (a new folder, whole or not at all): poses.tum (the "
       "left camera's world_from_camera, every frame; the world is the first frame's camera), keyframes.tum, "
       "frames.csv (each frame's status: tracked, relocalised, interpolated or lost, its segment and inliers), map.ply (the "
       "landmarks) and summary.json.\n\n"
       "Example:\n  hullmap slam demo-dive --out demo-dive/slam\n"
       "  hullmap slam demo-dive --out demo-dive/slam-perspective --model perspective\n"
       "  hullmap slam demo-dive --out demo-dive/slam-ekf --backend ekf\n"
-      "  hullmap slam survey-dive --out survey-dive/slam --loop-closure true\n"
+      "  hullmap slam demo-dive --out demo-dive/slam-odometry --loop-closure false\n"
       "  hullmap eval poses --gt demo-dive/ground_truth/poses.tum --est demo-dive/slam/poses.tum");
   slam->add_option("dive", o->dive, "dive folder")->required();
   slam->add_option("--out", o->output, "folder to write (must not exist)")->required();

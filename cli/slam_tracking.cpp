@@ -59,10 +59,15 @@ void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
       ->check(CLI::Range(0, 20));
   command
       .add_option("--loop-closure", options.close_loops,
-                  "after tracking, find keyframes that see the same plates again (a survey's next transect) and "
-                  "spread the drift they reveal over the path by a pose graph (true or false; off by default: on the "
-                  "simulated dives its closures across transects are off by about 1 mm and 0.1 degrees, more than "
-                  "the odometry drifts, see the README)")
+                  "with --backend ba: after tracking, find keyframes that see the same plates again (a survey's "
+                  "next transect), spread the drift they reveal over the path by a pose graph, then adjust the "
+                  "whole dive (see --global-adjustment); true or false")
+      ->capture_default_str()
+      ->each([&options](const std::string&) { options.close_loops_asked = true; });
+  command
+      .add_option("--global-adjustment", options.adjust_whole_dive,
+                  "with --loop-closure true: after the pose graph, adjust every keyframe and every landmark seen "
+                  "in more than one keyframe together on the exact refractive reprojection error (true or false)")
       ->capture_default_str();
   command
       .add_option("--perspective-fit-m", options.perspective_fit_m,
@@ -93,7 +98,9 @@ SlamTracking::SlamTracking(const LoadedDive& loaded, const SlamTrackingOptions& 
     throw InputError("slam: --min-depth-m must be above 0 and below --max-depth-m");
   }
   if (options.backend == SlamBackend::kEkf) {
-    if (options.close_loops) throw InputError("slam: --loop-closure works on the keyframes of --backend ba, not ekf");
+    if (options.close_loops && options.close_loops_asked) {
+      throw InputError("slam: --loop-closure works on the keyframes of --backend ba, not ekf");
+    }
     ekf_.emplace(options.ekf);
   }
   for (const StereoFrame& frame : loaded.dive.frames) timestamps_s_.push_back(frame.timestamp_s);
@@ -179,9 +186,9 @@ std::vector<EkfSlam::MapPoint> SlamTracking::map() const {
   return points;
 }
 
-LoopClosureSummary SlamTracking::closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame) {
-  LoopClosureSummary summary;
-  if (!options_.close_loops) return summary;
+SlamTracking::WholeDive SlamTracking::closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame) {
+  WholeDive result;
+  if (!options_.close_loops || ekf_) return result;
   const std::vector<VisualOdometry::Keyframe>& tracked = odometry_.keyframes();
   std::vector<LoopClosureKeyframe> keyframes;
   for (const VisualOdometry::Keyframe& keyframe : tracked) {
@@ -195,8 +202,20 @@ LoopClosureSummary SlamTracking::closeLoops(const LoadedDive& loaded, const std:
     return std::array<cv::Mat1f, 2>{matchingChannel(loaded.readColourImage(frame, true)),
                                     matchingChannel(loaded.readColourImage(frame, false))};
   };
-  odometry_.moveKeyframes(hullmap::closeLoops(keyframes, images, options_.loops, &summary));
-  return summary;
+  ClosedLoops closed = hullmap::closeLoops(keyframes, images, options_.loops);
+  result.loops = closed.summary;
+  odometry_.moveKeyframes(closed.world_from_camera);
+  if (!options_.adjust_whole_dive) return result;
+  std::vector<GlobalKeyframe> whole;
+  for (size_t k = 0; k < tracked.size(); ++k) {
+    whole.push_back({closed.world_from_camera[k], keyframes[k].keyframe.features, keyframes[k].keyframe.rig});
+  }
+  std::vector<LandmarkTrack> tracks = odometry_.landmarkTracks();
+  tracks.insert(tracks.end(), closed.revisits.begin(), closed.revisits.end());
+  GlobalBundleAdjustmentSummary adjusted;
+  odometry_.moveKeyframes(adjustWholeDive(whole, tracks, options_.global_adjustment, &adjusted));
+  result.global_adjustment = adjusted;
+  return result;
 }
 
 }  // namespace hullmap::cli

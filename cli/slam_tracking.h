@@ -9,6 +9,7 @@
 
 #include "dataset/loaded_dive.h"
 #include "backend/ekf_slam.h"
+#include "backend/global_bundle_adjustment.h"
 #include "backend/loop_closure.h"
 #include "odometry/visual_odometry.h"
 
@@ -33,8 +34,13 @@ struct SlamTrackingOptions {
   SlamBackend backend = SlamBackend::kBundleAdjustment;
   VisualOdometryOptions odometry;
   EkfSlamOptions ekf;
-  bool close_loops = false;  // see --loop-closure
+  // See --loop-closure: on for the keyframe back end, which the EKF does
+  // not have; asked for by name with the EKF, refused.
+  bool close_loops = true;
+  bool close_loops_asked = false;
   LoopClosureOptions loops;
+  bool adjust_whole_dive = true;  // after the loop closure; see --global-adjustment
+  GlobalBundleAdjustmentOptions global_adjustment;
 };
 
 // The options of the tracking, as `hullmap slam` and `hullmap bench slam`
@@ -65,9 +71,15 @@ class SlamTracking {
 
   // After the last frame: closes the loops between the keyframes
   // (backend/loop_closure.h; their images read again from `loaded`) and
-  // moves them, and their frames, to where the pose graph puts them.
+  // moves them, and their frames, to where the pose graph puts them; then
+  // adjusts every keyframe and landmark together
+  // (backend/global_bundle_adjustment.h). Nothing without --loop-closure.
   // `segment_of_frame`: each frame's segment, as tracking gave it.
-  LoopClosureSummary closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame);
+  struct WholeDive {
+    LoopClosureSummary loops;
+    std::optional<GlobalBundleAdjustmentSummary> global_adjustment;  // where it ran
+  };
+  WholeDive closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame);
 
   // Every frame's pose so far, as the back end (and the loop closure) left them.
   std::vector<RigidTransform> framePoses() const;

@@ -12,6 +12,7 @@ add_library(hullmap_slam
   backend/loop_detection.cpp
   backend/pose_graph.cpp
   backend/loop_closure.cpp
+  backend/global_bundle_adjustment.cpp
   backend/ekf_slam.cpp
   evaluation/trajectory_evaluation.cpp)
 target_include_directories(hullmap_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

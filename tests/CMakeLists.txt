@@ -128,4 +128,5 @@ hullmap_test(test_keyframe_window slam/backend/keyframe_window_test.cpp hullmap_
 hullmap_test(test_pose_graph slam/backend/pose_graph_test.cpp hullmap_slam)
 hullmap_test(test_loop_detection slam/backend/loop_detection_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_loop_closure slam/backend/loop_closure_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_global_bundle_adjustment slam/backend/global_bundle_adjustment_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)
 hullmap_test(test_ekf_slam slam/backend/ekf_slam_test.cpp hullmap_slam hullmap_rig OpenMP::OpenMP_CXX)

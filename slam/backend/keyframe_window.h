@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "backend/landmark_track.h"
 #include "backend/local_bundle_adjustment.h"
 #include "features/stereo_features.h"
 #include "odometry/patch_alignment.h"
@@ -26,7 +27,9 @@ namespace hullmap {
 // view ties three, four or five keyframes together, not only the two a
 // frame-to-frame motion joins. The oldest keyframe of the window is held
 // fixed (the gauge); sightings more than `max_error_px` off after the
-// adjustment are dropped.
+// adjustment are dropped. A keyframe leaving the window keeps its
+// landmarks' sightings (and the others' sightings in it) for the global
+// bundle adjustment after the loop closure (tracks()).
 struct KeyframeWindowOptions {
   // On the demo dive 3, 4, 5 and 8 keyframes gave ATEs of 2.9 to 3.1 mm
   // (3.9 mm without the adjustment); 3 costs least.
@@ -46,21 +49,22 @@ class KeyframeWindow {
   // window's, drops the oldest keyframe beyond the window, and adjusts.
   BundleAdjustmentSummary add(int id, const RigidTransform& world_from_camera, const StereoFeatures& features,
                               const StereoRig& rig);
-  // Forgets every keyframe (tracking started a new segment: nothing ties
+  // Lets every keyframe go (tracking started a new segment: nothing ties
   // it to the last one).
-  void clear() { window_.clear(); }
+  void clear();
+  // Every landmark seen in more than its own keyframe so far, with its
+  // sightings as the adjustments last agreed with them: those of the
+  // keyframes gone from the window and of those still in it.
+  std::vector<LandmarkTrack> tracks() const;
   // The window's keyframes (their ids) and their poses, adjusted.
   std::vector<std::pair<int, RigidTransform>> poses() const;
 
  private:
-  struct Sighting {
-    int keyframe_id, side;
-    Eigen::Vector2d pixel;
-  };
   struct Landmark {
+    size_t feature;            // index into its keyframe's stereo features
     Eigen::Vector2d pixel[2];  // in its own keyframe's left and right image
     Eigen::Vector3d world;
-    std::vector<Sighting> elsewhere;  // in the window's other keyframes
+    std::vector<KeyframeSighting> elsewhere;  // in other keyframes (`keyframe`: their ids)
   };
   struct Entry {
     int id;
@@ -71,12 +75,15 @@ class KeyframeWindow {
   // Where `landmark`'s windows of `from`'s images lie in `to`'s, from where
   // the present poses put its point: a sighting per image found.
   void sight(const Landmark& landmark, const Entry& from, const Entry& to, const StereoRig& rig,
-             std::vector<Sighting>& sightings) const;
+             std::vector<KeyframeSighting>& sightings) const;
   void lookForOthers(Entry& latest, const StereoRig& rig);
   BundleAdjustmentSummary adjust(const StereoRig& rig);
+  // The tracks of a keyframe leaving the window.
+  void keepTracksOf(const Entry& leaving);
 
   KeyframeWindowOptions options_;
   std::deque<Entry> window_;
+  std::vector<LandmarkTrack> kept_tracks_;
 };
 
 }  // namespace hullmap

@@ -73,7 +73,8 @@ class RefractiveReprojection : public ceres::SizedCostFunction<2, 6, 3> {
 
 // The pixel error of one observation with the present pose and point.
 std::optional<double> reprojectionErrorPx(const BundleKeyframe& keyframe, const Eigen::Vector3d& world, int side,
-                                          const Eigen::Vector2d& pixel, const StereoRig& rig) {
+                                          const Eigen::Vector2d& pixel, const StereoRig& problem_rig) {
+  const StereoRig& rig = keyframe.rig ? *keyframe.rig : problem_rig;
   const Eigen::Vector3d in_left = keyframe.world_from_camera.inverse() * world;
   const std::optional<ProjectionWithJacobian> projection =
       rig.camera(side).projectWithJacobian(rig.inCamera(side, in_left), Channel::kGreen, ImageBounds::kUnbounded);
@@ -100,8 +101,9 @@ BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std
       const std::optional<double> error =
           reprojectionErrorPx(keyframes[o.keyframe], landmark.world, o.side, o.pixel, rig);
       if (!error) continue;
-      problem.AddResidualBlock(new RefractiveReprojection(rig, camera_from_world[o.keyframe], o.side, o.pixel), &huber,
-                               updates[o.keyframe].data(), landmark.world.data());
+      const StereoRig& seen_by = keyframes[o.keyframe].rig ? *keyframes[o.keyframe].rig : rig;
+      problem.AddResidualBlock(new RefractiveReprojection(seen_by, camera_from_world[o.keyframe], o.side, o.pixel),
+                               &huber, updates[o.keyframe].data(), landmark.world.data());
       squares += *error * *error;
       ++used;
     }
@@ -117,7 +119,11 @@ BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std
     }
   }
   ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_SCHUR;  // few poses, many points
+  // Many points, few poses: the Schur complement on the poses, dense for
+  // a sliding window, sparse for a whole dive (each keyframe shares
+  // landmarks with its neighbours and the loops' revisits only).
+  constexpr size_t kDensePosesAtMost = 20;
+  solver.linear_solver_type = keyframes.size() <= kDensePosesAtMost ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
   solver.max_num_iterations = options.max_iterations;
   solver.num_threads = options.threads;
   ceres::Solver::Summary report;

@@ -32,6 +32,7 @@ struct BundleLandmark {
 struct BundleKeyframe {
   RigidTransform world_from_camera;  // left camera
   bool fixed = false;
+  const StereoRig* rig = nullptr;  // its water's, where the keyframes differ; unset: the problem's
 };
 
 struct BundleAdjustmentOptions {
@@ -49,7 +50,8 @@ struct BundleAdjustmentSummary {
 
 // Refines `keyframes` and `landmarks` in place, and gives each
 // observation its error afterwards. Observations whose point cannot be
-// projected at the start are left out of the adjustment.
+// projected at the start are left out of the adjustment. `rig` serves the
+// keyframes without one of their own.
 BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std::vector<BundleLandmark>& landmarks,
                                      const StereoRig& rig, const BundleAdjustmentOptions& options = {});
 

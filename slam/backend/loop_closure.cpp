@@ -22,9 +22,10 @@ PoseGraphEdge measuredEdge(int from, int to, const RigidTransform& from_T_to, do
 
 }  // namespace
 
-std::vector<RigidTransform> closeLoops(const std::vector<LoopClosureKeyframe>& keyframes, const KeyframeImages& images,
-                                       const LoopClosureOptions& options, LoopClosureSummary* summary) {
-  LoopClosureSummary report;
+ClosedLoops closeLoops(const std::vector<LoopClosureKeyframe>& keyframes, const KeyframeImages& images,
+                       const LoopClosureOptions& options) {
+  ClosedLoops result;
+  LoopClosureSummary& report = result.summary;
   // A keyframe's candidates are mostly the last one's: the images of the
   // latest few dozen asked for are kept.
   std::map<int, std::array<cv::Mat1f, 2>> kept;
@@ -55,6 +56,8 @@ std::vector<RigidTransform> closeLoops(const std::vector<LoopClosureKeyframe>& k
     chain.push_back(edge);
   }
   std::vector<PoseGraphEdge> loops;
+  std::vector<std::vector<LandmarkTrack>> tracks_of_loop;
+  std::vector<size_t> rejected_loops;  // by the latest solve, indices into `loops`
   for (int later = 0; later < static_cast<int>(placed.size()); ++later) {
     const std::vector<LoopClosure> closures = loopsOf(placed, later, cached, options.detection, report.detection);
     if (closures.empty()) continue;
@@ -63,6 +66,7 @@ std::vector<RigidTransform> closeLoops(const std::vector<LoopClosureKeyframe>& k
                                         options.loop_sigma_m, options.loop_sigma_rad);
       edge.rejectable = true;
       loops.push_back(edge);
+      tracks_of_loop.push_back(closure.tracks);
     }
     report.closures += static_cast<int>(closures.size());
     // The graph up to this keyframe; the ones after it, not yet tied to
@@ -76,19 +80,29 @@ std::vector<RigidTransform> closeLoops(const std::vector<LoopClosureKeyframe>& k
     report.pose_graph.rejected = run.rejected;  // of every closure so far, as the last solve judged them
     report.pose_graph.seconds += run.seconds;
     report.pose_graph.converged = run.converged;
+    rejected_loops.clear();
+    for (const size_t e : run.rejected_edges) rejected_loops.push_back(e - static_cast<size_t>(later));
     const RigidTransform correction = poses.back() * placed[static_cast<size_t>(later)].world_from_camera.inverse();
     for (size_t k = 0; k < placed.size(); ++k) {
       RigidTransform moved = k <= static_cast<size_t>(later) ? poses[k] : correction * placed[k].world_from_camera;
       moved.rotation.normalize();  // many corrections in a row would let its norm drift
-      report.largest_correction_m = std::max(report.largest_correction_m,
-                                             (moved.translation - keyframes[k].keyframe.world_from_camera.translation).norm());
       placed[k].world_from_camera = moved;
     }
   }
-  std::vector<RigidTransform> poses;
-  for (const LoopKeyframe& keyframe : placed) poses.push_back(keyframe.world_from_camera);
-  if (summary) *summary = report;
-  return poses;
+  // How far the closures moved a keyframe in the end (a correction on the
+  // way swings the keyframes after it about the latest, further than the
+  // later closures leave them).
+  for (size_t k = 0; k < placed.size(); ++k) {
+    result.world_from_camera.push_back(placed[k].world_from_camera);
+    report.largest_correction_m =
+        std::max(report.largest_correction_m,
+                 (placed[k].world_from_camera.translation - keyframes[k].keyframe.world_from_camera.translation).norm());
+  }
+  for (size_t loop = 0; loop < loops.size(); ++loop) {
+    if (std::find(rejected_loops.begin(), rejected_loops.end(), loop) != rejected_loops.end()) continue;
+    result.revisits.insert(result.revisits.end(), tracks_of_loop[loop].begin(), tracks_of_loop[loop].end());
+  }
+  return result;
 }
 
 }  // namespace hullmap

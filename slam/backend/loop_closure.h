@@ -39,14 +39,22 @@ struct LoopClosureSummary {
   LoopDetectionSummary detection;
   int closures = 0;
   PoseGraphSummary pose_graph;
-  double largest_correction_m = 0;  // how far the pose graph moved a keyframe
+  double largest_correction_m = 0;  // how far the pose graph moved a keyframe, in the end
 };
 
-// The keyframes' poses after closing the loops (as many as `keyframes`,
-// in their order); unchanged where no loop was found.
+struct ClosedLoops {
+  // The keyframes' poses after closing the loops (as many as the
+  // keyframes, in their order); unchanged where no loop was found.
+  std::vector<RigidTransform> world_from_camera;
+  // The landmarks that tie the closures the pose graph kept, with their
+  // sightings in the later keyframes.
+  std::vector<LandmarkTrack> revisits;
+  LoopClosureSummary summary;
+};
+
 // `images` gives a keyframe's images (by its index), read again; each is
 // asked for a few times at most (the latest dozens are kept).
-std::vector<RigidTransform> closeLoops(const std::vector<LoopClosureKeyframe>& keyframes, const KeyframeImages& images,
-                                       const LoopClosureOptions& options, LoopClosureSummary* summary = nullptr);
+ClosedLoops closeLoops(const std::vector<LoopClosureKeyframe>& keyframes, const KeyframeImages& images,
+                       const LoopClosureOptions& options);
 
 }  // namespace hullmap

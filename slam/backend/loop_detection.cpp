@@ -168,9 +168,10 @@ TwoViewProblem twoViewProblem(const StereoFeatures& earlier, const std::vector<F
   return problem;
 }
 
-// Whether `a` and `b` see the same plates, and how `b` lies from `a` if so.
-std::optional<LoopClosure> verified(const LoopKeyframe& a, const std::array<cv::Mat1f, 2>& a_images,
-                                    const LoopKeyframe& b, const std::array<cv::Mat1f, 2>& b_images,
+// Whether keyframes `earlier` (a) and `later` (b) see the same plates, and
+// how `b` lies from `a` if so.
+std::optional<LoopClosure> verified(int earlier, const LoopKeyframe& a, const std::array<cv::Mat1f, 2>& a_images,
+                                    int later, const LoopKeyframe& b, const std::array<cv::Mat1f, 2>& b_images,
                                     const RigidTransform& guess, const LoopDetectionOptions& options) {
   const StereoRig& rig = *b.rig;
   const RigidTransform b_from_a = guess.inverse();
@@ -198,23 +199,35 @@ std::optional<LoopClosure> verified(const LoopKeyframe& a, const std::array<cv::
   }
   if (static_cast<int>(seen.size()) < options.min_landmarks) return std::nullopt;
   // Adjusted twice: with every sighting, then with those that agreed.
+  auto agrees = [&options](const BundleObservation& o) {
+    return o.error_after_px && *o.error_after_px <= options.max_error_px;
+  };
+  auto allAgree = [&agrees](const BundleLandmark& landmark) {
+    return std::all_of(landmark.observations.begin(), landmark.observations.end(), agrees);
+  };
   TwoViewProblem problem = twoViewProblem(*a.features, seen, guess);
   adjustBundle(problem.keyframes, problem.landmarks, rig, options.adjustment);
   std::vector<Followed> agreeing;
   for (size_t j = 0; j < seen.size(); ++j) {
-    bool agrees = true;
-    for (const BundleObservation& o : problem.landmarks[j].observations) {
-      agrees = agrees && o.error_after_px && *o.error_after_px <= options.max_error_px;
-    }
-    if (agrees) agreeing.push_back(seen[j]);
+    if (allAgree(problem.landmarks[j])) agreeing.push_back(seen[j]);
   }
   if (static_cast<int>(agreeing.size()) < options.min_landmarks) return std::nullopt;
   problem = twoViewProblem(*a.features, agreeing, problem.keyframes[1].world_from_camera);
   const BundleAdjustmentSummary summary = adjustBundle(problem.keyframes, problem.landmarks, rig, options.adjustment);
   LoopClosure closure;
+  closure.earlier = earlier;
+  closure.later = later;
   closure.earlier_from_later = problem.keyframes[1].world_from_camera;
   closure.landmarks = static_cast<int>(agreeing.size());
   closure.rms_px = summary.rms_after_px;
+  for (size_t j = 0; j < agreeing.size(); ++j) {
+    if (!allAgree(problem.landmarks[j])) continue;
+    LandmarkTrack track{earlier, agreeing[j].landmark, {}};
+    for (const BundleObservation& o : problem.landmarks[j].observations) {
+      if (o.keyframe == 1) track.sightings.push_back({later, o.side, o.pixel});
+    }
+    closure.tracks.push_back(std::move(track));
+  }
   return closure;
 }
 
@@ -235,16 +248,14 @@ std::vector<LoopClosure> loopsOf(const std::vector<LoopKeyframe>& keyframes, int
     if (b_images[0].empty()) b_images = images(later);
     ++tally.verified;
     const RigidTransform guess = a.world_from_camera.inverse() * b.world_from_camera;
-    std::optional<LoopClosure> closure = verified(a, images(earlier), b, b_images, guess, options);
+    std::optional<LoopClosure> closure = verified(earlier, a, images(earlier), later, b, b_images, guess, options);
     if (!closure) continue;
     // A motion the odometry cannot have drifted from is a look-alike
     // plate, not the same one.
     const double path_between = places[static_cast<size_t>(later)].path_m - places[static_cast<size_t>(earlier)].path_m;
     const double allowed = options.footprint_m / 2 + options.drift_share_of_path * path_between;
     if ((guess.translation - closure->earlier_from_later.translation).norm() > allowed) continue;
-    closure->earlier = earlier;
-    closure->later = later;
-    closures.push_back(*closure);
+    closures.push_back(std::move(*closure));
   }
   tally.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return closures;

@@ -5,6 +5,7 @@
 #include <functional>
 #include <vector>
 
+#include "backend/landmark_track.h"
 #include "backend/local_bundle_adjustment.h"
 #include "features/stereo_features.h"
 #include "odometry/patch_alignment.h"
@@ -84,6 +85,10 @@ struct LoopClosure {
   RigidTransform earlier_from_later;  // as the adjustment measured it
   int landmarks = 0;                  // that tie them
   double rms_px = 0;
+  // Those landmarks (the earlier keyframe's) and where the later images
+  // saw them, within max_error_px of the adjustment: for the global
+  // bundle adjustment.
+  std::vector<LandmarkTrack> tracks;
 };
 
 struct LoopDetectionSummary {

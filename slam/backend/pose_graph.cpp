@@ -121,6 +121,7 @@ PoseGraphSummary optimisePoseGraph(std::vector<RigidTransform>& world_from_camer
     if (worst->first <= bound) break;
     kept[worst->second] = false;
     ++summary.rejected;
+    summary.rejected_edges.push_back(worst->second);
     rotations = start_rotations;
     translations = start_translations;
     solve(rotations, translations, edges, kept, static_cast<size_t>(fixed), report);

@@ -25,6 +25,7 @@ struct PoseGraphEdge {
 struct PoseGraphSummary {
   int edges = 0;     // kept
   int rejected = 0;  // loop closures dropped
+  std::vector<size_t> rejected_edges;  // which: indices into the edges
   double cost_before = 0, cost_after = 0;  // half the sum of squared whitened errors
   bool converged = false;
   double seconds = 0;

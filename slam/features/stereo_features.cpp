@@ -190,8 +190,9 @@ StereoFeatures detectStereoFeatures(const cv::Mat& left, const cv::Mat& right, c
                        std::to_string(size.height));
     }
   }
+  // Corners are found in the left image only: the right one is searched
+  // along the curves by its windows.
   const cv::Mat left_luminance = featureLuminance(left, options.clahe_clip_limit);
-  const cv::Mat right_luminance = featureLuminance(right, options.clahe_clip_limit);
   const int cells = ((size.width + options.cell_px - 1) / options.cell_px) *
                     ((size.height + options.cell_px - 1) / options.cell_px);
   // Four times what the cells keep, so that each cell has corners to choose from.

@@ -76,8 +76,11 @@ class VisualOdometry {
   // The keyframes so far, the latest last (their landmarks: the sparse map;
   // only the latest keeps its images).
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  // The landmarks the local bundle adjustment followed across keyframes,
+  // with their sightings (`keyframe`: an index into keyframes()).
+  std::vector<LandmarkTrack> landmarkTracks() const { return window_.tracks(); }
   // Gives the keyframes new poses (one each, in their order: a loop
-  // closure's); every frame moves with its keyframe.
+  // closure's, the global bundle adjustment's); every frame moves with its keyframe.
   void moveKeyframes(const std::vector<RigidTransform>& world_from_camera);
 
  private:

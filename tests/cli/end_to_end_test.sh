@@ -343,6 +343,10 @@ check "bench slam reports the tracking speed" grep -q '"tracking_frames_per_seco
 check "bench slam reports the image size" grep -Eq '"image_width": [1-9]' "$work/bench-slam.json"
 run 0 slam "$work/sim3f" --out "$work/slam3l" --loop-closure true
 check "slam reports its loop closure" grep -q '"closures_rejected"' "$work/slam3l/summary.json"
+check "slam reports its global bundle adjustment" grep -q '"global_bundle_adjustment"' "$work/slam3l/summary.json"
+run 0 eval poses --gt "$poses3" --est "$work/slam3l/poses.tum"
+check "the globally adjusted poses of the tiny dive lie within 1 % of its path" \
+  awk '/"ate_percent_of_path"/ { gsub(/,/, "", $2); found = 1; if ($2 > 1) exit 1 } END { exit !found }' "$work/out"
 run 0 slam "$work/sim3f" --out "$work/slam3e" --backend ekf
 check "slam says which back end it ran" grep -q '"backend": "ekf"' "$work/slam3e/summary.json"
 check "the EKF gives every frame a pose" test "$(grep -vc '^#' "$work/slam3e/poses.tum")" -eq "$(grep -c '"timestamp_s"' "$work/sim3f/dive.json")"

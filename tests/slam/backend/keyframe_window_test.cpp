@@ -54,6 +54,20 @@ TEST(KeyframeWindow, AdjustsKeyframesThatShareLandmarks) {
     EXPECT_LT((estimated.translation - truth.translation).norm(), 2e-4) << k;
     EXPECT_LT(estimated.rotation.angularDistance(truth.rotation) * 180 / M_PI, 0.02) << k;
   }
+  // Keyframe 0 left the window with its sightings, and the later
+  // keyframes' sightings in it stay: the whole dive's bundle adjustment
+  // needs them.
+  int tracks_of_0 = 0, sightings_in_0 = 0;
+  for (const LandmarkTrack& track : window.tracks()) {
+    EXPECT_FALSE(track.sightings.empty());
+    tracks_of_0 += track.keyframe == 0 ? 1 : 0;
+    for (const KeyframeSighting& s : track.sightings) {
+      EXPECT_NE(s.keyframe, track.keyframe);
+      sightings_in_0 += s.keyframe == 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(tracks_of_0, 50);
+  EXPECT_GT(sightings_in_0, 50);
 }
 
 }  // namespace

@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "backend/global_bundle_adjustment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+namespace hullmap {
+namespace {
+
+// Which keyframes the landmarks tie together (union-find with path halving).
+class KeyframeGroups {
+ public:
+  explicit KeyframeGroups(size_t keyframes) : parent_(keyframes) { std::iota(parent_.begin(), parent_.end(), 0); }
+  size_t root(size_t k) {
+    while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
+    return k;
+  }
+  // The group's root is its earliest keyframe.
+  void join(size_t a, size_t b) {
+    a = root(a);
+    b = root(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<size_t> parent_;
+};
+
+// One landmark per (keyframe, feature), with the sightings of every track
+// that names it, each keyframe's image once.
+std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>> mergedTracks(const std::vector<LandmarkTrack>& tracks,
+                                                                          size_t keyframes) {
+  std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>> merged;
+  for (const LandmarkTrack& track : tracks) {
+    if (track.keyframe < 0 || static_cast<size_t>(track.keyframe) >= keyframes) {
+      throw std::invalid_argument("adjustWholeDive: a track names a keyframe that does not exist");
+    }
+    std::vector<KeyframeSighting>& sightings = merged[{track.keyframe, track.feature}];
+    for (const KeyframeSighting& s : track.sightings) {
+      if (s.keyframe == track.keyframe || s.keyframe < 0 || static_cast<size_t>(s.keyframe) >= keyframes) continue;
+      bool known = false;
+      for (const KeyframeSighting& other : sightings) known = known || (other.keyframe == s.keyframe && other.side == s.side);
+      if (!known) sightings.push_back(s);
+    }
+  }
+  return merged;
+}
+
+// The problem's landmarks, the first two observations of each its own.
+std::vector<BundleLandmark> problemLandmarks(const std::vector<GlobalKeyframe>& keyframes,
+                                             const std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>>& merged) {
+  std::vector<BundleLandmark> landmarks;
+  for (const auto& [key, sightings] : merged) {
+    if (sightings.empty()) continue;
+    const GlobalKeyframe& own = keyframes[static_cast<size_t>(key.first)];
+    const StereoFeatures& features = *own.features;
+    if (key.second >= features.size()) {
+      throw std::invalid_argument("adjustWholeDive: a track names a feature its keyframe does not have");
+    }
+    BundleLandmark landmark{own.world_from_camera * features.points[key.second],
+                            {{key.first, 0, features.left_pixels[key.second], std::nullopt},
+                             {key.first, 1, features.right_pixels[key.second], std::nullopt}}};
+    for (const KeyframeSighting& s : sightings) landmark.observations.push_back({s.keyframe, s.side, s.pixel, std::nullopt});
+    landmarks.push_back(std::move(landmark));
+  }
+  return landmarks;
+}
+
+// The observations within `max_error_px` after a solve; none of a
+// landmark's where one of its own two is off, and no landmark left with
+// its own two alone.
+int dropDisagreeing(std::vector<BundleLandmark>& landmarks, double max_error_px) {
+  int dropped = 0;
+  std::vector<BundleLandmark> kept;
+  auto agrees = [max_error_px](const BundleObservation& o) { return o.error_after_px && *o.error_after_px <= max_error_px; };
+  for (BundleLandmark& landmark : landmarks) {
+    const size_t before = landmark.observations.size();
+    if (agrees(landmark.observations[0]) && agrees(landmark.observations[1])) {
+      std::vector<BundleObservation> observations(landmark.observations.begin(), landmark.observations.begin() + 2);
+      for (size_t i = 2; i < landmark.observations.size(); ++i) {
+        if (agrees(landmark.observations[i])) observations.push_back(landmark.observations[i]);
+      }
+      landmark.observations = std::move(observations);
+    } else {
+      landmark.observations.clear();
+    }
+    if (landmark.observations.size() > 2) {
+      dropped += static_cast<int>(before - landmark.observations.size());
+      kept.push_back(std::move(landmark));
+    } else {
+      dropped += static_cast<int>(before);
+    }
+  }
+  landmarks = std::move(kept);
+  return dropped;
+}
+
+}  // namespace
+
+std::vector<RigidTransform> adjustWholeDive(const std::vector<GlobalKeyframe>& keyframes,
+                                            const std::vector<LandmarkTrack>& tracks,
+                                            const GlobalBundleAdjustmentOptions& options,
+                                            GlobalBundleAdjustmentSummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  GlobalBundleAdjustmentSummary report;
+  std::vector<BundleLandmark> landmarks = problemLandmarks(keyframes, mergedTracks(tracks, keyframes.size()));
+  std::vector<BundleKeyframe> problem;
+  for (const GlobalKeyframe& keyframe : keyframes) problem.push_back({keyframe.world_from_camera, false, keyframe.rig});
+  KeyframeGroups groups(keyframes.size());
+  std::vector<bool> seen(keyframes.size(), false);
+  for (const BundleLandmark& landmark : landmarks) {
+    for (const BundleObservation& o : landmark.observations) {
+      groups.join(static_cast<size_t>(landmark.observations[0].keyframe), static_cast<size_t>(o.keyframe));
+      seen[static_cast<size_t>(o.keyframe)] = true;
+    }
+  }
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    if (!seen[k]) continue;
+    ++report.keyframes;
+    if (groups.root(k) == k) {
+      problem[k].fixed = true;
+      ++report.gauges;
+    }
+  }
+  if (!landmarks.empty()) {
+    const BundleAdjustmentSummary first = adjustBundle(problem, landmarks, *keyframes.front().rig, options.adjustment);
+    report.rms_before_px = first.rms_before_px;
+    report.observations_dropped = dropDisagreeing(landmarks, options.max_error_px);
+    const BundleAdjustmentSummary second = adjustBundle(problem, landmarks, *keyframes.front().rig, options.adjustment);
+    report.landmarks = second.landmarks;
+    report.observations = second.observations;
+    report.rms_after_px = second.rms_after_px;
+    report.converged = second.converged;
+  }
+  std::vector<RigidTransform> poses;
+  for (BundleKeyframe& keyframe : problem) {
+    keyframe.world_from_camera.rotation.normalize();
+    poses.push_back(keyframe.world_from_camera);
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (summary) *summary = report;
+  return poses;
+}
+
+}  // namespace hullmap
