@@ -90,7 +90,7 @@ void runSlam(const SlamOptions& options) {
     segment_of.push_back(tracked_frames[k].segment);
     statuses.push_back(tracked_frames[k].status);
   }
-  const SlamTracking::WholeDive whole_dive = tracking.closeLoops(loaded, segment_of);
+  const SlamTracking::WholeDive whole_dive = tracking.closeLoopsAndAdjust(loaded, segment_of);
   const LoopClosureSummary& loops = whole_dive.loops;
   // Every frame moves with the keyframe it was tracked from, as the bundle
   // adjustment and the loop closure left it; lost frames that tracking

@@ -66,8 +66,9 @@ void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
       ->each([&options](const std::string&) { options.close_loops_asked = true; });
   command
       .add_option("--global-adjustment", options.adjust_whole_dive,
-                  "with --loop-closure true: after the pose graph, adjust every keyframe and every landmark seen "
-                  "in more than one keyframe together on the exact refractive reprojection error (true or false)")
+                  "with --loop-closure true and --window-keyframes 2 or more: after the pose graph, adjust every "
+                  "keyframe and every landmark seen in more than one keyframe together on the camera model's "
+                  "reprojection error (true or false)")
       ->capture_default_str();
   command
       .add_option("--perspective-fit-m", options.perspective_fit_m,
@@ -186,7 +187,8 @@ std::vector<EkfSlam::MapPoint> SlamTracking::map() const {
   return points;
 }
 
-SlamTracking::WholeDive SlamTracking::closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame) {
+SlamTracking::WholeDive SlamTracking::closeLoopsAndAdjust(const LoadedDive& loaded,
+                                                          const std::vector<int>& segment_of_frame) {
   WholeDive result;
   if (!options_.close_loops || ekf_) return result;
   const std::vector<VisualOdometry::Keyframe>& tracked = odometry_.keyframes();
@@ -205,7 +207,7 @@ SlamTracking::WholeDive SlamTracking::closeLoops(const LoadedDive& loaded, const
   ClosedLoops closed = hullmap::closeLoops(keyframes, images, options_.loops);
   result.loops = closed.summary;
   odometry_.moveKeyframes(closed.world_from_camera);
-  if (!options_.adjust_whole_dive) return result;
+  if (!options_.adjust_whole_dive || options_.odometry.window.keyframes < 2) return result;
   std::vector<GlobalKeyframe> whole;
   for (size_t k = 0; k < tracked.size(); ++k) {
     whole.push_back({closed.world_from_camera[k], keyframes[k].keyframe.features, keyframes[k].keyframe.rig});

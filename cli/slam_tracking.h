@@ -39,7 +39,7 @@ struct SlamTrackingOptions {
   bool close_loops = true;
   bool close_loops_asked = false;
   LoopClosureOptions loops;
-  bool adjust_whole_dive = true;  // after the loop closure; see --global-adjustment
+  bool adjust_whole_dive = true;  // after the loop closure; see --global-adjustment and closeLoopsAndAdjust
   GlobalBundleAdjustmentOptions global_adjustment;
 };
 
@@ -73,13 +73,17 @@ class SlamTracking {
   // (backend/loop_closure.h; their images read again from `loaded`) and
   // moves them, and their frames, to where the pose graph puts them; then
   // adjusts every keyframe and landmark together
-  // (backend/global_bundle_adjustment.h). Nothing without --loop-closure.
+  // (backend/global_bundle_adjustment.h), where the sliding window's
+  // sightings tie the keyframes along the path (without them the revisits
+  // alone would pull each later keyframe off its neighbours). Nothing
+  // with --loop-closure false or the EKF; no global adjustment with
+  // --global-adjustment false or --window-keyframes below 2.
   // `segment_of_frame`: each frame's segment, as tracking gave it.
   struct WholeDive {
     LoopClosureSummary loops;
     std::optional<GlobalBundleAdjustmentSummary> global_adjustment;  // where it ran
   };
-  WholeDive closeLoops(const LoadedDive& loaded, const std::vector<int>& segment_of_frame);
+  WholeDive closeLoopsAndAdjust(const LoadedDive& loaded, const std::vector<int>& segment_of_frame);
 
   // Every frame's pose so far, as the back end (and the loop closure) left them.
   std::vector<RigidTransform> framePoses() const;

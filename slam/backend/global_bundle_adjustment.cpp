@@ -30,11 +30,13 @@ class KeyframeGroups {
   std::vector<size_t> parent_;
 };
 
+// A landmark's sightings, by the keyframe and the feature it is.
+using SightingsOfLandmark = std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>>;
+
 // One landmark per (keyframe, feature), with the sightings of every track
 // that names it, each keyframe's image once.
-std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>> mergedTracks(const std::vector<LandmarkTrack>& tracks,
-                                                                          size_t keyframes) {
-  std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>> merged;
+SightingsOfLandmark mergedTracks(const std::vector<LandmarkTrack>& tracks, size_t keyframes) {
+  SightingsOfLandmark merged;
   for (const LandmarkTrack& track : tracks) {
     if (track.keyframe < 0 || static_cast<size_t>(track.keyframe) >= keyframes) {
       throw std::invalid_argument("adjustWholeDive: a track names a keyframe that does not exist");
@@ -52,7 +54,7 @@ std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>> mergedTracks(con
 
 // The problem's landmarks, the first two observations of each its own.
 std::vector<BundleLandmark> problemLandmarks(const std::vector<GlobalKeyframe>& keyframes,
-                                             const std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>>& merged) {
+                                             const SightingsOfLandmark& merged) {
   std::vector<BundleLandmark> landmarks;
   for (const auto& [key, sightings] : merged) {
     if (sightings.empty()) continue;
@@ -99,6 +101,35 @@ int dropDisagreeing(std::vector<BundleLandmark>& landmarks, double max_error_px)
   return dropped;
 }
 
+// Holds the gauge of the problem its landmarks make: the first keyframe of
+// each group they tie together is fixed, and a keyframe they do not tie to
+// any other is put back at `start` (a first solve may have moved it by
+// sightings dropped since). Counts into `report`.
+void holdGauges(std::vector<BundleKeyframe>& problem, const std::vector<BundleLandmark>& landmarks,
+                const std::vector<GlobalKeyframe>& start, GlobalBundleAdjustmentSummary& report) {
+  KeyframeGroups groups(problem.size());
+  std::vector<bool> tied(problem.size(), false);
+  for (const BundleLandmark& landmark : landmarks) {
+    for (const BundleObservation& o : landmark.observations) {
+      groups.join(static_cast<size_t>(landmark.observations[0].keyframe), static_cast<size_t>(o.keyframe));
+      tied[static_cast<size_t>(o.keyframe)] = true;
+    }
+  }
+  report.keyframes = report.gauges = 0;
+  for (size_t k = 0; k < problem.size(); ++k) {
+    problem[k].fixed = false;
+    if (!tied[k]) {
+      problem[k].world_from_camera = start[k].world_from_camera;
+      continue;
+    }
+    ++report.keyframes;
+    if (groups.root(k) == k) {
+      problem[k].fixed = true;
+      ++report.gauges;
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<RigidTransform> adjustWholeDive(const std::vector<GlobalKeyframe>& keyframes,
@@ -106,30 +137,22 @@ std::vector<RigidTransform> adjustWholeDive(const std::vector<GlobalKeyframe>& k
                                             const GlobalBundleAdjustmentOptions& options,
                                             GlobalBundleAdjustmentSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
+  for (const GlobalKeyframe& keyframe : keyframes) {
+    if (!keyframe.features || !keyframe.rig) {
+      throw std::invalid_argument("adjustWholeDive: every keyframe needs its features and its rig");
+    }
+  }
   GlobalBundleAdjustmentSummary report;
   std::vector<BundleLandmark> landmarks = problemLandmarks(keyframes, mergedTracks(tracks, keyframes.size()));
   std::vector<BundleKeyframe> problem;
   for (const GlobalKeyframe& keyframe : keyframes) problem.push_back({keyframe.world_from_camera, false, keyframe.rig});
-  KeyframeGroups groups(keyframes.size());
-  std::vector<bool> seen(keyframes.size(), false);
-  for (const BundleLandmark& landmark : landmarks) {
-    for (const BundleObservation& o : landmark.observations) {
-      groups.join(static_cast<size_t>(landmark.observations[0].keyframe), static_cast<size_t>(o.keyframe));
-      seen[static_cast<size_t>(o.keyframe)] = true;
-    }
-  }
-  for (size_t k = 0; k < keyframes.size(); ++k) {
-    if (!seen[k]) continue;
-    ++report.keyframes;
-    if (groups.root(k) == k) {
-      problem[k].fixed = true;
-      ++report.gauges;
-    }
-  }
   if (!landmarks.empty()) {
+    holdGauges(problem, landmarks, keyframes, report);
     const BundleAdjustmentSummary first = adjustBundle(problem, landmarks, *keyframes.front().rig, options.adjustment);
     report.rms_before_px = first.rms_before_px;
     report.observations_dropped = dropDisagreeing(landmarks, options.max_error_px);
+    for (size_t k = 0; k < problem.size(); ++k) problem[k].world_from_camera = keyframes[k].world_from_camera;
+    holdGauges(problem, landmarks, keyframes, report);
     const BundleAdjustmentSummary second = adjustBundle(problem, landmarks, *keyframes.front().rig, options.adjustment);
     report.landmarks = second.landmarks;
     report.observations = second.observations;
@@ -137,10 +160,7 @@ std::vector<RigidTransform> adjustWholeDive(const std::vector<GlobalKeyframe>& k
     report.converged = second.converged;
   }
   std::vector<RigidTransform> poses;
-  for (BundleKeyframe& keyframe : problem) {
-    keyframe.world_from_camera.rotation.normalize();
-    poses.push_back(keyframe.world_from_camera);
-  }
+  for (const BundleKeyframe& keyframe : problem) poses.push_back(keyframe.world_from_camera);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (summary) *summary = report;
   return poses;

@@ -10,7 +10,7 @@ namespace hullmap {
 // Where a landmark was seen in a keyframe other than its own: the pixel
 // its window of its own keyframe's image was found at (patch alignment).
 struct KeyframeSighting {
-  int keyframe = 0;  // index of the keyframe, in the dive's order
+  int keyframe = 0;  // the keyframe's index among the dive's keyframes
   int side = 0;      // 0: left image, 1: right
   Eigen::Vector2d pixel;
 };

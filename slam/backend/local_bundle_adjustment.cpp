@@ -120,8 +120,9 @@ BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std
   }
   ceres::Solver::Options solver;
   // Many points, few poses: the Schur complement on the poses, dense for
-  // a sliding window, sparse for a whole dive (each keyframe shares
-  // landmarks with its neighbours and the loops' revisits only).
+  // a sliding window (at most 20 keyframes, --window-keyframes' limit),
+  // sparse for a whole dive (each keyframe shares landmarks with its
+  // neighbours and the loops' revisits only).
   constexpr size_t kDensePosesAtMost = 20;
   solver.linear_solver_type = keyframes.size() <= kDensePosesAtMost ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
   solver.max_num_iterations = options.max_iterations;
@@ -130,6 +131,8 @@ BundleAdjustmentSummary adjustBundle(std::vector<BundleKeyframe>& keyframes, std
   ceres::Solve(solver, &problem, &report);
   summary.converged = report.termination_type == ceres::CONVERGENCE;
   for (size_t k = 0; k < keyframes.size(); ++k) {
+    // Fixed, or seen by none of the problem's landmarks: left as it came.
+    if (!problem.HasParameterBlock(updates[k].data()) || problem.IsParameterBlockConstant(updates[k].data())) continue;
     const double* update = updates[k].data();
     keyframes[k].world_from_camera =
         updatedOnTheLeft(camera_from_world[k], Eigen::Vector3d(update[0], update[1], update[2]),

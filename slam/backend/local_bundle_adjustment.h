@@ -8,8 +8,9 @@
 
 namespace hullmap {
 
-// Bundle adjustment of a few keyframes and the landmarks they share, in
-// Ceres, on the exact refractive pixel reprojection error (Triggs et al.
+// Bundle adjustment of keyframes (a sliding window's few, or a whole
+// dive's) and the landmarks they share, in Ceres, on the rig's pixel
+// reprojection error, the exact refractive one (Triggs et al.
 // 2000; the thesis' chapter 12 for the refractive observation model): every
 // keyframe's pose and every landmark's world point are moved together so
 // that each landmark lands where it was seen, in the left and the right

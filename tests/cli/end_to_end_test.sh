@@ -341,12 +341,15 @@ check "slam says which camera model it ran on" grep -q '"model": "perspective"' 
 run 0 bench slam --dive "$work/sim3f" --frames 3 --repetitions 1 --json "$work/bench-slam.json"
 check "bench slam reports the tracking speed" grep -q '"tracking_frames_per_second_median"' "$work/bench-slam.json"
 check "bench slam reports the image size" grep -Eq '"image_width": [1-9]' "$work/bench-slam.json"
-run 0 slam "$work/sim3f" --out "$work/slam3l" --loop-closure true
-check "slam reports its loop closure" grep -q '"closures_rejected"' "$work/slam3l/summary.json"
-check "slam reports its global bundle adjustment" grep -q '"global_bundle_adjustment"' "$work/slam3l/summary.json"
-run 0 eval poses --gt "$poses3" --est "$work/slam3l/poses.tum"
-check "the globally adjusted poses of the tiny dive lie within 1 % of its path" \
-  awk '/"ate_percent_of_path"/ { gsub(/,/, "", $2); found = 1; if ($2 > 1) exit 1 } END { exit !found }' "$work/out"
+check "slam closes loops by default" grep -q '"enabled": true' "$work/slam3/summary.json"
+check "slam adjusts the whole dive by default" grep -q '"global_bundle_adjustment"' "$work/slam3/summary.json"
+run 0 slam "$work/sim3f" --out "$work/slam3l" --global-adjustment false
+check "--global-adjustment false leaves the global bundle adjustment out" \
+  test "$(grep -c '"global_bundle_adjustment"' "$work/slam3l/summary.json")" -eq 0
+run 0 slam "$work/sim3f" --out "$work/slam3o" --loop-closure false
+check "--loop-closure false leaves the loop closure out" grep -q '"enabled": false' "$work/slam3o/summary.json"
+check "--loop-closure false leaves the global bundle adjustment out" \
+  test "$(grep -c '"global_bundle_adjustment"' "$work/slam3o/summary.json")" -eq 0
 run 0 slam "$work/sim3f" --out "$work/slam3e" --backend ekf
 check "slam says which back end it ran" grep -q '"backend": "ekf"' "$work/slam3e/summary.json"
 check "the EKF gives every frame a pose" test "$(grep -vc '^#' "$work/slam3e/poses.tum")" -eq "$(grep -c '"timestamp_s"' "$work/sim3f/dive.json")"

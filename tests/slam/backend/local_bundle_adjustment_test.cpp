@@ -55,7 +55,7 @@ struct Scene {
           if (!pixel) continue;
           Eigen::Vector2d seen = *pixel + Eigen::Vector2d(noise(random), noise(random));
           if (unit(random) < outlier_share) seen += Eigen::Vector2d(25, -15);  // a wrong sighting
-          landmark.observations.push_back({k, side, seen});
+          landmark.observations.push_back({k, side, seen, std::nullopt});
         }
       }
       if (landmark.observations.size() < 4) continue;
