@@ -23,9 +23,14 @@ template <typename Choice>
 void addChoiceOption(CLI::App& command, const std::string& flag, Choice& value, const std::vector<Choice>& choices,
                      std::string (*nameOf)(Choice), const std::string& description) {
   std::map<std::string, Choice> by_name;
-  for (const Choice choice : choices) by_name[nameOf(choice)] = choice;
+  std::string names;  // as the help shows them: ba|ekf
+  for (const Choice choice : choices) {
+    by_name[nameOf(choice)] = choice;
+    names += (names.empty() ? "" : "|") + nameOf(choice);
+  }
   command.add_option(flag, value, description)
-      ->transform(CLI::CheckedTransformer(by_name, CLI::ignore_case))
+      ->transform(CLI::CheckedTransformer(by_name, CLI::ignore_case).description(""))
+      ->type_name(names)
       ->default_str(nameOf(value));
 }
 
@@ -62,14 +67,14 @@ void addSlamTrackingOptions(CLI::App& command, SlamTrackingOptions& options) {
                   "with --backend ba: after tracking, find keyframes that see the same plates again (a survey's "
                   "next transect), spread the drift they reveal over the path by a pose graph, then adjust the "
                   "whole dive (see --global-adjustment); true or false")
-      ->capture_default_str()
+      ->default_str("true")
       ->each([&options](const std::string&) { options.close_loops_asked = true; });
   command
       .add_option("--global-adjustment", options.adjust_whole_dive,
                   "with --loop-closure true and --window-keyframes 2 or more: after the pose graph, adjust every "
                   "keyframe and every landmark seen in more than one keyframe together on the camera model's "
                   "reprojection error (true or false)")
-      ->capture_default_str();
+      ->default_str("true");
   command
       .add_option("--perspective-fit-m", options.perspective_fit_m,
                   "with --model perspective: the distance the pinhole is fitted at (default: the harmonic mean "
