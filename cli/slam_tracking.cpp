@@ -18,19 +18,23 @@ std::string slamBackendName(SlamBackend backend) { return backend == SlamBackend
 
 namespace {
 
-// An option that takes one of an enum's names (in any case).
+// An option that takes one of an enum's names (in any case), and nothing else.
 template <typename Choice>
 void addChoiceOption(CLI::App& command, const std::string& flag, Choice& value, const std::vector<Choice>& choices,
                      std::string (*nameOf)(Choice), const std::string& description) {
   std::map<std::string, Choice> by_name;
-  std::string names;  // as the help shows them: ba|ekf
+  std::vector<std::string> names;
+  std::string shown;  // as the help shows them: ba|ekf
   for (const Choice choice : choices) {
     by_name[nameOf(choice)] = choice;
-    names += (names.empty() ? "" : "|") + nameOf(choice);
+    names.push_back(nameOf(choice));
+    shown += (shown.empty() ? "" : "|") + nameOf(choice);
   }
-  command.add_option(flag, value, description)
-      ->transform(CLI::CheckedTransformer(by_name, CLI::ignore_case).description(""))
-      ->type_name(names)
+  command
+      .add_option_function<std::string>(
+          flag, [&value, by_name](const std::string& name) { value = by_name.at(name); }, description)
+      ->transform(CLI::IsMember(names, CLI::ignore_case).description(""))
+      ->type_name(shown)
       ->default_str(nameOf(value));
 }
 
