@@ -6,36 +6,15 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "support/lawn_mower_survey.h"
 #include "support/plate_stereo.h"
 
 namespace hullmap {
 namespace {
 
 using testing_support::PlateStereo;
-
-// A small lawn-mower survey of the plate: 4 keyframes out along x, 4 back
-// 12 cm to the side, so the way back sees the way out's landmarks again.
-std::vector<RigidTransform> lawnMower() {
-  std::vector<RigidTransform> truth;
-  for (int i = 0; i < 8; ++i) {
-    RigidTransform pose;
-    pose.translation = i < 4 ? Eigen::Vector3d(0.05 * i, 0, 0) : Eigen::Vector3d(0.05 * (7 - i), 0.12, 0);
-    truth.push_back(pose);
-  }
-  return truth;
-}
-
-// Odometry that turns a little too far at every step: the way back has drifted.
-std::vector<RigidTransform> drifted(const std::vector<RigidTransform>& truth) {
-  std::vector<RigidTransform> odometry{truth[0]};
-  const Eigen::Quaterniond bias(Eigen::AngleAxisd(0.2 * M_PI / 180, Eigen::Vector3d::UnitZ()));
-  for (size_t k = 1; k < truth.size(); ++k) {
-    RigidTransform step = truth[k - 1].inverse() * truth[k];
-    step.rotation = bias * step.rotation;
-    odometry.push_back(odometry.back() * step);
-  }
-  return odometry;
-}
+using testing_support::lawnMowerPoses;
+using testing_support::turningTooFarAtEveryStep;
 
 // Every landmark of the first `within` keyframes, seen in each other one
 // of them where the exact model projects its point at the true poses, off
@@ -65,9 +44,11 @@ std::vector<LandmarkTrack> trueTracks(const PlateStereo& scene, const std::vecto
   return tracks;
 }
 
+// The plate's lawn-mower survey, its keyframes at their true poses and
+// their landmarks.
 struct Survey {
   PlateStereo scene;
-  std::vector<RigidTransform> truth = lawnMower();
+  std::vector<RigidTransform> truth = lawnMowerPoses(4);  // 8 keyframes
   std::vector<StereoFeatures> features;
   Survey() {
     for (const RigidTransform& pose : truth) features.push_back(scene.featuresAt(pose));
@@ -84,7 +65,7 @@ struct Survey {
 // window's, solved on the sparse Schur complement.
 TEST(GlobalBundleAdjustment, BringsDriftedKeyframesToWhereTheirLandmarksWereSeen) {
   const Survey survey;
-  std::vector<RigidTransform> odometry = drifted(survey.truth);
+  std::vector<RigidTransform> odometry = turningTooFarAtEveryStep(survey.truth);
   ASSERT_GT((odometry.back().translation - survey.truth.back().translation).norm(), 0.001);
   std::vector<LandmarkTrack> tracks = trueTracks(survey.scene, survey.truth, survey.features, survey.truth.size());
   // One landmark named twice, its sightings split between the two with one
@@ -134,7 +115,7 @@ TEST(GlobalBundleAdjustment, BringsDriftedKeyframesToWhereTheirLandmarksWereSeen
 // first solve pulled it to.
 TEST(GlobalBundleAdjustment, HoldsEachGroupByItsFirstKeyframeAndDropsWrongSightings) {
   Survey survey;
-  const std::vector<RigidTransform> start = drifted(survey.truth);
+  const std::vector<RigidTransform> start = turningTooFarAtEveryStep(survey.truth);
   std::vector<LandmarkTrack> tracks;
   for (const LandmarkTrack& track : trueTracks(survey.scene, survey.truth, survey.features, 6)) {
     LandmarkTrack kept{track.keyframe, track.feature, {}};

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
+#include "support/lawn_mower_survey.h"
 #include "support/plate_stereo.h"
 
 namespace hullmap {
@@ -36,19 +37,8 @@ ClosedLoops closeLoopsOverThePlate(const PlateStereo& scene, const std::vector<R
 // so the way back has drifted.
 TEST(LoopClosure, BringsTheWayBackOverTheWayOut) {
   const PlateStereo scene;
-  std::vector<RigidTransform> truth;
-  for (int i = 0; i < 12; ++i) {
-    RigidTransform pose;
-    pose.translation = i < 6 ? Eigen::Vector3d(0.05 * i, 0, 0) : Eigen::Vector3d(0.05 * (11 - i), 0.12, 0);
-    truth.push_back(pose);
-  }
-  std::vector<RigidTransform> odometry{truth[0]};
-  const Eigen::Quaterniond bias(Eigen::AngleAxisd(0.2 * M_PI / 180, Eigen::Vector3d::UnitZ()));
-  for (size_t k = 1; k < truth.size(); ++k) {
-    RigidTransform step = truth[k - 1].inverse() * truth[k];
-    step.rotation = bias * step.rotation;
-    odometry.push_back(odometry.back() * step);
-  }
+  const std::vector<RigidTransform> truth = testing_support::lawnMowerPoses(6);
+  const std::vector<RigidTransform> odometry = testing_support::turningTooFarAtEveryStep(truth);
   std::vector<StereoFeatures> features;
   const ClosedLoops result =
       closeLoopsOverThePlate(scene, truth, odometry, std::vector<int>(truth.size(), 0), 3, features);
@@ -93,12 +83,11 @@ TEST(LoopClosure, BringsTheWayBackOverTheWayOut) {
 // bring the whole second segment over the first.
 TEST(LoopClosure, MovesANewSegmentIntoPlace) {
   const PlateStereo scene;
-  std::vector<RigidTransform> truth, odometry;
+  const std::vector<RigidTransform> truth = testing_support::lawnMowerPoses(4);
+  std::vector<RigidTransform> odometry;
   std::vector<int> segment;
   for (int i = 0; i < 8; ++i) {
-    RigidTransform pose;
-    pose.translation = i < 4 ? Eigen::Vector3d(0.05 * i, 0, 0) : Eigen::Vector3d(0.05 * (7 - i), 0.12, 0);
-    truth.push_back(pose);
+    const RigidTransform& pose = truth[static_cast<size_t>(i)];
     segment.push_back(i < 4 ? 0 : 1);
     RigidTransform predicted = pose;
     if (i >= 4) predicted.translation += Eigen::Vector3d(0.015, -0.012, 0.004);
