@@ -1,34 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "backend/global_bundle_adjustment.h"
 
-#include <algorithm>
 #include <chrono>
 #include <map>
-#include <numeric>
 #include <stdexcept>
 #include <utility>
 
+#include "core/disjoint_sets.h"
+
 namespace hullmap {
 namespace {
-
-// Which keyframes the landmarks tie together (union-find with path halving).
-class KeyframeGroups {
- public:
-  explicit KeyframeGroups(size_t keyframes) : parent_(keyframes) { std::iota(parent_.begin(), parent_.end(), 0); }
-  size_t root(size_t k) {
-    while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
-    return k;
-  }
-  // The group's root is its earliest keyframe.
-  void join(size_t a, size_t b) {
-    a = root(a);
-    b = root(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<size_t> parent_;
-};
 
 // A landmark's sightings, by the keyframe and the feature it is.
 using SightingsOfLandmark = std::map<std::pair<int, size_t>, std::vector<KeyframeSighting>>;
@@ -78,7 +59,7 @@ std::vector<BundleLandmark> problemLandmarks(const std::vector<GlobalKeyframe>& 
 int dropDisagreeing(std::vector<BundleLandmark>& landmarks, double max_error_px) {
   int dropped = 0;
   std::vector<BundleLandmark> kept;
-  auto agrees = [max_error_px](const BundleObservation& o) { return o.error_after_px && *o.error_after_px <= max_error_px; };
+  auto agrees = [max_error_px](const BundleObservation& o) { return agreesWithin(o, max_error_px); };
   for (BundleLandmark& landmark : landmarks) {
     const size_t before = landmark.observations.size();
     if (agrees(landmark.observations[0]) && agrees(landmark.observations[1])) {
@@ -102,12 +83,11 @@ int dropDisagreeing(std::vector<BundleLandmark>& landmarks, double max_error_px)
 }
 
 // Holds the gauge of the problem its landmarks make: the first keyframe of
-// each group they tie together is fixed, and a keyframe they do not tie to
-// any other is put back at `start` (a first solve may have moved it by
-// sightings dropped since). Counts into `report`.
+// each group they tie together is fixed (a keyframe they tie to no other
+// is not in the problem: it keeps its pose). Counts into `report`.
 void holdGauges(std::vector<BundleKeyframe>& problem, const std::vector<BundleLandmark>& landmarks,
-                const std::vector<GlobalKeyframe>& start, GlobalBundleAdjustmentSummary& report) {
-  KeyframeGroups groups(problem.size());
+                GlobalBundleAdjustmentSummary& report) {
+  DisjointSets<size_t> groups(problem.size());  // the keyframes the landmarks tie together
   std::vector<bool> tied(problem.size(), false);
   for (const BundleLandmark& landmark : landmarks) {
     for (const BundleObservation& o : landmark.observations) {
@@ -117,16 +97,9 @@ void holdGauges(std::vector<BundleKeyframe>& problem, const std::vector<BundleLa
   }
   report.keyframes = report.gauges = 0;
   for (size_t k = 0; k < problem.size(); ++k) {
-    problem[k].fixed = false;
-    if (!tied[k]) {
-      problem[k].world_from_camera = start[k].world_from_camera;
-      continue;
-    }
-    ++report.keyframes;
-    if (groups.root(k) == k) {
-      problem[k].fixed = true;
-      ++report.gauges;
-    }
+    problem[k].fixed = tied[k] && groups.root(k) == k;
+    report.keyframes += tied[k] ? 1 : 0;
+    report.gauges += problem[k].fixed ? 1 : 0;
   }
 }
 
@@ -147,12 +120,14 @@ std::vector<RigidTransform> adjustWholeDive(const std::vector<GlobalKeyframe>& k
   std::vector<BundleKeyframe> problem;
   for (const GlobalKeyframe& keyframe : keyframes) problem.push_back({keyframe.world_from_camera, false, keyframe.rig});
   if (!landmarks.empty()) {
-    holdGauges(problem, landmarks, keyframes, report);
+    holdGauges(problem, landmarks, report);
     const BundleAdjustmentSummary first = adjustBundle(problem, landmarks, *keyframes.front().rig, options.adjustment);
     report.rms_before_px = first.rms_before_px;
     report.observations_dropped = dropDisagreeing(landmarks, options.max_error_px);
+    // Solved again from the poses the keyframes came with: a keyframe the
+    // dropped sightings alone tied then keeps its own.
     for (size_t k = 0; k < problem.size(); ++k) problem[k].world_from_camera = keyframes[k].world_from_camera;
-    holdGauges(problem, landmarks, keyframes, report);
+    holdGauges(problem, landmarks, report);
     const BundleAdjustmentSummary second = adjustBundle(problem, landmarks, *keyframes.front().rig, options.adjustment);
     report.landmarks = second.landmarks;
     report.observations = second.observations;

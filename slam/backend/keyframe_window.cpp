@@ -110,9 +110,7 @@ BundleAdjustmentSummary KeyframeWindow::adjust(const StereoRig& rig) {
   // all of a landmark's where its own keyframe no longer agrees. A
   // landmark's observations are its own two, then its sightings in the
   // window in order.
-  auto agrees = [this](const BundleObservation& o) {
-    return o.error_after_px && *o.error_after_px <= options_.max_error_px;
-  };
+  auto agrees = [this](const BundleObservation& o) { return agreesWithin(o, options_.max_error_px); };
   for (size_t j = 0; j < landmarks.size(); ++j) {
     Landmark& landmark = *sources[j];
     const std::vector<BundleObservation>& observed = landmarks[j].observations;

@@ -25,6 +25,12 @@ struct BundleObservation {
   std::optional<double> error_after_px;
 };
 
+// Whether an observation lies within `max_px` of its point after the
+// adjustment (and could be projected at all).
+inline bool agreesWithin(const BundleObservation& o, double max_px) {
+  return o.error_after_px && *o.error_after_px <= max_px;
+}
+
 struct BundleLandmark {
   Eigen::Vector3d world;  // metres
   std::vector<BundleObservation> observations;

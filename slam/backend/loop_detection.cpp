@@ -199,9 +199,7 @@ std::optional<LoopClosure> verified(int earlier, const LoopKeyframe& a, const st
   }
   if (static_cast<int>(seen.size()) < options.min_landmarks) return std::nullopt;
   // Adjusted twice: with every sighting, then with those that agreed.
-  auto agrees = [&options](const BundleObservation& o) {
-    return o.error_after_px && *o.error_after_px <= options.max_error_px;
-  };
+  auto agrees = [&options](const BundleObservation& o) { return agreesWithin(o, options.max_error_px); };
   auto allAgree = [&agrees](const BundleLandmark& landmark) {
     return std::all_of(landmark.observations.begin(), landmark.observations.end(), agrees);
   };

@@ -10,30 +10,13 @@
 
 #include "atlas/chart_packing.h"
 #include "atlas/chart_raster.h"
+#include "core/disjoint_sets.h"
 #include "core/error.h"
 #include "restoration/channel_sampling.h"
 #include "selection/view_selection.h"
 
 namespace hullmap {
 namespace {
-
-// Union-find over faces, for the charts.
-class Charts {
- public:
-  explicit Charts(size_t faces) : parent_(faces) { std::iota(parent_.begin(), parent_.end(), 0); }
-  std::uint32_t root(std::uint32_t face) {
-    while (parent_[face] != face) face = parent_[face] = parent_[parent_[face]];
-    return face;
-  }
-  void join(std::uint32_t a, std::uint32_t b) {
-    a = root(a);
-    b = root(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);  // the lowest face is the root: an order that does not depend on the joins'
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-};
 
 // A chart: its faces, its view, its corners' green projections and where it lies on its page.
 struct Chart {
@@ -48,7 +31,7 @@ struct Chart {
 
 // The faces of each view, grouped into charts through the edges they share.
 std::vector<Chart> chartsOf(const TriangleMesh& mesh, const std::vector<int>& label) {
-  Charts charts(mesh.faces.size());
+  DisjointSets<std::uint32_t> charts(mesh.faces.size());  // faces joined into charts
   for (const auto& [a, b] : facesSharingEdges(mesh, [&](std::uint32_t f) { return label[f] != kNoView; })) {
     if (label[a] == label[b]) charts.join(a, b);
   }
