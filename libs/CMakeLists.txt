@@ -78,9 +78,12 @@ add_library(hullmap_dataset
   dataset/frame_list.cpp)
 target_link_libraries(hullmap_dataset PUBLIC hullmap_rig opencv_core PRIVATE opencv_imgproc PNG::PNG JPEG::JPEG TIFF::TIFF)
 
-# Geometry: where rays meet meshes, the rigid motion between point sets.
-add_library(hullmap_geometry geometry/mesh_ray_caster.cpp geometry/rigid_alignment.cpp)
-target_link_libraries(hullmap_geometry PUBLIC hullmap_dataset Eigen3::Eigen)
+# Geometry: where rays meet meshes, the rigid motion between point sets, the
+# views of a dive and which faces of a mesh each sees (for texturing and
+# coverage alike).
+add_library(hullmap_geometry geometry/mesh_ray_caster.cpp geometry/rigid_alignment.cpp geometry/frame_views.cpp
+  geometry/face_visibility.cpp)
+target_link_libraries(hullmap_geometry PUBLIC hullmap_dataset Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX)
 
 # Image restoration: chromatic aberration and the port's distortion undone
 # with the surface each pixel sees.

@@ -1,11 +1,9 @@
-# The texturing stage: the views of a dive, which faces each sees, the view
-# of each face, the texture atlas, and the model as glTF.
+# The texturing stage: the view of each face (which faces each view sees is
+# libs/geometry's), the texture atlas, and the model as glTF.
 # Debian's tinygltf (found at the top) is a shared library; its header
 # includes stb_image (from /usr/include/stb) and nlohmann's json. The
 # implementation macros are not defined here: the library holds the code.
 add_library(hullmap_texturing
-  views/texture_views.cpp
-  visibility/face_visibility.cpp
   selection/potts_labelling.cpp
   selection/view_selection.cpp
   radiometry/lighting_model.cpp

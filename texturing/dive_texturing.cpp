@@ -14,7 +14,7 @@
 #include "geometry/mesh_ray_caster.h"
 #include "gltf/glb_export.h"
 #include "selection/view_selection.h"
-#include "visibility/face_visibility.h"
+#include "geometry/face_visibility.h"
 
 namespace hullmap {
 namespace {
@@ -43,7 +43,7 @@ DiveTexturingSummary textureDive(const DiveTexturingOptions& options) {
   if (!options.exclude_frames.empty()) {
     summary.excluded_frames = parseFrameList(options.exclude_frames, loaded.dive.frames.size());
   }
-  const std::vector<TextureView> views = textureViews(loaded, poses, summary.excluded_frames);
+  const std::vector<FrameView> views = frameViews(loaded, poses, summary.excluded_frames);
   if (views.empty()) throw InputError("--exclude-frames " + options.exclude_frames + " leaves no frame to texture from");
   summary.views = views.size();
   summary.faces = mesh.faces.size();

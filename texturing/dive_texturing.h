@@ -42,7 +42,7 @@ struct DiveTexturingSummary {
 
 // Textures the mesh from the dive's images (both cameras of every frame)
 // and writes it as a glTF binary (gltf/glb_export.h): each face seen whole
-// by some view (visibility/face_visibility.h) takes the view in which it is
+// by some view (geometry/face_visibility.h) takes the view in which it is
 // largest, with a Potts term against seams (selection/view_selection.h),
 // among the views whose colour of it agrees with the others' (the
 // lighting model fitted to the faces' brightness in their views,

@@ -88,7 +88,7 @@ void turnToSmallestRectangle(Chart& chart) {
 // The chart's vertices (each face's corners numbered among them) projected
 // into its view, its layout turned where that saves room, and its
 // rectangle there.
-void placeInView(Chart& chart, const TriangleMesh& mesh, const TextureView& view, int padding) {
+void placeInView(Chart& chart, const TriangleMesh& mesh, const FrameView& view, int padding) {
   std::unordered_map<std::uint32_t, std::uint32_t> index;
   for (const std::uint32_t f : chart.faces) {
     std::array<std::uint32_t, 3>& corners = chart.corners.emplace_back();
@@ -130,7 +130,7 @@ int pageSide(int used, int max_px) {
 // Each texel of the chart's rectangle on its page: the point of the face
 // it lies in (or, in the padding, of the face it lies nearest), sampled per
 // channel where that channel projects it. Returns the texels sampled.
-long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& view, const cv::Mat3b& image,
+long fillChart(const Chart& chart, const TriangleMesh& mesh, const FrameView& view, const cv::Mat3b& image,
                int padding, const std::optional<LightingModel>& compensate, cv::Mat3b& page) {
   std::vector<std::array<Eigen::Vector2d, 3>> triangles;
   for (const auto& [a, b, c] : chart.corners) triangles.push_back({chart.projected[a], chart.projected[b], chart.projected[c]});
@@ -170,7 +170,7 @@ long fillChart(const Chart& chart, const TriangleMesh& mesh, const TextureView& 
 
 }  // namespace
 
-TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<FrameView>& views,
                                const std::vector<int>& label, const std::function<cv::Mat3b(size_t)>& image_of,
                                const TextureAtlasOptions& options) {
   if (label.size() != mesh.faces.size()) throw InputError("texture atlas: one view per face is needed");

@@ -11,7 +11,7 @@
 
 #include "dataset/triangle_mesh.h"
 #include "radiometry/lighting_model.h"
-#include "views/texture_views.h"
+#include "geometry/frame_views.h"
 
 namespace hullmap {
 
@@ -54,7 +54,7 @@ struct TextureAtlasOptions {
 // max_page_px a side, as many pages as they need. `image_of(view)` gives a view's BGR image; it is
 // called once per view that colours a chart, from several threads at once.
 // InputError where a chart is larger than a page.
-TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+TexturedMesh buildTextureAtlas(const TriangleMesh& mesh, const std::vector<FrameView>& views,
                                const std::vector<int>& label, const std::function<cv::Mat3b(size_t)>& image_of,
                                const TextureAtlasOptions& options = {});
 

@@ -22,7 +22,7 @@
 #include "radiometry/lighting_model.h"
 #include "restoration/image_restoration.h"
 #include "selection/view_selection.h"
-#include "visibility/face_visibility.h"
+#include "geometry/face_visibility.h"
 
 namespace hullmap {
 namespace {
@@ -31,7 +31,7 @@ namespace {
 // (radiometry/lighting_model.h): each covered pixel's linear intensity
 // times its gain in the view, at the distance and incidence of the point
 // it sees, so that it can be compared with what the camera recorded.
-void relight(RenderedModel& rendered, const TriangleMesh& mesh, const LightingModel& lighting, const TextureView& view) {
+void relight(RenderedModel& rendered, const TriangleMesh& mesh, const LightingModel& lighting, const FrameView& view) {
   const Eigen::Matrix3d camera_from_world = view.camera_from_world.rotation.toRotationMatrix();
 #pragma omp parallel for schedule(dynamic, 8)
   for (int v = 0; v < rendered.colour.rows; ++v) {
@@ -95,7 +95,7 @@ TextureEvaluation evaluateTexture(const TextureEvaluationOptions& options) {
 
   Progress progress("eval texture: baseline, views", 1 + 2 * static_cast<long>(evaluation.frames.size()));
   const MeshRayCaster caster(welded.mesh);
-  const std::vector<TextureView> texturing_views = textureViews(loaded, poses, excluded);
+  const std::vector<FrameView> texturing_views = frameViews(loaded, poses, excluded);
   TextureAtlasOptions baseline_atlas;
   baseline_atlas.max_page_px = options.baseline_max_texture_px;
   const TexturedMesh baseline = buildTextureAtlas(
@@ -109,17 +109,17 @@ TextureEvaluation evaluateTexture(const TextureEvaluationOptions& options) {
 
   // Every view to render into: both cameras of each chosen frame; each
   // camera's rays once.
-  std::vector<TextureView> views;
+  std::vector<FrameView> views;
   {
     std::vector<size_t> others;
     for (size_t k = 0; k < poses.size(); ++k) {
       if (!std::binary_search(evaluation.frames.begin(), evaluation.frames.end(), k)) others.push_back(k);
     }
-    views = textureViews(loaded, poses, others);
+    views = frameViews(loaded, poses, others);
   }
   std::map<const RefractiveCamera*, PixelRays> rays_of;
   ImageSimilarity model_similarity, baseline_similarity;
-  for (const TextureView& view : views) {
+  for (const FrameView& view : views) {
     const auto rays = rays_of.try_emplace(view.camera.get(), *view.camera, Channel::kGreen).first;
     RenderedModel rendered = renderModel(model.textured, welded, caster, rays->second, view.world_from_camera);
     if (lighting) relight(rendered, welded.mesh, *lighting, view);

@@ -173,7 +173,7 @@ std::vector<double> withinResiduals(const ChannelObservations& observations, con
 
 }  // namespace
 
-LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<FrameView>& views,
                         const std::vector<std::vector<FaceView>>& visible,
                         const std::function<cv::Mat3b(size_t)>& image_of) {
   std::vector<std::vector<std::uint32_t>> faces_of_view(views.size());
@@ -185,7 +185,7 @@ LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>
 #pragma omp parallel for schedule(dynamic, 1)
   for (long v = 0; v < static_cast<long>(views.size()); ++v) {
     if (faces_of_view[v].empty()) continue;
-    const TextureView& view = views[v];
+    const FrameView& view = views[v];
     const cv::Mat3b image = image_of(static_cast<size_t>(v));
     const ImageSize& size = view.camera->imageSize();
     for (const std::uint32_t f : faces_of_view[v]) {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "radiometry/lighting_model.h"
-#include "visibility/face_visibility.h"
+#include "geometry/face_visibility.h"
 
 namespace hullmap {
 
@@ -54,7 +54,7 @@ struct LightingFit {
 // colour disagrees with, for the view selection to pass over.
 // Observations too dark (below 8 of 255) or saturated (above 245) are not
 // used. `image_of(view)` gives a view's BGR image, from several threads.
-LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+LightingFit fitLighting(const TriangleMesh& mesh, const std::vector<FrameView>& views,
                         const std::vector<std::vector<FaceView>>& visible,
                         const std::function<cv::Mat3b(size_t)>& image_of);
 

@@ -26,7 +26,7 @@ PottsSolution pottsViewPerFace(const TriangleMesh& mesh, const std::vector<std::
   return solvePottsByAlphaExpansion(problem, options.max_cycles);
 }
 
-std::vector<int> nearestViewPerFace(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+std::vector<int> nearestViewPerFace(const TriangleMesh& mesh, const std::vector<FrameView>& views,
                                     const std::vector<std::vector<FaceView>>& visible) {
   std::vector<int> label(visible.size(), kNoView);
   for (size_t f = 0; f < visible.size(); ++f) {

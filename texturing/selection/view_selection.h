@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "selection/potts_labelling.h"
-#include "visibility/face_visibility.h"
+#include "geometry/face_visibility.h"
 
 namespace hullmap {
 
@@ -31,7 +31,7 @@ PottsSolution pottsViewPerFace(const TriangleMesh& mesh, const std::vector<std::
 // ties to the earlier view; kNoView where none sees it. The simplest rule
 // a texturing tool uses, kept as the baseline `eval texture` measures
 // against.
-std::vector<int> nearestViewPerFace(const TriangleMesh& mesh, const std::vector<TextureView>& views,
+std::vector<int> nearestViewPerFace(const TriangleMesh& mesh, const std::vector<FrameView>& views,
                                     const std::vector<std::vector<FaceView>>& visible);
 
 }  // namespace hullmap

@@ -75,7 +75,7 @@ void forEachThirdTexel(const TexturePage& page, const Visit& visit) {
 TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
   const StereoRig rig = defaultRig();
   auto camera = std::make_shared<const RefractiveCamera>(rig.left);
-  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
+  const std::vector<FrameView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
   // Wide enough that the outer faces reach the image's corners, where the
   // port's chromatic aberration is largest; the plate's edge faces leave
   // the image and are seen by no view.
@@ -107,7 +107,7 @@ TEST(TextureAtlas, EachTexelShowsThePaintOfItsPointOfTheFace) {
 TEST(TextureAtlas, CompensatedTexelsShowTheAlbedoWhateverTheLightingOfTheirPixel) {
   const StereoRig rig = defaultRig();
   auto camera = std::make_shared<const RefractiveCamera>(rig.left);
-  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
+  const std::vector<FrameView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
   const TriangleMesh mesh = plate(8, 0.5);
   const std::vector<int> label = labelsOfTheFacesSeenWhole(mesh, *camera);
   // The plate lies beyond the reference distance: even its middle is
@@ -174,7 +174,7 @@ TEST(TextureAtlas, CompensatedTexelsShowTheAlbedoWhateverTheLightingOfTheirPixel
 TEST(TextureAtlas, RefusesAChartLargerThanAPage) {
   const StereoRig rig = defaultRig();
   auto camera = std::make_shared<const RefractiveCamera>(rig.left);
-  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
+  const std::vector<FrameView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}}};
   const TriangleMesh mesh = plate(2, 0.2);
   const cv::Mat3b image(768, 1024, cv::Vec3b(0, 0, 0));
   TextureAtlasOptions small;

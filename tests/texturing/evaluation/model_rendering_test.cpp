@@ -35,7 +35,7 @@ struct PlateScene {
 PlateScene plateScene() {
   PlateScene scene;
   scene.camera = std::make_shared<const RefractiveCamera>(defaultRig().left);
-  const std::vector<TextureView> views = {{0, true, scene.camera, RigidTransform{}, RigidTransform{}}};
+  const std::vector<FrameView> views = {{0, true, scene.camera, RigidTransform{}, RigidTransform{}}};
   TriangleMesh mesh;
   appendPlate(mesh, kSquares, kHalfWidth, kPlateZ);
   std::vector<int>& label = scene.label;

@@ -38,7 +38,7 @@ LightingModel trueLighting() {
 
 struct Scene {
   TriangleMesh mesh;
-  std::vector<TextureView> views;
+  std::vector<FrameView> views;
   std::vector<std::vector<FaceView>> visible;
   std::vector<cv::Mat3b> images;
 };
@@ -62,7 +62,7 @@ Scene plateSeenFrom(const std::vector<Eigen::Vector3d>& rig_positions) {
   const MeshRayCaster caster(s.mesh);
   s.visible = visibleViews(s.mesh, caster, s.views);
   const LightingModel lighting = trueLighting();
-  for (const TextureView& view : s.views) {
+  for (const FrameView& view : s.views) {
     s.images.push_back(litPlateImage(*view.camera, view.left, view.world_from_camera, kPlateZ, kHalfWidth, lighting));
   }
   std::printf("scene of %zu views in %.1f s\n", s.views.size(),

@@ -9,9 +9,10 @@
 
 namespace hullmap {
 
-// One image a texture may come from: a camera of one frame, with the
-// frame's water and pose.
-struct TextureView {
+// One image of a dive: a camera of one frame, with the frame's water and
+// pose. The texturing stage takes its colours from such views; the
+// coverage report counts how many of them see each face.
+struct FrameView {
   size_t frame = 0;
   bool left = true;
   std::shared_ptr<const RefractiveCamera> camera;
@@ -19,9 +20,10 @@ struct TextureView {
 };
 
 // Both cameras of every frame (left, right, frame after frame) but the
-// `excluded` ones (ascending; frames kept apart to judge the texture by);
+// `excluded` ones (ascending; for example frames kept apart to judge a
+// texture by);
 // `poses` are the left camera's world_from_camera (dataset/frame_poses.h).
-std::vector<TextureView> textureViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses,
-                                      const std::vector<size_t>& excluded = {});
+std::vector<FrameView> frameViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses,
+                                  const std::vector<size_t>& excluded = {});
 
 }  // namespace hullmap

@@ -6,7 +6,7 @@
 
 #include "dataset/triangle_mesh.h"
 #include "geometry/mesh_ray_caster.h"
-#include "views/texture_views.h"
+#include "geometry/frame_views.h"
 
 namespace hullmap {
 
@@ -34,7 +34,7 @@ struct FaceVisibilityOptions {
 // hidden behind a barnacle, and a face whose corners are each just
 // hidden by its neighbours unseen.) On every core.
 std::vector<std::vector<FaceView>> visibleViews(const TriangleMesh& mesh, const MeshRayCaster& caster,
-                                                const std::vector<TextureView>& views,
+                                                const std::vector<FrameView>& views,
                                                 const FaceVisibilityOptions& options = {});
 
 }  // namespace hullmap

@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "visibility/face_visibility.h"
+#include "geometry/face_visibility.h"
 
 #include <gtest/gtest.h>
 
 #include "rig/default_rig.h"
-#include "selection/view_selection.h"
 #include "support/painted_plate.h"
 
 namespace hullmap {
@@ -12,14 +11,14 @@ namespace {
 
 using testing_support::appendPlate;
 
-TEST(FaceVisibility, HidesWhatLiesBehindAnotherSurfaceAndPrefersTheNearerView) {
+TEST(FaceVisibility, HidesWhatLiesBehindAnotherSurfaceAndMeasuresTheNearerViewLarger) {
   const StereoRig rig = defaultRig();
   auto camera = std::make_shared<const RefractiveCamera>(rig.left);
   // Two views along the axis: at the origin, and 0.2 m nearer the plate.
   RigidTransform nearer;
   nearer.translation = Eigen::Vector3d(0, 0, 0.2);
-  const std::vector<TextureView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}},
-                                          {1, true, camera, nearer, nearer.inverse()}};
+  const std::vector<FrameView> views = {{0, true, camera, RigidTransform{}, RigidTransform{}},
+                                        {1, true, camera, nearer, nearer.inverse()}};
   TriangleMesh mesh;
   appendPlate(mesh, 20, 0.2, 0.6);                                  // 20 mm squares, 0.6 m away
   const std::uint32_t occluder = appendPlate(mesh, 1, 0.03, 0.45);  // a 6 cm square in front of its middle
@@ -35,11 +34,8 @@ TEST(FaceVisibility, HidesWhatLiesBehindAnotherSurfaceAndPrefersTheNearerView) {
   ASSERT_FALSE(visible[face_at(0, 10)].empty());
   EXPECT_EQ(visible[face_at(0, 10)][0].view, 0u);
   ASSERT_EQ(visible[occluder].size(), 2u);
-  // Nearer, the occluder's face is larger in the image: the chosen view.
+  // Nearer, the occluder's face is larger in the image.
   EXPECT_GT(visible[occluder][1].projected_area_px2, visible[occluder][0].projected_area_px2);
-  const std::vector<int> label = pottsViewPerFace(mesh, visible, {/*smoothness=*/0.0}).label;
-  EXPECT_EQ(label[occluder], 1);
-  EXPECT_EQ(label[face_at(10, 10)], kNoView);
   // Faces half behind the occluder are not called seen.
   size_t seen_by_far = 0;
   for (std::uint32_t f = 0; f < occluder; ++f) seen_by_far += !visible[f].empty() && visible[f][0].view == 0;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "visibility/face_visibility.h"
+#include "geometry/face_visibility.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@ namespace hullmap {
 namespace {
 
 // Whether the view's camera sees the world point unhidden, part of `face`.
-bool seesPoint(const TextureView& view, const MeshRayCaster& caster, const Eigen::Vector3d& world, std::uint32_t face,
+bool seesPoint(const FrameView& view, const MeshRayCaster& caster, const Eigen::Vector3d& world, std::uint32_t face,
                double tolerance_m) {
   const Eigen::Vector3d in_camera = view.camera_from_world * world;
   const std::optional<Eigen::Vector2d> pixel = view.camera->project(in_camera, Channel::kGreen);
@@ -26,7 +26,7 @@ bool seesPoint(const TextureView& view, const MeshRayCaster& caster, const Eigen
 }  // namespace
 
 std::vector<std::vector<FaceView>> visibleViews(const TriangleMesh& mesh, const MeshRayCaster& caster,
-                                                const std::vector<TextureView>& views,
+                                                const std::vector<FrameView>& views,
                                                 const FaceVisibilityOptions& options) {
   const double min_cosine = std::cos(options.max_angle_rad);
   // Each view's faces apart, merged in view order: the same lists on any
@@ -34,7 +34,7 @@ std::vector<std::vector<FaceView>> visibleViews(const TriangleMesh& mesh, const 
   std::vector<std::vector<std::pair<std::uint32_t, float>>> seen_by(views.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long v = 0; v < static_cast<long>(views.size()); ++v) {
-    const TextureView& view = views[v];
+    const FrameView& view = views[v];
     const Eigen::Vector3d centre = view.world_from_camera.translation;
     for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
       const auto& [a, b, c] = mesh.faces[f];

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "views/texture_views.h"
+#include "geometry/frame_views.h"
 
 #include <algorithm>
 
 namespace hullmap {
 
-std::vector<TextureView> textureViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses,
-                                      const std::vector<size_t>& excluded) {
+std::vector<FrameView> frameViews(const LoadedDive& dive, const std::vector<RigidTransform>& poses,
+                                  const std::vector<size_t>& excluded) {
   const LoadedDive::FrameRigs rigs = dive.frameRigs();
-  std::vector<TextureView> views;
+  std::vector<FrameView> views;
   for (size_t k = 0; k < poses.size(); ++k) {
     if (std::binary_search(excluded.begin(), excluded.end(), k)) continue;
     // The cameras of the rig that frame k shares with its run of alike water.
