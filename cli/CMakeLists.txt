@@ -27,9 +27,11 @@ add_library(hullmap_commands
   restore_command.cpp
   gltf_command.cpp
   texture_command.cpp
+  coverage_command.cpp
   eval_mesh_command.cpp
   eval_texture_command.cpp
   eval_poses_command.cpp
+  eval_coverage_command.cpp
   slam_command.cpp
   slam_tracking.cpp
   bench_slam.cpp
@@ -40,7 +42,7 @@ add_library(hullmap_commands
   process_memory.cpp)
 target_include_directories(hullmap_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_commands
-  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing hullmap_restoration hullmap_texturing hullmap_slam CLI11::CLI11
+  PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing hullmap_restoration hullmap_texturing hullmap_coverage hullmap_slam CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgproc)
 
 # bench mesh runs the Open3D peer script from the source tree.

@@ -24,11 +24,13 @@ void addMeshCommand(CLI::App& app);
 void addRestoreCommand(CLI::App& app);
 void addGltfCommand(CLI::App& app);
 void addTextureCommand(CLI::App& app);
+void addCoverageCommand(CLI::App& app);
 void addSlamCommand(CLI::App& app);
 // `eval mesh` and `eval texture`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);
 void addEvalTextureCommand(CLI::App& eval);
 void addEvalPosesCommand(CLI::App& eval);
+void addEvalCoverageCommand(CLI::App& eval);
 
 // Loads a rig (file or "default") and prints its warnings (a formula used
 // outside its range of validity, say) to standard error.

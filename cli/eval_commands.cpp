@@ -106,6 +106,7 @@ void addEvalCommands(CLI::App& app) {
   addEvalMeshCommand(*eval);
   addEvalTextureCommand(*eval);
   addEvalPosesCommand(*eval);
+  addEvalCoverageCommand(*eval);
 }
 
 }  // namespace hullmap::cli

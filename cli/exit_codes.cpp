@@ -62,6 +62,7 @@ int runHullmap(int argc, char** argv) {
   addRestoreCommand(app);
   addGltfCommand(app);
   addTextureCommand(app);
+  addCoverageCommand(app);
   addEvalCommands(app);
   addBenchCommands(app);
   try {

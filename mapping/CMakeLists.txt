@@ -1,4 +1,4 @@
-# The mapping stage: dense refractive stereo and depth-map fusion (later: coverage).
+# The mapping stage: dense refractive stereo, depth-map fusion and coverage.
 add_library(hullmap_mapping
   dense_stereo/census.cpp
   dense_stereo/semi_global_matching.cpp
@@ -48,3 +48,19 @@ target_link_libraries(hullmap_fusion
   PRIVATE opencv_imgproc OpenMP::OpenMP_CXX ${PCL_LIBRARIES})
 target_include_directories(hullmap_fusion SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(hullmap_fusion PRIVATE ${PCL_DEFINITIONS})
+
+# Coverage: which views see each face of the mesh, how well, per region
+# of the hull, and the gaps. The hull's form is the simulator's section
+# (libs/simulator/hull_form.h).
+add_library(hullmap_coverage
+  coverage/face_coverage.cpp
+  coverage/hull_description.cpp
+  coverage/surface_frame.cpp
+  coverage/coverage_map.cpp
+  coverage/coverage_pictures.cpp
+  coverage/dive_coverage.cpp
+  coverage/true_coverage.cpp)
+target_include_directories(hullmap_coverage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hullmap_coverage
+  PUBLIC hullmap_geometry hullmap_simulator opencv_core nlohmann_json::nlohmann_json
+  PRIVATE opencv_imgproc OpenMP::OpenMP_CXX)

@@ -90,6 +90,18 @@ if [ ! -e "$dive/report/texture_quality.json" ]; then
     --frames "$held_out" > "$dive/report/texture_quality.json.partial"
   mv "$dive/report/texture_quality.json.partial" "$dive/report/texture_quality.json"
 fi
+# What the dive saw of the hull, and how well, per region and with its gaps
+# (the aligned poses are in the simulator's hull frame, so the true hull's
+# description places the regions), judged by what its cameras truly saw.
+if [ ! -e "$dive/coverage" ]; then
+  ./build/hullmap coverage "$dive" --poses "$poses" --mesh "$dive/mesh/mesh.ply" \
+    --hull "$dive/ground_truth/hull.json" --out "$dive/coverage" > /dev/null
+fi
+if [ ! -e "$dive/report/coverage_errors.json" ]; then
+  ./build/hullmap eval coverage "$dive" --coverage "$dive/coverage/coverage.json" \
+    > "$dive/report/coverage_errors.json.partial"
+  mv "$dive/report/coverage_errors.json.partial" "$dive/report/coverage_errors.json"
+fi
 # Two frames restored with the mesh: chromatic aberration removed, and the
 # distortion-free view of a virtual pinhole (written whole or not at all).
 if [ ! -e "$dive/restored" ]; then
@@ -104,4 +116,7 @@ echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth
   "$dive/report/texture_quality.json (the texture against frames kept apart, beside a baseline)," \
   "$dive/restored (frames 0 and 65 without chromatic aberration, and as a pinhole would see them)," \
   "$dive/slam (the dive's own poses.tum, each frame's status in frames.csv, the sparse map.ply)," \
-  "$dive/report/pose_errors.json and pose_errors.png (those poses against the true ones)"
+  "$dive/report/pose_errors.json and pose_errors.png (those poses against the true ones)," \
+  "$dive/coverage (coverage.json: what was seen of the hull and how well, per region, with its gaps;" \
+  "coverage_map.png, gsd_histogram.png, coverage_over_time.png)," \
+  "$dive/report/coverage_errors.json (that coverage against what the cameras truly saw)"

@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses" "slam" "bench slam"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses" "slam" "bench slam" "coverage" "eval coverage"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -436,6 +436,34 @@ check "a file that is not a model is named" grep -q "cloud3.ply: not a readable 
 run 2 texture "$work/sim3f" --mesh "$work/mesh3.ply" --poses "$poses3" --exclude-frames all --out "$work/textured-x.glb"
 check "excluding every frame is refused" grep -q "leaves no frame to texture from" "$work/err"
 check "nothing is written for it" test ! -e "$work/textured-x.glb"
+# The coverage of the tiny dive's mesh, judged against what its cameras truly saw, and its refusals.
+run 0 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --hull "$work/sim3f/ground_truth/hull.json" \
+  --out "$work/coverage3"
+for file in coverage.json coverage_map.png coverage_cells.png gsd_histogram.png coverage_over_time.png; do
+  check "coverage writes $file" test -s "$work/coverage3/$file"
+done
+check "coverage reports the area seen by two views" grep -q '"area_seen_2_views_m2"' "$work/coverage3/coverage.json"
+check "coverage places its regions on the hull" grep -q '"part": "side"' "$work/coverage3/coverage.json"
+check "coverage sees most of its own dive's mesh" \
+  awk '/"fraction_seen"/ { gsub(/,/, "", $2); found = 1; if ($2 < 0.9) exit 1 } END { exit !found }' "$work/out"
+run 0 eval coverage "$work/sim3f" --coverage "$work/coverage3/coverage.json" --samples 20000
+check "eval coverage compares the area seen within the mesh" grep -q '"within_mesh"' "$work/out"
+run 0 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/coverage3u"
+check "without a hull, coverage unrolls the mesh" grep -q '"surface_frame": "unrolled"' "$work/coverage3u/coverage.json"
+awk '/^#/ { print; next } { $2 = $2 + 100; print }' "$poses3" >"$work/poses-elsewhere.tum"
+run 2 coverage "$work/sim3f" --poses "$work/poses-elsewhere.tum" --mesh "$work/mesh3.ply" --out "$work/coverage-x"
+check "coverage refuses a mesh no view sees" grep -q "are the mesh and the poses from the same dive" "$work/err"
+sed 's/"half_beam_m": [0-9.]*/"half_beam_m": 9.0/' "$work/sim3f/ground_truth/hull.json" >"$work/other-hull.json"
+run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --hull "$work/other-hull.json" --out "$work/coverage-x"
+check "coverage refuses a hull its mesh does not lie on" grep -q "off the hull that" "$work/err"
+run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/no-such-mesh.ply" --out "$work/coverage-x"
+check "coverage names a missing mesh" grep -q "no-such-mesh.ply" "$work/err"
+run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/no-such-folder/coverage"
+check "an unwritable coverage folder is named" grep -q "no-such-folder" "$work/err"
+run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/coverage3"
+check "an existing coverage folder is not overwritten" test -s "$work/coverage3/coverage.json"
+run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --gsd-mm 0 --out "$work/coverage-x"
+check "nothing is written for a refused coverage" test ! -e "$work/coverage-x"
 # Restoration with the tiny dive's mesh, and its refusals.
 run 0 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored3" --frames 1-2
 check "restore writes both cameras' corrected and pinhole images" \

@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "coverage/dive_coverage.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include "core/atomic_file.h"
+#include "core/elapsed.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/staging_folder.h"
+#include "coverage/coverage_map.h"
+#include "coverage/coverage_pictures.h"
+#include "coverage/hull_description.h"
+#include "coverage/surface_frame.h"
+#include "dataset/frame_poses.h"
+#include "dataset/image_file.h"
+#include "dataset/loaded_dive.h"
+#include "geometry/mesh_ray_caster.h"
+
+namespace hullmap {
+namespace {
+
+// A vertex further than this from the hull described cannot be on it: the
+// poses are not in the hull's frame, or the file describes another ship.
+constexpr double kHullToleranceM = 0.25;
+
+// coverage_cells.png holds each cell's CellState times this: 0 no surface,
+// 85 unseen, 170 seen, 255 seen well.
+constexpr int kCellLevelStep = 85;
+
+// The value below which `fraction` of the weight lies.
+double weightedPercentile(std::vector<std::pair<double, double>> value_weight, double fraction) {
+  if (value_weight.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(value_weight.begin(), value_weight.end());
+  double total = 0;
+  for (const auto& [value, weight] : value_weight) total += weight;
+  double below = 0;
+  for (const auto& [value, weight] : value_weight) {
+    below += weight;
+    if (below >= fraction * total) return value;
+  }
+  return value_weight.back().first;
+}
+
+// The areas a set of faces was seen over, by how well.
+struct AreaTally {
+  double area = 0, seen = 0, seen_2 = 0, seen_3 = 0, well = 0, well_2 = 0;
+  double first_seen_s = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, double>> gsd_m, angle_rad, views;  // value, area
+
+  void add(const FaceCoverage& face, double face_area) {
+    area += face_area;
+    if (face.views == 0) return;
+    seen += face_area;
+    seen_2 += face.views >= 2 ? face_area : 0;
+    seen_3 += face.views >= 3 ? face_area : 0;
+    well += face.views_well >= 1 ? face_area : 0;
+    well_2 += face.views_well >= 2 ? face_area : 0;
+    first_seen_s = std::min(first_seen_s, face.first_seen_s);
+    gsd_m.emplace_back(face.best_gsd_m, face_area);
+    angle_rad.emplace_back(face.best_angle_rad, face_area);
+    views.emplace_back(face.views, face_area);
+  }
+
+  nlohmann::json json() const {
+    const auto finite = [](double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); };
+    return {{"area_m2", area},
+            {"area_seen_m2", seen},
+            {"area_seen_2_views_m2", seen_2},
+            {"area_seen_3_views_m2", seen_3},
+            {"area_at_gsd_m2", well},
+            {"area_at_gsd_2_views_m2", well_2},
+            {"fraction_seen", area > 0 ? seen / area : 0.0},
+            {"fraction_at_gsd", area > 0 ? well / area : 0.0},
+            {"gsd_mm_median", finite(1000 * weightedPercentile(gsd_m, 0.5))},
+            {"gsd_mm_p95", finite(1000 * weightedPercentile(gsd_m, 0.95))},
+            {"angle_deg_median", finite(weightedPercentile(angle_rad, 0.5) * 180 / M_PI)},
+            {"views_median", finite(weightedPercentile(views, 0.5))},
+            {"first_seen_s", finite(first_seen_s)}};
+  }
+};
+
+nlohmann::json gapsJson(const CoverageGaps& gaps, const SurfaceFrame& frame, size_t listed) {
+  nlohmann::json list = nlohmann::json::array();
+  const std::string along = std::string(frame.alongName()) + "_m", down = std::string(frame.downName()) + "_m";
+  for (size_t g = 0; g < std::min(listed, gaps.gaps.size()); ++g) {
+    const CoverageGap& gap = gaps.gaps[g];
+    list.push_back({{"gap", gap.number},
+                    {"area_m2", gap.area_m2},
+                    {"centre", {{along, gap.centre.x()}, {down, gap.centre.y()}}},
+                    {along, {gap.low.x(), gap.high.x()}},
+                    {down, {gap.low.y(), gap.high.y()}},
+                    {"region", gap.region},
+                    {"region_name", frame.regionName(gap.region)}});
+  }
+  return list;
+}
+
+double gapsArea(const CoverageGaps& gaps) {
+  double area = 0;
+  for (const CoverageGap& gap : gaps.gaps) area += gap.area_m2;
+  return area;
+}
+
+// The mesh's vertices' median distance from the hull described.
+double medianDistanceFromHull(const TriangleMesh& mesh, const HullForm& hull) {
+  std::vector<double> distances;
+  for (size_t i = 0; i < mesh.positions.size(); i += std::max<size_t>(1, mesh.positions.size() / 10000)) {
+    distances.push_back(std::abs(locateOnHull(hull, mesh.positions[i].cast<double>()).height));
+  }
+  std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+  return distances[distances.size() / 2];
+}
+
+}  // namespace
+
+nlohmann::json coverDive(const DiveCoverageOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  StagingFolder staging(options.output);  // all or nothing, and an unwritable place found before the work
+  const LoadedDive loaded = loadDive(options.dive);
+  const std::vector<RigidTransform> poses = framePoses(loaded, options.poses);
+  const TriangleMesh mesh = readTriangleMesh(options.mesh);
+  std::optional<HullDescription> hull;
+  if (!options.hull.empty()) {
+    hull = readHullDescription(options.hull);
+    const double off = medianDistanceFromHull(mesh, hull->form);
+    if (off > kHullToleranceM) {
+      throw InputError(options.mesh + ": lies " + std::to_string(off) + " m (median) off the hull that " + options.hull +
+                       " describes: are the poses in the hull's frame?");
+    }
+  }
+
+  Progress progress("coverage: visibility, per face, map and gaps, pictures", 4);
+  const auto visibility_start = std::chrono::steady_clock::now();
+  const std::vector<FrameView> views = frameViews(loaded, poses);
+  std::vector<double> view_time_s;
+  for (const FrameView& view : views) view_time_s.push_back(loaded.dive.frames[view.frame].timestamp_s);
+  const MeshRayCaster caster(mesh);
+  FaceVisibilityOptions visibility;
+  visibility.max_angle_rad = M_PI / 2;  // seen at any angle; the thresholds judge how well
+  const std::vector<std::vector<FaceView>> visible = visibleViews(mesh, caster, views, visibility);
+  const double seconds_visibility = secondsSince(visibility_start);
+  progress.advance();
+
+  const std::vector<FaceCoverage> coverage = faceCoverage(mesh, views, view_time_s, visible, options.thresholds);
+  if (std::none_of(coverage.begin(), coverage.end(), [](const FaceCoverage& face) { return face.views > 0; })) {
+    throw InputError(options.mesh + ": no view of " + options.poses + " sees any face of it: are the mesh and the " +
+                     "poses from the same dive?");
+  }
+  const SurfaceFrame frame = hull ? SurfaceFrame::ofHull(*hull) : SurfaceFrame::unrolled(mesh);
+  const std::vector<Eigen::Vector2d> surface = frame.locate(mesh);
+  const std::vector<double> areas = unrolledFaceAreas(mesh, surface);
+  const std::vector<double> relief_areas = mesh.faceAreas();
+  AreaTally whole;
+  std::map<int, AreaTally> regions;
+  double relief_area = 0, relief_area_seen = 0;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    whole.add(coverage[f], areas[f]);
+    relief_area += relief_areas[f];
+    relief_area_seen += coverage[f].views > 0 ? relief_areas[f] : 0;
+    const auto& [a, b, c] = mesh.faces[f];
+    const Eigen::Vector3d centroid =
+        (mesh.positions[a].cast<double>() + mesh.positions[b].cast<double>() + mesh.positions[c].cast<double>()) / 3;
+    regions[frame.regionAt(frame.locate(centroid))].add(coverage[f], areas[f]);
+  }
+  progress.advance();
+
+  const CoverageMap map = unrollCoverage(mesh, coverage, surface, options.cell_m);
+  const CoverageGaps unseen = findGaps(map, CellState::kSeen, frame);
+  const CoverageGaps not_seen_well = findGaps(map, CellState::kSeenWell, frame);
+  progress.advance();
+
+  std::vector<double> frame_time_s;
+  for (const StereoFrame& stereo_frame : loaded.dive.frames) frame_time_s.push_back(stereo_frame.timestamp_s);
+  const CoverageOverTime over_time = coverageOverTime(coverage, areas, frame_time_s);
+  writeCoverageMapPng((staging.path() / "coverage_map.png").string(), map, unseen, not_seen_well, frame,
+                      options.thresholds);
+  writeImageFile(staging.path() / "coverage_cells.png", map.state * kCellLevelStep);
+  writeGsdHistogramPng((staging.path() / "gsd_histogram.png").string(), coverage, areas, options.thresholds);
+  writeCoverageOverTimePng((staging.path() / "coverage_over_time.png").string(), over_time, whole.area);
+  progress.advance();
+  progress.finish();
+
+  nlohmann::json report = whole.json();
+  report["format"] = "hullmap-coverage/1";
+  report["dive"] = options.dive;
+  report["poses"] = options.poses;
+  report["mesh"] = options.mesh;
+  report["hull"] = options.hull.empty() ? nlohmann::json() : nlohmann::json(options.hull);
+  report["surface_frame"] = frame.hullKnown() ? "hull" : "unrolled";
+  report["coordinates"] = {{"along", frame.alongName()}, {"down", frame.downName()}};
+  report["gsd_mm"] = 1000 * options.thresholds.gsd_m;
+  report["max_angle_deg"] = options.thresholds.max_angle_rad * 180 / M_PI;
+  report["relief_area_m2"] = relief_area;
+  report["relief_area_seen_m2"] = relief_area_seen;
+  report["views"] = views.size();
+  report["faces"] = mesh.faces.size();
+  report["faces_seen"] = std::count_if(coverage.begin(), coverage.end(), [](const FaceCoverage& f) { return f.views > 0; });
+  nlohmann::json region_list = nlohmann::json::array();
+  for (const auto& [region, tally] : regions) {
+    nlohmann::json entry = tally.json();
+    entry["region"] = region;
+    entry["name"] = frame.regionName(region);
+    entry["niche_area"] = frame.isNicheArea(region);
+    if (frame.hullKnown()) entry["part"] = frame.regionPart(region);
+    region_list.push_back(entry);
+  }
+  report["regions"] = region_list;
+  const std::string along = std::string(frame.alongName()) + "_m", down = std::string(frame.downName()) + "_m";
+  const Eigen::Vector2d map_high = map.low + map.cell_m * Eigen::Vector2d(map.state.cols, map.state.rows);
+  report["map"] = {{"cell_m", map.cell_m},
+                   {along, {map.low.x(), map_high.x()}},
+                   {down, {map.low.y(), map_high.y()}},
+                   {"area_surveyed_m2", map.state.total() * map.cell_m * map.cell_m}};
+  constexpr size_t kGapsListed = 100;
+  report["gaps"] = gapsJson(unseen, frame, kGapsListed);
+  report["gaps_count"] = unseen.gaps.size();
+  report["gaps_area_m2"] = gapsArea(unseen);
+  report["gaps_at_gsd"] = gapsJson(not_seen_well, frame, kGapsListed);
+  report["gaps_at_gsd_count"] = not_seen_well.gaps.size();
+  report["gaps_at_gsd_area_m2"] = gapsArea(not_seen_well);
+  report["over_time"] = {{"time_s", over_time.time_s},
+                         {"area_seen_m2", over_time.area_seen_m2},
+                         {"area_at_gsd_m2", over_time.area_seen_well_m2}};
+  report["pictures"] = {{"map", "coverage_map.png"},
+                        {"cells", "coverage_cells.png"},
+                        {"gsd_histogram", "gsd_histogram.png"},
+                        {"over_time", "coverage_over_time.png"}};
+  report["seconds_visibility"] = seconds_visibility;
+  report["seconds"] = secondsSince(start);
+  writeFileAtomically((staging.path() / "coverage.json").string(), report.dump(2) + "\n");
+  staging.commit();
+  return report;
+}
+
+}  // namespace hullmap
