@@ -28,6 +28,8 @@ add_library(hullmap_commands
   gltf_command.cpp
   texture_command.cpp
   coverage_command.cpp
+  review_command.cpp
+  review_ratings.cpp
   eval_mesh_command.cpp
   eval_texture_command.cpp
   eval_poses_command.cpp
@@ -45,6 +47,11 @@ target_link_libraries(hullmap_commands
   PUBLIC hullmap_rig hullmap_dataset hullmap_simulator hullmap_calibration hullmap_mapping hullmap_fusion hullmap_meshing hullmap_restoration hullmap_texturing hullmap_coverage hullmap_slam CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX opencv_imgproc)
 
+# review copies its page (cli/review) and three.js (npm, installed by
+# scripts/install-dependencies.sh) from the source tree.
+set_property(SOURCE review_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  HULLMAP_REVIEW_PAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/review"
+  HULLMAP_THREE_DIR="${PROJECT_SOURCE_DIR}/scripts/review-page/node_modules/three")
 # bench mesh runs the Open3D peer script from the source tree.
 set_property(SOURCE bench_mesh.cpp APPEND PROPERTY COMPILE_DEFINITIONS HULLMAP_PEERS_DIR="${PROJECT_SOURCE_DIR}/scripts/peers")
 

@@ -25,6 +25,7 @@ void addRestoreCommand(CLI::App& app);
 void addGltfCommand(CLI::App& app);
 void addTextureCommand(CLI::App& app);
 void addCoverageCommand(CLI::App& app);
+void addReviewCommand(CLI::App& app);
 void addSlamCommand(CLI::App& app);
 // `eval mesh` and `eval texture`, under `eval`.
 void addEvalMeshCommand(CLI::App& eval);

@@ -23,11 +23,13 @@ void addCoverageCommand(CLI::App& app) {
       "--gsd-mm and --max-angle-deg); the same per region of the hull (1 m squares and niche areas, along the "
       "ship and down from the waterline where --hull gives the hull in the poses' frame, otherwise in the mesh's "
       "own unrolled coordinates); and the gaps, the connected parts of the surveyed area not seen or not seen "
-      "well, largest first, each with its area and place. Writes OUT/coverage.json (README, \"Coverage\"), "
+      "well, largest first, each with its area and place. With --cloud, each region's macrofouling cover estimated "
+      "from the colour of the fused cloud's points (those not the paint's), and the Level of Fouling it suggests. "
+      "Writes OUT/coverage.json (README, \"Coverage\"), "
       "coverage_map.png (the unrolled hull: views, GSD, gaps outlined and numbered), gsd_histogram.png and "
       "coverage_over_time.png, and prints the JSON's main figures.\n\n"
       "Example:\n  hullmap coverage demo-dive --poses demo-dive/ground_truth/poses.tum --mesh demo-dive/mesh/mesh.ply "
-      "--hull demo-dive/ground_truth/hull.json --out demo-dive/coverage");
+      "--hull demo-dive/ground_truth/hull.json --cloud demo-dive/fusion/cloud.ply --out demo-dive/coverage");
   coverage->add_option("dive", o->dive, "the dive folder")->required()->check(CLI::ExistingDirectory);
   coverage->add_option("--poses", o->poses, "TUM trajectory: world_from_camera of the left camera at each frame's time")
       ->required();
@@ -38,6 +40,14 @@ void addCoverageCommand(CLI::App& app) {
                        "the hull in the poses' world frame (x along the ship, z up, waterline at z = 0): a "
                        "hullmap-hull/1 file or the simulator's ground_truth/hull.json (README, \"Coverage\"); "
                        "without it, regions and gaps are placed in the mesh's unrolled coordinates");
+  coverage->add_option("--cloud", o->cloud,
+                       "the fused cloud (hullmap fuse's --out): each region's macrofouling cover estimated from its "
+                       "points' colour, and the Level of Fouling it suggests");
+  coverage->add_option("--fouling-colour-distance", o->fouling.colour_distance,
+                       "a point of the cloud is fouled where its chromaticity (r, g) / (r + g + b) lies further than "
+                       "this from the paint's, the cloud's commonest")
+      ->capture_default_str()
+      ->check(finiteIn(0.001, 1));
   coverage->add_option("--gsd-mm", *gsd_mm,
                        "seen well: a ground sample distance of at most this, mm per pixel (0.5 makes out "
                        "organisms of a few millimetres)")

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -86,7 +87,42 @@ nlohmann::json evaluateCoverage(const EvalCoverageOptions& options) {
                          {"true_area_seen_m2", true_area}});
     }
   }
+  // The suggested Levels of Fouling against the simulator's, where the
+  // report has them (hullmap coverage --cloud) in the hull's frame.
+  nlohmann::json fouling;
+  if (report.value("surface_frame", "") == "hull" && fs::exists(truth / "regions.json")) {
+    const nlohmann::json truth_regions =
+        parseJsonStrictly(readFile((truth / "regions.json").string()), (truth / "regions.json").string()).at("regions");
+    std::map<int, const nlohmann::json*> true_region;
+    for (const nlohmann::json& region : truth_regions) true_region[region.at("region").get<int>()] = &region;
+    nlohmann::json per_region = nlohmann::json::array();
+    int compared = 0, exact = 0, within_one = 0;
+    for (const nlohmann::json& region : report.at("regions")) {
+      const auto found = true_region.find(region.at("region").get<int>());
+      if (!region.contains("suggested_level_of_fouling") || found == true_region.end()) continue;
+      const int suggested = region.at("suggested_level_of_fouling").get<int>();
+      const int true_level = found->second->at("level_of_fouling").get<int>();
+      ++compared;
+      exact += suggested == true_level;
+      within_one += std::abs(suggested - true_level) <= 1;
+      per_region.push_back({{"region", region.at("region")},
+                            {"name", region.at("name")},
+                            {"suggested_level_of_fouling", suggested},
+                            {"true_level_of_fouling", true_level},
+                            {"macrofouling_cover_percent_estimate", region.at("macrofouling_cover_percent_estimate")},
+                            {"true_macrofouling_cover_percent", found->second->at("macrofouling_cover_percent")}});
+    }
+    if (compared > 0) {
+      fouling = {{"regions", compared},
+                 {"exact", exact},
+                 {"within_one_rank", within_one},
+                 {"exact_fraction", static_cast<double>(exact) / compared},
+                 {"within_one_rank_fraction", static_cast<double>(within_one) / compared},
+                 {"per_region", per_region}};
+    }
+  }
   return {{"coverage", options.coverage},
+          {"fouling", fouling},
           {"samples", seen.samples},
           {"true_surface_area_m2", seen.area_m2},
           {"true_area_seen_m2", seen.area_seen_m2},

@@ -63,6 +63,7 @@ int runHullmap(int argc, char** argv) {
   addGltfCommand(app);
   addTextureCommand(app);
   addCoverageCommand(app);
+  addReviewCommand(app);
   addEvalCommands(app);
   addBenchCommands(app);
   try {

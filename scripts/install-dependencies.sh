@@ -21,6 +21,7 @@ packages=(
   colmap               # the structure-from-motion peer that slam is compared with (scripts/peers/colmap_poses.py)
   libtinygltf-dev libstb-dev  # glTF export (tinygltf's header includes stb_image)
   libboost-graph-dev   # texturing's view selection: Boykov-Kolmogorov max-flow
+  chromium             # the review page's tests open it in headless Chromium
 )
 
 missing=()
@@ -51,4 +52,11 @@ validator=$(dirname "$0")/gltf-validator
 if [ ! -d "$validator/node_modules/gltf-validator" ]; then
   echo "install-dependencies: installing the glTF-Validator (npm)"
   npm ci --prefix "$validator" --no-audit --no-fund
+fi
+# three.js, which hullmap review copies beside each page, and puppeteer-core,
+# which drives Chromium in the page's tests (it downloads no browser).
+review_page=$(dirname "$0")/review-page
+if [ ! -d "$review_page/node_modules/three" ] || [ ! -d "$review_page/node_modules/puppeteer-core" ]; then
+  echo "install-dependencies: installing three.js and puppeteer-core (npm)"
+  npm ci --prefix "$review_page" --no-audit --no-fund
 fi

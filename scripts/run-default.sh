@@ -90,12 +90,13 @@ if [ ! -e "$dive/report/texture_quality.json" ]; then
     --frames "$held_out" > "$dive/report/texture_quality.json.partial"
   mv "$dive/report/texture_quality.json.partial" "$dive/report/texture_quality.json"
 fi
-# What the dive saw of the hull, and how well, per region and with its gaps
-# (the aligned poses are in the simulator's hull frame, so the true hull's
-# description places the regions), judged by what its cameras truly saw.
+# What the dive saw of the hull, and how well, per region and with its gaps,
+# with a suggested Level of Fouling per region (the aligned poses are in the
+# simulator's hull frame, so the true hull's description places the
+# regions), judged by what its cameras truly saw and the true fouling.
 if [ ! -e "$dive/coverage" ]; then
   ./build/hullmap coverage "$dive" --poses "$poses" --mesh "$dive/mesh/mesh.ply" \
-    --hull "$dive/ground_truth/hull.json" --out "$dive/coverage" > /dev/null
+    --hull "$dive/ground_truth/hull.json" --cloud "$dive/fusion/cloud.ply" --out "$dive/coverage" > /dev/null
 fi
 if [ ! -e "$dive/report/coverage_errors.json" ]; then
   ./build/hullmap eval coverage "$dive" --coverage "$dive/coverage/coverage.json" \
@@ -106,6 +107,12 @@ fi
 # distortion-free view of a virtual pinhole (written whole or not at all).
 if [ ! -e "$dive/restored" ]; then
   ./build/hullmap restore "$dive" --poses "$poses" --mesh "$dive/mesh/mesh.ply" --out "$dive/restored" --frames 0,65
+fi
+# The dive's review page: the textured model, the coverage and the regions
+# to rate, opened from disk in a browser (its address is the last line).
+if [ ! -e "$dive/review" ]; then
+  ./build/hullmap review "$dive" --model "$dive/texture/model.glb" --coverage "$dive/coverage" --out "$dive/review" \
+    > /dev/null
 fi
 echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth and cloud errors JSON, heat maps)," \
   "$dive/stereo/depth (every frame's depth and confidence TIFFs)," \
@@ -119,4 +126,6 @@ echo "outputs: $dive (images, ground_truth/), $dive/report (camera report, depth
   "$dive/report/pose_errors.json and pose_errors.png (those poses against the true ones)," \
   "$dive/coverage (coverage.json: what was seen of the hull and how well, per region, with its gaps;" \
   "coverage_map.png, gsd_histogram.png, coverage_over_time.png)," \
-  "$dive/report/coverage_errors.json (that coverage against what the cameras truly saw)"
+  "$dive/report/coverage_errors.json (that coverage against what the cameras truly saw)," \
+  "$dive/review (the review page)"
+echo "review page: file://$(cd "$dive/review" && pwd)/index.html"

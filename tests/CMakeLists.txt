@@ -68,6 +68,7 @@ hullmap_test(test_cli cli/cli_test.cpp hullmap_commands)
 hullmap_test(test_stereo_dive cli/stereo_dive_test.cpp hullmap_commands)
 hullmap_test(test_number_checks cli/number_checks_test.cpp hullmap_commands)
 hullmap_test(test_heat_map cli/heat_map_test.cpp hullmap_commands opencv_imgcodecs)
+hullmap_test(test_review_ratings cli/review_ratings_test.cpp hullmap_commands)
 
 # The command-line program end to end: exit codes and messages.
 add_test(NAME cli_end_to_end
@@ -81,10 +82,11 @@ target_link_libraries(bench_projection PRIVATE hullmap_camera hullmap_rig benchm
 hullmap_test(test_census mapping/dense_stereo/census_test.cpp hullmap_mapping)
 hullmap_test(test_semi_global_matching mapping/dense_stereo/semi_global_matching_test.cpp hullmap_mapping OpenMP::OpenMP_CXX)
 hullmap_test(test_search_bounds mapping/dense_stereo/search_bounds_test.cpp hullmap_mapping)
-hullmap_test(test_face_coverage mapping/coverage/face_coverage_test.cpp hullmap_coverage hullmap_rig)
-hullmap_test(test_surface_frame mapping/coverage/surface_frame_test.cpp hullmap_coverage)
-hullmap_test(test_coverage_map mapping/coverage/coverage_map_test.cpp hullmap_coverage)
+hullmap_test(test_face_coverage mapping/coverage/face_coverage_test.cpp hullmap_coverage hullmap_rig OpenMP::OpenMP_CXX)
+hullmap_test(test_surface_frame mapping/coverage/surface_frame_test.cpp hullmap_coverage OpenMP::OpenMP_CXX)
+hullmap_test(test_coverage_map mapping/coverage/coverage_map_test.cpp hullmap_coverage OpenMP::OpenMP_CXX)
 hullmap_test(test_hull_description mapping/coverage/hull_description_test.cpp hullmap_coverage)
+hullmap_test(test_fouling_estimate mapping/coverage/fouling_estimate_test.cpp hullmap_coverage)
 hullmap_test(test_subpixel_refinement mapping/dense_stereo/subpixel_refinement_test.cpp hullmap_mapping OpenMP::OpenMP_CXX)
 hullmap_test(test_refractive_stereo mapping/dense_stereo/refractive_stereo_test.cpp hullmap_mapping hullmap_rig hullmap_simulator)
 hullmap_test(test_multi_view_fusion mapping/fusion/multi_view_fusion_test.cpp hullmap_fusion hullmap_rig)

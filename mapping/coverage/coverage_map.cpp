@@ -2,6 +2,7 @@
 #include "coverage/coverage_map.h"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 

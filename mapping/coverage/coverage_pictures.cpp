@@ -154,7 +154,7 @@ void writeCoverageMapPng(const std::string& path, const CoverageMap& map, const 
         return turbo((map.views(r, c) - 1) / std::max(most_views - 1, 1.0));
       },
       unseen, {255, 0, 255},
-      "views that see each part of the hull; black: surface no view sees, grey: no surface; magenta: gaps (numbered)",
+      "views per part of the hull (black: seen by none; grey: no surface; magenta: gaps, numbered)",
       "1", format("%.0f views", most_views));
   const double gsd_top_mm = 2000 * thresholds.gsd_m;
   drawPanel(
@@ -165,8 +165,8 @@ void writeCoverageMapPng(const std::string& path, const CoverageMap& map, const 
         return turbo(1000 * map.gsd_m(r, c) / gsd_top_mm);
       },
       not_seen_well, {255, 255, 255},
-      format("finest ground sample distance, mm per pixel; white outlines: not seen at <= %.2f mm", 1000 * thresholds.gsd_m) +
-          format(" and <= %.0f deg (numbered)", thresholds.max_angle_rad * 180 / M_PI),
+      format("finest GSD, mm per pixel (white: gaps not seen at <= %.2f mm", 1000 * thresholds.gsd_m) +
+          format(" and <= %.0f deg, numbered)", thresholds.max_angle_rad * 180 / M_PI),
       "0 mm", format(">= %.2f mm", gsd_top_mm));
   writeImageFile(path, canvas, ExistingFile::kKeep);
 }

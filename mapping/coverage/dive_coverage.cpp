@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 
 #include "core/atomic_file.h"
 #include "core/elapsed.h"
@@ -15,6 +16,7 @@
 #include "coverage/hull_description.h"
 #include "coverage/surface_frame.h"
 #include "dataset/frame_poses.h"
+#include "dataset/fused_cloud.h"
 #include "dataset/image_file.h"
 #include "dataset/loaded_dive.h"
 #include "geometry/mesh_ray_caster.h"
@@ -114,6 +116,20 @@ double medianDistanceFromHull(const TriangleMesh& mesh, const HullForm& hull) {
   return distances[distances.size() / 2];
 }
 
+// Where to look at the model from: the mean of the cameras' centres, and
+// the middle of the mesh's bounding box (world frame).
+nlohmann::json viewpoint(const TriangleMesh& mesh, const std::vector<FrameView>& views) {
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();
+  for (const FrameView& view : views) from += view.world_from_camera.translation / static_cast<double>(views.size());
+  Eigen::Vector3f low = Eigen::Vector3f::Constant(INFINITY), high = Eigen::Vector3f::Constant(-INFINITY);
+  for (const Eigen::Vector3f& p : mesh.positions) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  const Eigen::Vector3d target = (0.5f * (low + high)).cast<double>();
+  return {{"from", {from.x(), from.y(), from.z()}}, {"target", {target.x(), target.y(), target.z()}}};
+}
+
 }  // namespace
 
 nlohmann::json coverDive(const DiveCoverageOptions& options) {
@@ -122,6 +138,7 @@ nlohmann::json coverDive(const DiveCoverageOptions& options) {
   const LoadedDive loaded = loadDive(options.dive);
   const std::vector<RigidTransform> poses = framePoses(loaded, options.poses);
   const TriangleMesh mesh = readTriangleMesh(options.mesh);
+  const std::vector<FusedPoint> cloud = options.cloud.empty() ? std::vector<FusedPoint>{} : readFusedCloud(options.cloud);
   std::optional<HullDescription> hull;
   if (!options.hull.empty()) {
     hull = readHullDescription(options.hull);
@@ -191,6 +208,8 @@ nlohmann::json coverDive(const DiveCoverageOptions& options) {
   report["hull"] = options.hull.empty() ? nlohmann::json() : nlohmann::json(options.hull);
   report["surface_frame"] = frame.hullKnown() ? "hull" : "unrolled";
   report["coordinates"] = {{"along", frame.alongName()}, {"down", frame.downName()}};
+  report["surface_frame_parameters"] = frame.parameters();
+  report["viewpoint"] = viewpoint(mesh, views);
   report["gsd_mm"] = 1000 * options.thresholds.gsd_m;
   report["max_angle_deg"] = options.thresholds.max_angle_rad * 180 / M_PI;
   report["relief_area_m2"] = relief_area;
@@ -198,9 +217,23 @@ nlohmann::json coverDive(const DiveCoverageOptions& options) {
   report["views"] = views.size();
   report["faces"] = mesh.faces.size();
   report["faces_seen"] = std::count_if(coverage.begin(), coverage.end(), [](const FaceCoverage& f) { return f.views > 0; });
+  std::optional<FoulingEstimate> fouling;
+  if (!options.cloud.empty()) {
+    fouling = estimateFouling(cloud, frame, options.fouling);
+    report["fouling_estimate"] = {{"cloud", options.cloud},
+                                  {"points", cloud.size()},
+                                  {"paint_chromaticity", {fouling->paint_red, fouling->paint_green}},
+                                  {"colour_distance", options.fouling.colour_distance}};
+  }
   nlohmann::json region_list = nlohmann::json::array();
   for (const auto& [region, tally] : regions) {
     nlohmann::json entry = tally.json();
+    if (fouling && fouling->regions.count(region)) {
+      const RegionFouling& estimate = fouling->regions.at(region);
+      entry["fouling_points"] = estimate.points;
+      entry["macrofouling_cover_percent_estimate"] = estimate.coverPercent();
+      entry["suggested_level_of_fouling"] = levelOfFoulingOfCover(estimate.coverPercent());
+    }
     entry["region"] = region;
     entry["name"] = frame.regionName(region);
     entry["niche_area"] = frame.isNicheArea(region);

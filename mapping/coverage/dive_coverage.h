@@ -5,6 +5,7 @@
 #include <string>
 
 #include "coverage/face_coverage.h"
+#include "coverage/fouling_estimate.h"
 
 namespace hullmap {
 
@@ -13,9 +14,11 @@ struct DiveCoverageOptions {
   std::string poses;   // TUM: world_from_camera of the left camera
   std::string mesh;    // PLY, world frame
   std::string hull;    // a hull file (coverage/hull_description.h) in the poses' world frame; empty: unknown
+  std::string cloud;   // the fused cloud (PLY), for the fouling estimate; empty: none
   std::string output;  // the folder to write; must not exist
   CoverageThresholds thresholds;
   double cell_m = 0.01;  // of the unrolled map and its gaps
+  FoulingEstimateOptions fouling;
 };
 
 // How well a dive saw the hull's mesh: which views see each face
@@ -23,7 +26,8 @@ struct DiveCoverageOptions {
 // distance, angle, distance and time (coverage/face_coverage.h); the areas
 // seen by one, two and three views or more and seen well; per region of
 // the hull (coverage/surface_frame.h); the gaps in the unrolled map
-// (coverage/coverage_map.h). Writes the output folder whole or not at all:
+// (coverage/coverage_map.h); with a fused cloud, each region's suggested
+// Level of Fouling (coverage/fouling_estimate.h). Writes the output folder whole or not at all:
 // coverage.json (the returned JSON; README, "Coverage"), coverage_map.png,
 // coverage_cells.png (the map's cells, one pixel each, row 0 at the map's
 // lowest "down": 0 no surface, 85 unseen, 170 seen, 255 seen well),

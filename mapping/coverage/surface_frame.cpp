@@ -93,6 +93,25 @@ std::string SurfaceFrame::regionPart(int region) const {
   return "bottom";
 }
 
+nlohmann::json SurfaceFrame::parameters() const {
+  if (!hull_) {
+    const auto vector = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+    return {{"kind", "unrolled"}, {"origin", vector(origin_)}, {"along", vector(along_)}, {"down", vector(down_)}};
+  }
+  nlohmann::json niche_areas = nlohmann::json::array();
+  for (const NicheArea& area : hull_->niche_areas) {
+    niche_areas.push_back(
+        {{"name", area.name}, {"x_m", {area.x_start_m, area.x_end_m}}, {"s_m", {area.s_start_m, area.s_end_m}}});
+  }
+  const HullForm& form = hull_->form;
+  return {{"kind", "hull"},
+          {"length_m", form.length_m},
+          {"half_beam_m", form.half_beam_m},
+          {"draft_m", form.draft_m},
+          {"bilge_radius_m", form.bilge_radius_m},
+          {"niche_areas", niche_areas}};
+}
+
 std::vector<double> unrolledFaceAreas(const TriangleMesh& mesh, const std::vector<Eigen::Vector2d>& surface) {
   std::vector<double> areas(mesh.faces.size());
   double total = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,11 @@ class SurfaceFrame {
   // The part of the section: "side", "bilge", "bottom" or "niche area";
   // empty where the hull is not known.
   std::string regionPart(int region) const;
+
+  // What locate() and regionAt() work from, as JSON, for a review page to
+  // place a point picked on the model: the hull's section and niche
+  // areas, or the unrolled plane's origin and axes.
+  nlohmann::json parameters() const;
 
  private:
   std::optional<HullDescription> hull_;

@@ -30,7 +30,7 @@ run() {
 for command in "" "camera" "camera project" "camera backproject" "camera report" "rig" "rig check" "rig import" "bench" "bench projection" "bench render" \
                "optics" "optics water" "optics air" "optics material" "optics chromatic" "optics sensitivity" "optics wavelengths" "optics ctd" \
                "dive" "dive init" "dive check" "simulate" "calibrate" "calibrate air" "calibrate port" \
-               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses" "slam" "bench slam" "coverage" "eval coverage"; do
+               "stereo" "stereo pair" "eval depth" "bench stereo" "fuse" "points" "mesh" "eval mesh" "bench mesh" "restore" "gltf" "texture" "eval texture" "eval poses" "slam" "bench slam" "coverage" "eval coverage" "review"; do
   # shellcheck disable=SC2086
   run 0 $command --help
   check "help of '$command' has an example" grep -q "Example" "$work/out"
@@ -438,7 +438,7 @@ check "excluding every frame is refused" grep -q "leaves no frame to texture fro
 check "nothing is written for it" test ! -e "$work/textured-x.glb"
 # The coverage of the tiny dive's mesh, judged against what its cameras truly saw, and its refusals.
 run 0 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --hull "$work/sim3f/ground_truth/hull.json" \
-  --out "$work/coverage3"
+  --cloud "$work/cloud3.ply" --out "$work/coverage3"
 for file in coverage.json coverage_map.png coverage_cells.png gsd_histogram.png coverage_over_time.png; do
   check "coverage writes $file" test -s "$work/coverage3/$file"
 done
@@ -448,6 +448,8 @@ check "coverage sees most of its own dive's mesh" \
   awk '/"fraction_seen"/ { gsub(/,/, "", $2); found = 1; if ($2 < 0.9) exit 1 } END { exit !found }' "$work/out"
 run 0 eval coverage "$work/sim3f" --coverage "$work/coverage3/coverage.json" --samples 20000
 check "eval coverage compares the area seen within the mesh" grep -q '"within_mesh"' "$work/out"
+check "coverage suggests a Level of Fouling per region" grep -q '"suggested_level_of_fouling"' "$work/coverage3/coverage.json"
+check "eval coverage compares the suggestions with the simulator's" grep -q '"within_one_rank_fraction"' "$work/out"
 run 0 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/coverage3u"
 check "without a hull, coverage unrolls the mesh" grep -q '"surface_frame": "unrolled"' "$work/coverage3u/coverage.json"
 awk '/^#/ { print; next } { $2 = $2 + 100; print }' "$poses3" >"$work/poses-elsewhere.tum"
@@ -464,6 +466,40 @@ run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$
 check "an existing coverage folder is not overwritten" test -s "$work/coverage3/coverage.json"
 run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --gsd-mm 0 --out "$work/coverage-x"
 check "nothing is written for a refused coverage" test ! -e "$work/coverage-x"
+# The review page of the tiny dive, opened in headless Chromium (scripts/review-page/check_page.mjs): the
+# model loads with no console error and shows, a click on it picks a region, a rating typed in downloads
+# as ratings.json, and read back it is summarised and shown again.
+review_check=$(dirname "$0")/../../scripts/review-page/check_page.mjs
+run 0 review "$work/sim3f" --model "$work/textured3.glb" --coverage "$work/coverage3" --out "$work/review3"
+check "review prints the page's address" grep -q "file://$work/review3/index.html" "$work/out"
+for file in index.html review.js three.min.js GLTFLoader.js OrbitControls.js data.js model.js model.glb coverage_map.png; do
+  check "the review page has $file beside it" test -s "$work/review3/$file"
+done
+region=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["regions"][0]["region"])' \
+  "$work/coverage3/coverage.json")
+check "the review page opens from disk, shows the model and downloads a rating" \
+  node "$review_check" --page "$work/review3/index.html" --screenshot "$work/review3.png" \
+  --rate "$region:4:3:tube worms" --downloads "$work/downloads" >"$work/page.json"
+check "the page's check reports the time the model took" grep -q '"seconds_to_model"' "$work/page.json"
+run 0 review "$work/sim3f" --model "$work/textured3.glb" --coverage "$work/coverage3" --out "$work/review3r" \
+  --ratings "$work/downloads/ratings.json"
+check "review summarises the ratings for the whole vessel" grep -q '"worst_level_of_fouling": 4' "$work/out"
+check "and writes the summary beside the page" test -s "$work/review3r/ratings_summary.json"
+check "the page shows the ratings read back" node "$review_check" --page "$work/review3r/index.html" \
+  --expect "$region:4:3:tube worms" >"$work/page.json"
+sed 's/"level_of_fouling": 4/"level_of_fouling": 7/' "$work/downloads/ratings.json" >"$work/bad-ratings.json"
+run 2 review "$work/sim3f" --model "$work/textured3.glb" --coverage "$work/coverage3" --out "$work/review-x" \
+  --ratings "$work/bad-ratings.json"
+check "review names a rating out of its scale" grep -q "bad-ratings.json: ratings\[[0-9]*\].level_of_fouling" "$work/err"
+run 2 review "$work/sim3f" --model "$work/no-such-model.glb" --coverage "$work/coverage3" --out "$work/review-x"
+check "review names a missing model" grep -q "no-such-model.glb: missing" "$work/err"
+run 2 review "$work/sim3f" --model "$work/mesh3.ply" --coverage "$work/coverage3" --out "$work/review-x"
+check "review refuses a model that is not a glTF binary" grep -q "mesh3.ply: not a glTF binary" "$work/err"
+run 2 review "$work/sim3f" --model "$work/textured3.glb" --coverage "$work/sim3f" --out "$work/review-x"
+check "review names a folder without a coverage report" grep -q "coverage.json: missing" "$work/err"
+run 2 review "$work/sim3f" --model "$work/textured3.glb" --coverage "$work/coverage3" --out "$work/no-such-folder/review"
+check "an unwritable review folder is named" grep -q "no-such-folder" "$work/err"
+check "nothing is written for a refused review" test ! -e "$work/review-x"
 # Restoration with the tiny dive's mesh, and its refusals.
 run 0 restore "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/restored3" --frames 1-2
 check "restore writes both cameras' corrected and pinhole images" \

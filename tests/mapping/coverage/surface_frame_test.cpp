@@ -22,7 +22,7 @@ TEST(SurfaceFrame, PlacesPointsOnTheHullAlongTheShipAndDownTheSectionInTheSimula
   const SurfaceFrame frame = SurfaceFrame::ofHull(hull);
   ASSERT_TRUE(frame.hullKnown());
   // On the side, round the bilge and on the bottom, 3 mm out in the water.
-  for (const Eigen::Vector2d xs : {Eigen::Vector2d(9.5, 2.5), Eigen::Vector2d(4.2, 4.1), Eigen::Vector2d(20.7, 7.3)}) {
+  for (const Eigen::Vector2d& xs : {Eigen::Vector2d(9.5, 2.5), Eigen::Vector2d(4.2, 4.1), Eigen::Vector2d(20.7, 7.3)}) {
     const Eigen::Vector3d point = hull.form.pointAt(xs.x(), xs.y()) + 0.003 * hull.form.normalAt(xs.y());
     EXPECT_TRUE(frame.locate(point).isApprox(xs, 1e-9)) << frame.locate(point).transpose();
   }
