@@ -133,6 +133,10 @@ nlohmann::json evaluateCoverage(const EvalCoverageOptions& options) {
           {"area_seen_difference_percent", percent(estimated, seen.area_seen_m2)},
           {"area_seen_2_views_difference_percent", percent(estimated_twice, seen.area_seen_2_views_m2)},
           {"within_mesh", within_mesh},
+          {"area_imaged_m2", report.contains("area_imaged_m2") ? report.at("area_imaged_m2") : nlohmann::json()},
+          {"area_imaged_difference_percent",
+           report.contains("area_imaged_m2") ? nlohmann::json(percent(report.at("area_imaged_m2").get<double>(), seen.area_seen_m2))
+                                             : nlohmann::json()},
           {"regions", regions}};
 }
 

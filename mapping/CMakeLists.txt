@@ -60,7 +60,8 @@ add_library(hullmap_coverage
   coverage/coverage_pictures.cpp
   coverage/dive_coverage.cpp
   coverage/true_coverage.cpp
-  coverage/fouling_estimate.cpp)
+  coverage/fouling_estimate.cpp
+  coverage/image_footprints.cpp)
 target_include_directories(hullmap_coverage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hullmap_coverage
   PUBLIC hullmap_geometry hullmap_simulator opencv_core nlohmann_json::nlohmann_json

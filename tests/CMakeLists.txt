@@ -87,6 +87,7 @@ hullmap_test(test_surface_frame mapping/coverage/surface_frame_test.cpp hullmap_
 hullmap_test(test_coverage_map mapping/coverage/coverage_map_test.cpp hullmap_coverage OpenMP::OpenMP_CXX)
 hullmap_test(test_hull_description mapping/coverage/hull_description_test.cpp hullmap_coverage)
 hullmap_test(test_fouling_estimate mapping/coverage/fouling_estimate_test.cpp hullmap_coverage)
+hullmap_test(test_image_footprints mapping/coverage/image_footprints_test.cpp hullmap_coverage hullmap_rig opencv_imgproc)
 hullmap_test(test_subpixel_refinement mapping/dense_stereo/subpixel_refinement_test.cpp hullmap_mapping OpenMP::OpenMP_CXX)
 hullmap_test(test_refractive_stereo mapping/dense_stereo/refractive_stereo_test.cpp hullmap_mapping hullmap_rig hullmap_simulator)
 hullmap_test(test_multi_view_fusion mapping/fusion/multi_view_fusion_test.cpp hullmap_fusion hullmap_rig)

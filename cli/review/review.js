@@ -178,8 +178,8 @@
     const [along, down] = [coverage.coordinates.along, coverage.coordinates.down];
     for (const gap of coverage.gaps.slice(0, 20)) {
       const row = document.createElement('tr');
-      row.innerHTML = `<td>${gap.gap}</td><td>${fixed(gap.area_m2, 4)}</td>` +
-                      `<td>${along} ${fixed(gap.centre[along + '_m'], 2)} m, ${down} ${fixed(gap.centre[down + '_m'], 2)} m</td>` +
+      row.innerHTML = `<td>${gap.gap}</td><td>${fixed(gap.area_m2, 4)}</td><td>${fixed(gap.area_imaged_m2, 4)}</td>` +
+                      `<td>${along} ${fixed(gap.inside[along + '_m'], 2)} m, ${down} ${fixed(gap.inside[down + '_m'], 2)} m</td>` +
                       `<td>${gap.region_name}</td>`;
       gaps.appendChild(row);
     }

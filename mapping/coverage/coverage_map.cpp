@@ -20,7 +20,9 @@ constexpr int kShift = 8;
 }  // namespace
 
 CoverageMap unrollCoverage(const TriangleMesh& mesh, const std::vector<FaceCoverage>& coverage,
-                           const std::vector<Eigen::Vector2d>& surface, double cell_m, double max_cells) {
+                           const std::vector<Eigen::Vector2d>& surface,
+                           const std::vector<std::vector<Eigen::Vector2d>>& footprints, double cell_m,
+                           double max_cells) {
   Eigen::Vector2d low(INFINITY, INFINITY), high(-INFINITY, -INFINITY);
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     if (coverage[f].views == 0) continue;
@@ -31,6 +33,12 @@ CoverageMap unrollCoverage(const TriangleMesh& mesh, const std::vector<FaceCover
   }
   CoverageMap map;
   if (!(low.x() <= high.x())) return map;
+  for (const std::vector<Eigen::Vector2d>& footprint : footprints) {
+    for (const Eigen::Vector2d& corner : footprint) {
+      low = low.cwiseMin(corner);
+      high = high.cwiseMax(corner);
+    }
+  }
   const Eigen::Vector2d extent = high - low;
   map.cell_m = std::max(cell_m, std::sqrt(extent.x() * extent.y() / max_cells));
   map.low = low;
@@ -40,16 +48,29 @@ CoverageMap unrollCoverage(const TriangleMesh& mesh, const std::vector<FaceCover
   map.views = cv::Mat1w(rows, columns, std::uint16_t{0});
   map.gsd_m = cv::Mat1f(rows, columns, std::numeric_limits<float>::quiet_NaN());
 
+  // Cell c spans [c, c + 1) cells; OpenCV's pixel c is centred on c.
+  const auto to_cells = [&](const Eigen::Vector2d& at) {
+    const Eigen::Vector2d cell = (at - low) / map.cell_m - Eigen::Vector2d(0.5, 0.5);
+    return cv::Point(static_cast<int>(std::lround(cell.x() * (1 << kShift))),
+                     static_cast<int>(std::lround(cell.y() * (1 << kShift))));
+  };
   const auto triangle = [&](size_t f) {
     std::array<cv::Point, 3> corners;
-    for (int i = 0; i < 3; ++i) {
-      // Cell c spans [c, c + 1) cells; OpenCV's pixel c is centred on c.
-      const Eigen::Vector2d cell = (surface[mesh.faces[f][i]] - low) / map.cell_m - Eigen::Vector2d(0.5, 0.5);
-      corners[i] = cv::Point(static_cast<int>(std::lround(cell.x() * (1 << kShift))),
-                             static_cast<int>(std::lround(cell.y() * (1 << kShift))));
-    }
+    for (int i = 0; i < 3; ++i) corners[i] = to_cells(surface[mesh.faces[f][i]]);
     return corners;
   };
+  if (!footprints.empty()) {
+    map.imaged = cv::Mat1w(rows, columns, std::uint16_t{0});
+    cv::Mat1w one(rows, columns);
+    for (const std::vector<Eigen::Vector2d>& footprint : footprints) {
+      if (footprint.empty()) continue;
+      std::vector<cv::Point> polygon;
+      for (const Eigen::Vector2d& corner : footprint) polygon.push_back(to_cells(corner));
+      one.setTo(0);
+      cv::fillPoly(one, std::vector<std::vector<cv::Point>>{polygon}, 1, cv::LINE_8, kShift);
+      map.imaged += one;
+    }
+  }
   // Each picture painted from the worst faces to the best, so that where
   // faces overlap in surface coordinates (relief, a fold) a cell shows
   // the best of them.
@@ -74,10 +95,11 @@ CoverageMap unrollCoverage(const TriangleMesh& mesh, const std::vector<FaceCover
   return map;
 }
 
-CoverageGaps findGaps(const CoverageMap& map, CellState wanted, const SurfaceFrame& frame) {
+namespace {
+
+// The 4-connected regions of the cells `missing` marks, largest first.
+CoverageGaps componentsOf(const CoverageMap& map, const cv::Mat1b& missing, const SurfaceFrame& frame) {
   CoverageGaps result;
-  if (map.state.empty()) return result;
-  const cv::Mat1b missing = map.state < static_cast<unsigned char>(wanted);
   cv::Mat1i component;
   cv::Mat stats, centroids;
   const int count = cv::connectedComponentsWithStats(missing, component, stats, centroids, 4, CV_32S);
@@ -104,10 +126,34 @@ CoverageGaps findGaps(const CoverageMap& map, CellState wanted, const SurfaceFra
     result.gaps.push_back(gap);
   }
   result.label = cv::Mat1i(component.size(), 0);
+  std::vector<double> nearest(result.gaps.size(), INFINITY);
   for (int r = 0; r < component.rows; ++r) {
-    for (int c = 0; c < component.cols; ++c) result.label(r, c) = number_of[component(r, c)];
+    for (int c = 0; c < component.cols; ++c) {
+      const int number = number_of[component(r, c)];
+      result.label(r, c) = number;
+      if (number == 0) continue;
+      CoverageGap& gap = result.gaps[number - 1];
+      if (!map.imaged.empty() && map.imaged(r, c) > 0) gap.area_imaged_m2 += cell_area;
+      const Eigen::Vector2d cell = map.cellCentre(r, c);
+      if ((cell - gap.centre).squaredNorm() < nearest[number - 1]) {
+        nearest[number - 1] = (cell - gap.centre).squaredNorm();
+        gap.inside = cell;
+      }
+    }
   }
   return result;
+}
+
+}  // namespace
+
+CoverageGaps findGaps(const CoverageMap& map, CellState wanted, const SurfaceFrame& frame) {
+  if (map.state.empty()) return {};
+  return componentsOf(map, map.state < static_cast<unsigned char>(wanted), frame);
+}
+
+CoverageGaps findGapsNotImaged(const CoverageMap& map, const SurfaceFrame& frame) {
+  if (map.imaged.empty()) return {};
+  return componentsOf(map, map.imaged == 0, frame);
 }
 
 }  // namespace hullmap

@@ -13,7 +13,7 @@
 namespace hullmap {
 namespace {
 
-const cv::Vec3b kNoSurfaceColour(215, 215, 215), kUnseenColour(0, 0, 0);
+const cv::Vec3b kNoSurfaceColour(215, 215, 215), kImagedColour(240, 215, 185), kUnseenColour(0, 0, 0);
 const cv::Scalar kInk(0, 0, 0), kGridInk(150, 150, 150);
 
 void text(cv::Mat3b& canvas, const std::string& words, cv::Point at, double size = 0.45,
@@ -112,7 +112,7 @@ void drawPanel(cv::Mat3b& canvas, const MapPanel& panel, const std::function<cv:
   text(canvas, std::string(panel.frame.downName()) + " (m)", panel.origin + cv::Point(-48, -4), 0.45);
   // The twenty largest gaps' numbers, at their centres.
   for (size_t g = 0; g < std::min<size_t>(gaps.gaps.size(), 20); ++g) {
-    text(canvas, std::to_string(gaps.gaps[g].number), to_canvas(gaps.gaps[g].centre) + cv::Point(-4, 4), 0.45,
+    text(canvas, std::to_string(gaps.gaps[g].number), to_canvas(gaps.gaps[g].inside) + cv::Point(-4, 4), 0.45,
          gap_colour);
   }
   // The colour bar, right of the panel.
@@ -141,7 +141,7 @@ void writeCoverageMapPng(const std::string& path, const CoverageMap& map, const 
   }
   const auto background = [&](int r, int c, cv::Vec3b* colour) {
     const auto state = static_cast<CellState>(map.state(r, c));
-    if (state == CellState::kNoSurface) *colour = kNoSurfaceColour;
+    if (state == CellState::kNoSurface) *colour = !map.imaged.empty() && map.imaged(r, c) > 0 ? kImagedColour : kNoSurfaceColour;
     else if (state == CellState::kUnseen) *colour = kUnseenColour;
     else return false;
     return true;
@@ -154,7 +154,8 @@ void writeCoverageMapPng(const std::string& path, const CoverageMap& map, const 
         return turbo((map.views(r, c) - 1) / std::max(most_views - 1, 1.0));
       },
       unseen, {255, 0, 255},
-      "views per part of the hull (black: seen by none; grey: no surface; magenta: gaps, numbered)",
+      map.imaged.empty() ? "views per part of the hull (black: seen by none; grey: no surface; magenta: gaps, numbered)"
+                         : "views per part of the mesh (black: none; pale blue: imaged, no mesh; grey: not imaged; magenta: gaps)",
       "1", format("%.0f views", most_views));
   const double gsd_top_mm = 2000 * thresholds.gsd_m;
   drawPanel(

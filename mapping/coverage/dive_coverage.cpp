@@ -14,6 +14,7 @@
 #include "coverage/coverage_map.h"
 #include "coverage/coverage_pictures.h"
 #include "coverage/hull_description.h"
+#include "coverage/image_footprints.h"
 #include "coverage/surface_frame.h"
 #include "dataset/frame_poses.h"
 #include "dataset/fused_cloud.h"
@@ -92,8 +93,10 @@ nlohmann::json gapsJson(const CoverageGaps& gaps, const SurfaceFrame& frame, siz
     list.push_back({{"gap", gap.number},
                     {"area_m2", gap.area_m2},
                     {"centre", {{along, gap.centre.x()}, {down, gap.centre.y()}}},
+                    {"inside", {{along, gap.inside.x()}, {down, gap.inside.y()}}},
                     {along, {gap.low.x(), gap.high.x()}},
                     {down, {gap.low.y(), gap.high.y()}},
+                    {"area_imaged_m2", gap.area_imaged_m2},
                     {"region", gap.region},
                     {"region_name", frame.regionName(gap.region)}});
   }
@@ -184,9 +187,12 @@ nlohmann::json coverDive(const DiveCoverageOptions& options) {
   }
   progress.advance();
 
-  const CoverageMap map = unrollCoverage(mesh, coverage, surface, options.cell_m);
+  const std::vector<std::vector<Eigen::Vector2d>> footprints =
+      hull ? imageFootprints(hull->form, views) : std::vector<std::vector<Eigen::Vector2d>>{};
+  const CoverageMap map = unrollCoverage(mesh, coverage, surface, footprints, options.cell_m);
   const CoverageGaps unseen = findGaps(map, CellState::kSeen, frame);
   const CoverageGaps not_seen_well = findGaps(map, CellState::kSeenWell, frame);
+  const CoverageGaps not_imaged = findGapsNotImaged(map, frame);
   progress.advance();
 
   std::vector<double> frame_time_s;
@@ -251,6 +257,16 @@ nlohmann::json coverDive(const DiveCoverageOptions& options) {
   report["gaps"] = gapsJson(unseen, frame, kGapsListed);
   report["gaps_count"] = unseen.gaps.size();
   report["gaps_area_m2"] = gapsArea(unseen);
+  if (!map.imaged.empty()) {
+    const double cell_area = map.cell_m * map.cell_m;
+    report["area_imaged_m2"] = cv::countNonZero(map.imaged >= 1) * cell_area;
+    report["area_imaged_2_views_m2"] = cv::countNonZero(map.imaged >= 2) * cell_area;
+    report["area_imaged_outside_mesh_m2"] =
+        cv::countNonZero((map.imaged >= 1) & (map.state == static_cast<unsigned char>(CellState::kNoSurface))) * cell_area;
+    report["gaps_not_imaged"] = gapsJson(not_imaged, frame, kGapsListed);
+    report["gaps_not_imaged_count"] = not_imaged.gaps.size();
+    report["gaps_not_imaged_area_m2"] = gapsArea(not_imaged);
+  }
   report["gaps_at_gsd"] = gapsJson(not_seen_well, frame, kGapsListed);
   report["gaps_at_gsd_count"] = not_seen_well.gaps.size();
   report["gaps_at_gsd_area_m2"] = gapsArea(not_seen_well);

@@ -25,8 +25,9 @@ struct DiveCoverageOptions {
 // (geometry/face_visibility.h, every angle allowed), at what ground sample
 // distance, angle, distance and time (coverage/face_coverage.h); the areas
 // seen by one, two and three views or more and seen well; per region of
-// the hull (coverage/surface_frame.h); the gaps in the unrolled map
-// (coverage/coverage_map.h); with a fused cloud, each region's suggested
+// the hull (coverage/surface_frame.h); where the hull is known, the area
+// the images hold on it, mesh or no mesh (coverage/image_footprints.h);
+// the gaps in the unrolled map (coverage/coverage_map.h); with a fused cloud, each region's suggested
 // Level of Fouling (coverage/fouling_estimate.h). Writes the output folder whole or not at all:
 // coverage.json (the returned JSON; README, "Coverage"), coverage_map.png,
 // coverage_cells.png (the map's cells, one pixel each, row 0 at the map's

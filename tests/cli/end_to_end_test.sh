@@ -444,6 +444,7 @@ for file in coverage.json coverage_map.png coverage_cells.png gsd_histogram.png 
 done
 check "coverage reports the area seen by two views" grep -q '"area_seen_2_views_m2"' "$work/coverage3/coverage.json"
 check "coverage places its regions on the hull" grep -q '"part": "side"' "$work/coverage3/coverage.json"
+check "on a known hull, coverage measures what the images hold" grep -q '"area_imaged_m2"' "$work/coverage3/coverage.json"
 check "coverage sees most of its own dive's mesh" \
   awk '/"fraction_seen"/ { gsub(/,/, "", $2); found = 1; if ($2 < 0.9) exit 1 } END { exit !found }' "$work/out"
 run 0 eval coverage "$work/sim3f" --coverage "$work/coverage3/coverage.json" --samples 20000

@@ -35,7 +35,7 @@ SeenPlate seenPlate() {
 
 TEST(CoverageMap, UnrollsTheSurveyedAreaAndFindsTheHoleNoViewSaw) {
   const SeenPlate s = seenPlate();
-  const CoverageMap map = unrollCoverage(s.mesh, s.coverage, s.frame.locate(s.mesh), 0.01);
+  const CoverageMap map = unrollCoverage(s.mesh, s.coverage, s.frame.locate(s.mesh), {}, 0.01);
   ASSERT_EQ(map.state.cols, 100);
   ASSERT_EQ(map.state.rows, 100);
   const CoverageGaps unseen = findGaps(map, CellState::kSeen, s.frame);
@@ -49,6 +49,7 @@ TEST(CoverageMap, UnrollsTheSurveyedAreaAndFindsTheHoleNoViewSaw) {
   EXPECT_NEAR(std::min(u, v), 0.25, 0.01);
   EXPECT_NEAR(std::max(u, v), 0.35, 0.01);
   EXPECT_NEAR(gap.high.x() - gap.low.x(), 0.1, 0.021);
+  EXPECT_LT((gap.inside - gap.centre).norm(), 0.01);  // a square's centre lies in it
   EXPECT_EQ(unseen.label(static_cast<int>((gap.centre.y() - map.low.y()) / map.cell_m),
                          static_cast<int>((gap.centre.x() - map.low.x()) / map.cell_m)),
             1);
@@ -65,7 +66,7 @@ TEST(CoverageMap, UnrollsTheSurveyedAreaAndFindsTheHoleNoViewSaw) {
 TEST(CoverageMap, IsEmptyWhereNoFaceIsSeen) {
   SeenPlate s = seenPlate();
   for (FaceCoverage& face : s.coverage) face = FaceCoverage{};
-  const CoverageMap map = unrollCoverage(s.mesh, s.coverage, s.frame.locate(s.mesh));
+  const CoverageMap map = unrollCoverage(s.mesh, s.coverage, s.frame.locate(s.mesh), {});
   EXPECT_TRUE(map.state.empty());
   EXPECT_TRUE(findGaps(map, CellState::kSeen, s.frame).gaps.empty());
 }
