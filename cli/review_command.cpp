@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -36,6 +38,22 @@ std::string base64(const std::string& bytes) {
     for (size_t k = 0; k < 4; ++k) text += k <= left ? kDigits[(group >> (18 - 6 * k)) & 63] : '=';
   }
   return text;
+}
+
+// A file's file:// address, with the characters a URL may not hold
+// (spaces, '#', '%', non-ASCII bytes, ...) percent-encoded (RFC 3986).
+std::string fileAddress(const fs::path& path) {
+  std::string address = "file://";
+  for (const unsigned char c : fs::absolute(path).lexically_normal().string()) {
+    if (std::isalnum(c) || std::strchr("/-._~", c)) {
+      address += static_cast<char>(c);
+    } else {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", c);
+      address += escaped;
+    }
+  }
+  return address;
 }
 
 // A file the page needs, copied into the staging folder; InputError naming
@@ -82,7 +100,7 @@ nlohmann::json writeReviewPage(const ReviewOptions& options) {
                                     {"ratings", ratings ? ratingsJson(*ratings) : nlohmann::json()}};
   writeFileAtomically((out / "data.js").string(), "window.hullmapReview = " + page_data.dump() + ";\n");
   writeFileAtomically((out / "model.js").string(), "window.hullmapModelBase64 = \"" + base64(model) + "\";\n");
-  nlohmann::json report = {{"address", "file://" + (fs::absolute(options.output) / "index.html").string()},
+  nlohmann::json report = {{"address", fileAddress(fs::path(options.output) / "index.html")},
                            {"regions", region_names.size()},
                            {"model_bytes", model.size()}};
   if (ratings) {

@@ -59,6 +59,9 @@ try {
   await page.mouse.click(viewer.x + viewer.width / 2, viewer.y + viewer.height / 2);
   result.clicked_region = await page.evaluate(() => window.hullmapSelectedRegion ?? null);
   if (result.clicked_region === null) failures.push('a click on the hull picked no region');
+  const known = await page.evaluate((region) => window.hullmapReview.coverage.regions.some((r) => r.region === region),
+                                    result.clicked_region);
+  if (result.clicked_region !== null && !known) failures.push('the region clicked is not one of the report\'s');
   if (args.rate) {
     const rating = parseRating(args.rate);
     const row = `#regions tr[data-region="${rating.region}"]`;
