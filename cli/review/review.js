@@ -121,13 +121,16 @@
     document.getElementById('vessel').innerHTML = html + '</table>';
   }
 
-  // The regions' table, one row each, with the reviewer's inputs.
+  // The regions' table, one row each, with the reviewer's inputs; the
+  // selected region is also tinted on the model, once it is loaded.
   const rows = new Map();
+  let highlightRegion = () => {};
   function select(region) {
     for (const [id, row] of rows) row.classList.toggle('selected', id === region);
     const row = rows.get(region);
-    if (row) row.scrollIntoView({block: 'nearest'});
+    if (row) row.scrollIntoView({block: 'nearest', inline: 'nearest'});
     window.hullmapSelectedRegion = region;
+    highlightRegion(region);
   }
   function buildTable() {
     const body = document.querySelector('#regions tbody');
@@ -195,6 +198,53 @@
     link.remove();
   }
 
+  // Each triangle of the model's meshes in its region (by its centroid),
+  // and a function that tints one region's triangles: a translucent copy
+  // of them drawn over the texture.
+  function tintRegionsOf(model, scene, render) {
+    model.updateMatrixWorld(true);
+    const meshes = [];
+    model.traverse((object) => {
+      if (!object.isMesh) return;
+      const position = object.geometry.attributes.position, index = object.geometry.index;
+      const corner = (t, k) => (index ? index.getX(3 * t + k) : 3 * t + k);
+      const regions = new Int32Array((index ? index.count : position.count) / 3);
+      const point = new THREE.Vector3(), centroid = new THREE.Vector3();
+      for (let t = 0; t < regions.length; ++t) {
+        centroid.set(0, 0, 0);
+        for (let k = 0; k < 3; ++k) centroid.add(point.fromBufferAttribute(position, corner(t, k)).applyMatrix4(object.matrixWorld));
+        centroid.divideScalar(3);
+        regions[t] = regionAt(locate([centroid.x, centroid.y, centroid.z]));
+      }
+      meshes.push({object, regions, corner});
+    });
+    const tint = new THREE.MeshBasicMaterial({color: 0xffd040, transparent: true, opacity: 0.4, depthWrite: false,
+                                              polygonOffset: true, polygonOffsetFactor: -2, polygonOffsetUnits: -2});
+    const overlay = new THREE.Group();
+    scene.add(overlay);
+    return (region) => {
+      overlay.clear();
+      let tinted = 0;
+      for (const {object, regions, corner} of meshes) {
+        const picked = [];
+        for (let t = 0; t < regions.length; ++t) {
+          if (regions[t] === region) picked.push(corner(t, 0), corner(t, 1), corner(t, 2));
+        }
+        if (picked.length === 0) continue;
+        const geometry = new THREE.BufferGeometry();
+        geometry.setAttribute('position', object.geometry.attributes.position);
+        geometry.setIndex(picked);
+        const copy = new THREE.Mesh(geometry, tint);
+        copy.matrixAutoUpdate = false;
+        copy.matrix.copy(object.matrixWorld);
+        overlay.add(copy);
+        tinted += picked.length / 3;
+      }
+      window.hullmapTintedTriangles = tinted;
+      render();
+    };
+  }
+
   // The model: decoded from model.js, parsed by three.js's glTF loader,
   // framed from where the dive's cameras looked at it (world z up).
   function showModel() {
@@ -233,6 +283,7 @@
       controls.target.copy(target);
       controls.update();
       marker.scale.setScalar(sphere.radius / 80);
+      highlightRegion = tintRegionsOf(gltf.scene, scene, render);
       render();
       window.hullmapReviewReady = {seconds: performance.now() / 1000};
     }, (error) => showError('the model cannot be read: ' + error.message));

@@ -62,6 +62,9 @@ try {
   const known = await page.evaluate((region) => window.hullmapReview.coverage.regions.some((r) => r.region === region),
                                     result.clicked_region);
   if (result.clicked_region !== null && !known) failures.push('the region clicked is not one of the report\'s');
+  result.tinted_triangles = await page.evaluate(() => window.hullmapTintedTriangles ?? 0);
+  if (result.tinted_triangles === 0) failures.push('the region clicked is not tinted on the model');
+  if (args.screenshot) await page.screenshot({path: args.screenshot.replace(/\.png$/, '_picked.png')});
   if (args.rate) {
     const rating = parseRating(args.rate);
     const row = `#regions tr[data-region="${rating.region}"]`;
