@@ -52,7 +52,6 @@
     const clamp = (v, high) => Math.min(Math.max(Math.floor(v), 0), high);
     return 1 + 100 * clamp(surface[0], 9999) + clamp(surface[1], 99);
   }
-  window.hullmapRegionAt = (point) => regionAt(locate(point));
 
   // The ratings: those `hullmap review --ratings` read, else this
   // browser's last edits of this model, else none.
