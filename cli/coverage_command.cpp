@@ -24,7 +24,8 @@ void addCoverageCommand(CLI::App& app) {
       "ship and down from the waterline where --hull gives the hull in the poses' frame, otherwise in the mesh's "
       "own unrolled coordinates); and the gaps, the connected parts of the surveyed area not seen or not seen "
       "well, largest first, each with its area and place. With --cloud, each region's macrofouling cover estimated "
-      "from the colour of the fused cloud's points (those not the paint's), and the Level of Fouling it suggests. "
+      "from the colour of the fused cloud's points (those tinted beyond what slime gives, or off the paint's colour "
+      "and brighter than it), and the Level of Fouling it suggests (marked partly seen where less than half the region was). "
       "Writes OUT/coverage.json (README, \"Coverage\"), "
       "coverage_map.png (the unrolled hull: views, GSD, gaps outlined and numbered), gsd_histogram.png and "
       "coverage_over_time.png, and prints the JSON's main figures.\n\n"
@@ -44,10 +45,21 @@ void addCoverageCommand(CLI::App& app) {
                        "the fused cloud (hullmap fuse's --out): each region's macrofouling cover estimated from its "
                        "points' colour, and the Level of Fouling it suggests");
   coverage->add_option("--fouling-colour-distance", o->fouling.colour_distance,
-                       "a point of the cloud is fouled where its chromaticity (r, g) / (r + g + b) lies further than "
-                       "this from the paint's, the cloud's commonest")
+                       "a point of the cloud may be fouled where its chromaticity (r, g) / (r + g + b) lies further "
+                       "than this from the paint's, the cloud's commonest: it is, where it is also brighter than the "
+                       "paint by --fouling-brighter-than-paint (shells)")
       ->capture_default_str()
       ->check(finiteIn(0.001, 1));
+  coverage->add_option("--fouling-organism-tint", o->fouling.organism_tint,
+                       "a point of the cloud is fouled where its chromaticity lies further than this from the "
+                       "paint's, whatever its brightness: further than a slime film or rust tints the paint (algae)")
+      ->capture_default_str()
+      ->check(finiteIn(0.001, 1));
+  coverage->add_option("--fouling-brighter-than-paint", o->fouling.brighter_than_paint,
+                       "shells and tubes: a point off the paint's colour is fouled where it is brighter than the "
+                       "paint's median by this factor (slime, primer and rust are not)")
+      ->capture_default_str()
+      ->check(finiteIn(0.1, 100));
   coverage->add_option("--gsd-mm", *gsd_mm,
                        "seen well: a ground sample distance of at most this, mm per pixel (0.5 makes out "
                        "organisms of a few millimetres)")

@@ -141,7 +141,7 @@
       const suggestion = region.suggested_level_of_fouling;
       row.innerHTML = `<td>${region.name}</td><td>${region.part || ''}</td><td>${fixed(region.area_seen_m2, 3)}</td>` +
                       `<td>${fixed(region.gsd_mm_median, 2)}</td><td>${fixed(region.views_median, 0)}</td>` +
-                      `<td>${suggestion === undefined || suggestion === null ? '' : suggestion}</td>`;
+                      `<td>${suggestion === undefined || suggestion === null ? '' : suggestion + (region.partly_seen ? ` (${fixed(100 * region.region_fraction_seen, 0)} % seen)` : '')}</td>`;
       const choice = (labels, value, key) => {
         const cell = document.createElement('td');
         const menu = document.createElement('select');

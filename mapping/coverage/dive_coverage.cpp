@@ -229,16 +229,27 @@ nlohmann::json coverDive(const DiveCoverageOptions& options) {
     report["fouling_estimate"] = {{"cloud", options.cloud},
                                   {"points", cloud.size()},
                                   {"paint_chromaticity", {fouling->paint_red, fouling->paint_green}},
-                                  {"colour_distance", options.fouling.colour_distance}};
+                                  {"paint_brightness", fouling->paint_brightness},
+                                  {"colour_distance", options.fouling.colour_distance},
+                                  {"organism_tint", options.fouling.organism_tint},
+                                  {"brighter_than_paint", options.fouling.brighter_than_paint},
+                                  {"partly_seen_below", kRegionPartlySeen}};
   }
   nlohmann::json region_list = nlohmann::json::array();
   for (const auto& [region, tally] : regions) {
     nlohmann::json entry = tally.json();
+    const std::optional<double> region_area = frame.regionArea(region);
+    if (region_area && *region_area > 0) {
+      entry["region_area_m2"] = *region_area;
+      // At most 1: faces that straddle a region's edge count on one side.
+      entry["region_fraction_seen"] = std::min(1.0, tally.seen / *region_area);
+    }
     if (fouling && fouling->regions.count(region)) {
       const RegionFouling& estimate = fouling->regions.at(region);
       entry["fouling_points"] = estimate.points;
       entry["macrofouling_cover_percent_estimate"] = estimate.coverPercent();
       entry["suggested_level_of_fouling"] = levelOfFoulingOfCover(estimate.coverPercent());
+      entry["partly_seen"] = region_area && *region_area > 0 && tally.seen / *region_area < kRegionPartlySeen;
     }
     entry["region"] = region;
     entry["name"] = frame.regionName(region);

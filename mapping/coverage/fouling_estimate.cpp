@@ -9,10 +9,29 @@ namespace {
 
 constexpr int kBins = 100;  // chromaticity bins of 0.01
 
+// One added to each channel, so that a black point has a chromaticity.
+double brightness(const std::array<std::uint8_t, 3>& rgb) { return rgb[0] + rgb[1] + rgb[2] + 3.0; }
+
 Eigen::Vector2d chromaticity(const std::array<std::uint8_t, 3>& rgb) {
-  // One added to each channel, so that a black point has a chromaticity.
-  const double r = rgb[0] + 1.0, g = rgb[1] + 1.0, b = rgb[2] + 1.0;
-  return Eigen::Vector2d(r, g) / (r + g + b);
+  return Eigen::Vector2d(rgb[0] + 1.0, rgb[1] + 1.0) / brightness(rgb);
+}
+
+// The median brightness of the points whose chromaticity lies within
+// `radius` of the paint's, from a histogram of the 766 possible sums.
+double paintBrightness(const std::vector<FusedPoint>& cloud, const Eigen::Vector2d& paint, double radius) {
+  std::vector<long> histogram(3 * 255 + 4, 0);
+  long count = 0;
+  for (const FusedPoint& point : cloud) {
+    if ((chromaticity(point.rgb) - paint).norm() > radius) continue;
+    ++histogram[static_cast<size_t>(brightness(point.rgb))];
+    ++count;
+  }
+  long below = 0;
+  for (size_t sum = 0; sum < histogram.size(); ++sum) {
+    below += histogram[sum];
+    if (2 * below >= count) return static_cast<double>(sum);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -31,10 +50,16 @@ FoulingEstimate estimateFouling(const std::vector<FusedPoint>& cloud, const Surf
   estimate.paint_red = (mode / kBins + 0.5) / kBins;
   estimate.paint_green = (mode % kBins + 0.5) / kBins;
   const Eigen::Vector2d paint(estimate.paint_red, estimate.paint_green);
+  // The paint's own points: half the distance at which a point stops
+  // being paint, so that its slime-tinted fringe does not darken it.
+  estimate.paint_brightness = paintBrightness(cloud, paint, 0.5 * options.colour_distance);
+  const double bright = options.brighter_than_paint * estimate.paint_brightness;
   for (const FusedPoint& point : cloud) {
     RegionFouling& region = estimate.regions[frame.regionAt(frame.locate(point.position.cast<double>()))];
     ++region.points;
-    region.fouled += (chromaticity(point.rgb) - paint).norm() > options.colour_distance;
+    const double distance = (chromaticity(point.rgb) - paint).norm();
+    region.fouled += distance > options.organism_tint ||
+                     (distance > options.colour_distance && brightness(point.rgb) > bright);
   }
   return estimate;
 }

@@ -17,6 +17,11 @@ int squareRegion(const Eigen::Vector2d& surface) {
   return 1 + 100 * along + down;
 }
 
+// The area two rectangles [x0, x1) x [s0, s1) share.
+double overlap(double ax0, double ax1, double as0, double as1, double bx0, double bx1, double bs0, double bs1) {
+  return std::max(0.0, std::min(ax1, bx1) - std::max(ax0, bx0)) * std::max(0.0, std::min(as1, bs1) - std::max(as0, bs0));
+}
+
 }  // namespace
 
 SurfaceFrame SurfaceFrame::ofHull(const HullDescription& hull) {
@@ -91,6 +96,22 @@ std::string SurfaceFrame::regionPart(int region) const {
   if (s < hull_->form.sideLength()) return "side";
   if (s < hull_->form.sideLength() + hull_->form.bilgeLength()) return "bilge";
   return "bottom";
+}
+
+std::optional<double> SurfaceFrame::regionArea(int region) const {
+  if (!hull_) return std::nullopt;
+  const double length = hull_->form.length_m, section = hull_->form.sectionLength();
+  if (isNicheArea(region)) {
+    const NicheArea& niche = hull_->niche_areas.at(-region);
+    return overlap(niche.x_start_m, niche.x_end_m, niche.s_start_m, niche.s_end_m, 0, length, 0, section);
+  }
+  const double x0 = (region - 1) / 100, s0 = (region - 1) % 100;
+  double area = overlap(x0, x0 + 1, s0, s0 + 1, 0, length, 0, section);
+  for (const NicheArea& niche : hull_->niche_areas) {
+    area -= overlap(x0, x0 + 1, s0, s0 + 1, std::max(niche.x_start_m, 0.0), std::min(niche.x_end_m, length),
+                    std::max(niche.s_start_m, 0.0), std::min(niche.s_end_m, section));
+  }
+  return area;
 }
 
 nlohmann::json SurfaceFrame::parameters() const {

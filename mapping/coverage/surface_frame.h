@@ -48,6 +48,11 @@ class SurfaceFrame {
   // The part of the section: "side", "bilge", "bottom" or "niche area";
   // empty where the hull is not known.
   std::string regionPart(int region) const;
+  // A region's whole area on a known hull, m^2: a niche area's rectangle,
+  // or the square within the hull's length and section less the niche
+  // areas in it; none where the hull is not known (the mesh's squares
+  // have no extent but the mesh's).
+  std::optional<double> regionArea(int region) const;
 
   // What locate() and regionAt() work from, as JSON, for a review page to
   // place a point picked on the model: the hull's section and niche

@@ -449,8 +449,14 @@ check "coverage sees most of its own dive's mesh" \
   awk '/"fraction_seen"/ { gsub(/,/, "", $2); found = 1; if ($2 < 0.9) exit 1 } END { exit !found }' "$work/out"
 run 0 eval coverage "$work/sim3f" --coverage "$work/coverage3/coverage.json" --samples 20000
 check "eval coverage compares the area seen within the mesh" grep -q '"within_mesh"' "$work/out"
+check "coverage knows each region's whole area on a known hull" grep -q '"region_fraction_seen"' "$work/coverage3/coverage.json"
 check "coverage suggests a Level of Fouling per region" grep -q '"suggested_level_of_fouling"' "$work/coverage3/coverage.json"
+check "coverage marks a suggestion from a sliver of its region" grep -q '"partly_seen": true' "$work/coverage3/coverage.json"
 check "eval coverage compares the suggestions with the simulator's" grep -q '"within_one_rank_fraction"' "$work/out"
+check "eval coverage compares those from regions seen at least half apart" grep -q '"regions_seen_at_least_half"' "$work/out"
+run 2 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --cloud "$work/cloud3.ply" \
+  --fouling-brighter-than-paint nan --out "$work/coverage-x"
+check "coverage refuses a brightness factor that is not a number" grep -q "fouling-brighter-than-paint" "$work/err"
 run 0 coverage "$work/sim3f" --poses "$poses3" --mesh "$work/mesh3.ply" --out "$work/coverage3u"
 check "without a hull, coverage unrolls the mesh" grep -q '"surface_frame": "unrolled"' "$work/coverage3u/coverage.json"
 awk '/^#/ { print; next } { $2 = $2 + 100; print }' "$poses3" >"$work/poses-elsewhere.tum"

@@ -39,6 +39,24 @@ TEST(SurfaceFrame, PlacesPointsOnTheHullAlongTheShipAndDownTheSectionInTheSimula
   EXPECT_FALSE(frame.isNicheArea(903));
 }
 
+TEST(SurfaceFrame, KnowsEachRegionsWholeAreaOnAKnownHullOnly) {
+  const HullDescription hull = hullWithSeaChest();
+  const SurfaceFrame frame = SurfaceFrame::ofHull(hull);
+  EXPECT_NEAR(*frame.regionArea(903), 1.0, 1e-12);
+  // The sea chest's 0.6 x 0.4 m, cut out of the squares it lies in.
+  EXPECT_NEAR(*frame.regionArea(0), 0.24, 1e-12);
+  EXPECT_NEAR(*frame.regionArea(frame.regionAt({10.5, 2.5})), 1 - 0.1 * 0.25, 1e-12);
+  EXPECT_NEAR(*frame.regionArea(frame.regionAt({11.2, 3.5})), 1 - 0.5 * 0.15, 1e-12);
+  // The last square down the section ends at the keel's centre line.
+  const double section = hull.form.sectionLength();
+  const int last = frame.regionAt({9.5, section - 0.01});
+  EXPECT_NEAR(*frame.regionArea(last), section - std::floor(section), 1e-12);
+  TriangleMesh plate;
+  plate.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  plate.faces = {{0, 1, 2}};
+  EXPECT_FALSE(SurfaceFrame::unrolled(plate).regionArea(1).has_value());
+}
+
 TEST(SurfaceFrame, UnrollsAMeshAlongItsLongestAxisFromItsLowestCornerAndKeepsItsArea) {
   // A 3 m x 1 m plate, turned out of every axis.
   TriangleMesh mesh;
