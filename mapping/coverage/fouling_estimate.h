@@ -19,8 +19,10 @@ namespace hullmap {
 // and a plain colour distance counts them all: the slime film, which
 // tints and darkens the paint (the Level of Fouling ranks it as 1, below
 // any macrofouling); primer and bare steel where the paint has worn, grey
-// but no brighter than the paint under the water's red-robbing light; and
-// rust stains. So a point counts as macrofouling where
+// but, under the water's red-robbing light, seen only a little brighter
+// than the paint (on the demo dive a median 1.2 to 1.3 times) where white shells
+// are seen half as bright again (1.55 times); and rust stains. So a point
+// counts as macrofouling where
 // - its chromaticity lies more than `organism_tint` from the paint's,
 //   further than a film or a stain moves it: green algae, weed, coloured
 //   sponges; or
