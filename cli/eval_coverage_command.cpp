@@ -97,22 +97,27 @@ nlohmann::json evaluateCoverage(const EvalCoverageOptions& options) {
     for (const nlohmann::json& region : truth_regions) true_region[region.at("region").get<int>()] = &region;
     // Over every region suggested, and over those seen at least half
     // (coverage/fouling_estimate.h): a sliver's estimate is of the sliver.
+    struct Agreement {
+      int regions = 0, exact = 0, within_one = 0;
+      void add(int suggested, int true_level) {
+        ++regions;
+        exact += suggested == true_level;
+        within_one += std::abs(suggested - true_level) <= 1;
+      }
+      nlohmann::json fraction(int count) const {
+        return regions > 0 ? nlohmann::json(static_cast<double>(count) / regions) : nlohmann::json();
+      }
+    };
     nlohmann::json per_region = nlohmann::json::array();
-    int compared = 0, exact = 0, within_one = 0, well_seen = 0, well_seen_exact = 0, well_seen_within_one = 0;
+    Agreement all, seen_at_least_half;
     for (const nlohmann::json& region : report.at("regions")) {
       const auto found = true_region.find(region.at("region").get<int>());
       if (!region.contains("suggested_level_of_fouling") || found == true_region.end()) continue;
       const int suggested = region.at("suggested_level_of_fouling").get<int>();
       const int true_level = found->second->at("level_of_fouling").get<int>();
       const bool partly_seen = region.value("partly_seen", false);
-      ++compared;
-      exact += suggested == true_level;
-      within_one += std::abs(suggested - true_level) <= 1;
-      if (!partly_seen) {
-        ++well_seen;
-        well_seen_exact += suggested == true_level;
-        well_seen_within_one += std::abs(suggested - true_level) <= 1;
-      }
+      all.add(suggested, true_level);
+      if (!partly_seen) seen_at_least_half.add(suggested, true_level);
       per_region.push_back({{"region", region.at("region")},
                             {"name", region.at("name")},
                             {"suggested_level_of_fouling", suggested},
@@ -122,18 +127,16 @@ nlohmann::json evaluateCoverage(const EvalCoverageOptions& options) {
                             {"macrofouling_cover_percent_estimate", region.at("macrofouling_cover_percent_estimate")},
                             {"true_macrofouling_cover_percent", found->second->at("macrofouling_cover_percent")}});
     }
-    if (compared > 0) {
-      const auto fraction = [](int count, int of) {
-        return of > 0 ? nlohmann::json(static_cast<double>(count) / of) : nlohmann::json();
-      };
-      fouling = {{"regions", compared},
-                 {"exact", exact},
-                 {"within_one_rank", within_one},
-                 {"exact_fraction", fraction(exact, compared)},
-                 {"within_one_rank_fraction", fraction(within_one, compared)},
-                 {"regions_seen_at_least_half", well_seen},
-                 {"exact_fraction_seen_at_least_half", fraction(well_seen_exact, well_seen)},
-                 {"within_one_rank_fraction_seen_at_least_half", fraction(well_seen_within_one, well_seen)},
+    if (all.regions > 0) {
+      fouling = {{"regions", all.regions},
+                 {"exact", all.exact},
+                 {"within_one_rank", all.within_one},
+                 {"exact_fraction", all.fraction(all.exact)},
+                 {"within_one_rank_fraction", all.fraction(all.within_one)},
+                 {"regions_seen_at_least_half", seen_at_least_half.regions},
+                 {"exact_fraction_seen_at_least_half", seen_at_least_half.fraction(seen_at_least_half.exact)},
+                 {"within_one_rank_fraction_seen_at_least_half",
+                  seen_at_least_half.fraction(seen_at_least_half.within_one)},
                  {"per_region", per_region}};
     }
   }

@@ -239,17 +239,19 @@ nlohmann::json coverDive(const DiveCoverageOptions& options) {
   for (const auto& [region, tally] : regions) {
     nlohmann::json entry = tally.json();
     const std::optional<double> region_area = frame.regionArea(region);
+    std::optional<double> fraction_seen;  // of the region's whole area, where it is known
     if (region_area && *region_area > 0) {
-      entry["region_area_m2"] = *region_area;
       // At most 1: faces that straddle a region's edge count on one side.
-      entry["region_fraction_seen"] = std::min(1.0, tally.seen / *region_area);
+      fraction_seen = std::min(1.0, tally.seen / *region_area);
+      entry["region_area_m2"] = *region_area;
+      entry["region_fraction_seen"] = *fraction_seen;
     }
     if (fouling && fouling->regions.count(region)) {
       const RegionFouling& estimate = fouling->regions.at(region);
       entry["fouling_points"] = estimate.points;
       entry["macrofouling_cover_percent_estimate"] = estimate.coverPercent();
       entry["suggested_level_of_fouling"] = levelOfFoulingOfCover(estimate.coverPercent());
-      entry["partly_seen"] = region_area && *region_area > 0 && tally.seen / *region_area < kRegionPartlySeen;
+      entry["partly_seen"] = fraction_seen && *fraction_seen < kRegionPartlySeen;
     }
     entry["region"] = region;
     entry["name"] = frame.regionName(region);

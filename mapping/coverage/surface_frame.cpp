@@ -17,6 +17,10 @@ int squareRegion(const Eigen::Vector2d& surface) {
   return 1 + 100 * along + down;
 }
 
+// The square of 1 m that open-hull region `region` is: its lowest corner
+// (along, down), in metres; squareRegion's inverse.
+Eigen::Vector2i squareCorner(int region) { return {(region - 1) / 100, (region - 1) % 100}; }
+
 // The area two rectangles [x0, x1) x [s0, s1) share.
 double overlap(double ax0, double ax1, double as0, double as1, double bx0, double bx1, double bs0, double bs1) {
   return std::max(0.0, std::min(ax1, bx1) - std::max(ax0, bx0)) * std::max(0.0, std::min(as1, bs1) - std::max(as0, bs0));
@@ -81,7 +85,8 @@ int SurfaceFrame::regionAt(const Eigen::Vector2d& surface) const {
 
 std::string SurfaceFrame::regionName(int region) const {
   if (isNicheArea(region)) return hull_->niche_areas.at(-region).name;
-  const int along = (region - 1) / 100, down = (region - 1) % 100;
+  const Eigen::Vector2i corner = squareCorner(region);
+  const int along = corner.x(), down = corner.y();
   std::ostringstream name;
   name << alongName() << " " << along << "-" << along + 1 << " m, " << downName() << " " << down << "-" << down + 1
        << " m";
@@ -92,7 +97,7 @@ std::string SurfaceFrame::regionPart(int region) const {
   if (!hull_) return "";
   if (isNicheArea(region)) return "niche area";
   // A square is named by the part its middle lies on.
-  const double s = (region - 1) % 100 + 0.5;
+  const double s = squareCorner(region).y() + 0.5;
   if (s < hull_->form.sideLength()) return "side";
   if (s < hull_->form.sideLength() + hull_->form.bilgeLength()) return "bilge";
   return "bottom";
@@ -105,7 +110,8 @@ std::optional<double> SurfaceFrame::regionArea(int region) const {
     const NicheArea& niche = hull_->niche_areas.at(-region);
     return overlap(niche.x_start_m, niche.x_end_m, niche.s_start_m, niche.s_end_m, 0, length, 0, section);
   }
-  const double x0 = (region - 1) / 100, s0 = (region - 1) % 100;
+  const Eigen::Vector2i corner = squareCorner(region);
+  const double x0 = corner.x(), s0 = corner.y();
   double area = overlap(x0, x0 + 1, s0, s0 + 1, 0, length, 0, section);
   for (const NicheArea& niche : hull_->niche_areas) {
     area -= overlap(x0, x0 + 1, s0, s0 + 1, std::max(niche.x_start_m, 0.0), std::min(niche.x_end_m, length),
